@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.16)
+project(heart LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(DOLFINX REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(spdlog REQUIRED)
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+
+# UFL forms -> C kernels with FFCx, at build time. Debian's FFCx lives in the
+# system interpreter, which may not be the python3 first on PATH.
+set(FFCX_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter with FFCx")
+set(FORMS laplace fibres cavity_volume)
+set(FORM_SOURCES)
+foreach(form ${FORMS})
+  add_custom_command(
+    OUTPUT ${CMAKE_BINARY_DIR}/forms/${form}.c ${CMAKE_BINARY_DIR}/forms/${form}.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/forms
+    COMMAND ${FFCX_PYTHON} -m ffcx ${CMAKE_SOURCE_DIR}/forms/${form}.py
+            -o ${CMAKE_BINARY_DIR}/forms
+    DEPENDS ${CMAKE_SOURCE_DIR}/forms/${form}.py
+    COMMENT "FFCx: forms/${form}.py" VERBATIM)
+  list(APPEND FORM_SOURCES ${CMAKE_BINARY_DIR}/forms/${form}.c)
+endforeach()
+
+file(GLOB_RECURSE LIBRARY_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/cpp/*.cpp)
+list(FILTER LIBRARY_SOURCES EXCLUDE REGEX ".*/cpp/app/main\\.cpp$")
+
+add_library(heartlib ${LIBRARY_SOURCES} ${FORM_SOURCES})
+target_include_directories(heartlib PUBLIC ${CMAKE_SOURCE_DIR}/cpp
+                                           ${CMAKE_BINARY_DIR}/forms
+                                           ${GMSH_INCLUDE_DIR})
+target_link_libraries(heartlib PUBLIC dolfinx tomlplusplus::tomlplusplus
+                      CLI11::CLI11 nlohmann_json::nlohmann_json
+                      spdlog::spdlog ${GMSH_LIBRARY})
+set_source_files_properties(${FORM_SOURCES} PROPERTIES COMPILE_FLAGS "-w")
+target_compile_options(heartlib PRIVATE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wno-comment>)
+
+add_executable(heart cpp/app/main.cpp)
+target_link_libraries(heart PRIVATE heartlib)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

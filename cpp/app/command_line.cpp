@@ -1,0 +1,103 @@
+#include "app/command_line.h"
+#include "app/commands.h"
+#include "io/config.h"
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <spdlog/spdlog.h>
+
+namespace heart
+{
+namespace
+{
+/// Options every computing subcommand shares.
+struct RunOptions
+{
+  std::string config_file;
+  std::vector<std::string> overrides;
+  std::string out;
+
+  void add_to(CLI::App& command, bool with_out)
+  {
+    command.add_option("--config", config_file, "configuration file (TOML)");
+    command.add_option("--set", overrides,
+                       "override one key: section.key=value (repeatable)");
+    if (with_out)
+      command.add_option("--out", out, "output directory")->required();
+  }
+
+  Config config() const
+  {
+    return Config::load(config_file.empty()
+                            ? std::nullopt
+                            : std::optional<std::filesystem::path>(config_file),
+                        overrides);
+  }
+};
+} // namespace
+
+int run_command_line(int argc, char* argv[], MPI_Comm comm)
+{
+  int rank;
+  MPI_Comm_rank(comm, &rank);
+  spdlog::set_pattern("[%H:%M:%S] %v");
+  if (rank != 0)
+    spdlog::set_level(spdlog::level::off);
+
+  CLI::App app{"heart: generic heart models, electromechanics and estimation "
+               "of contractility (Sermesant et al. 2006)"};
+  app.require_subcommand(1);
+
+  RunOptions mesh_options, config_options;
+  std::string check_file;
+  CLI::App* config = app.add_subcommand(
+      "config", "print every configuration key with its unit, default and "
+                "meaning (as a valid TOML file), or check a file");
+  config_options.add_to(*config, false);
+  config->add_option("--check", check_file,
+                     "validate this configuration file and exit");
+  CLI::App* mesh = app.add_subcommand(
+      "mesh", "generic bi-ventricular (or LV) mesh with AHA segments and fibres");
+  mesh_options.add_to(*mesh, true);
+
+  try
+  {
+    app.parse(argc, argv);
+  }
+  catch (const CLI::ParseError& e)
+  {
+    return rank == 0 ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 2);
+  }
+
+  try
+  {
+    if (*config)
+    {
+      if (!check_file.empty())
+      {
+        Config::load(std::filesystem::path(check_file), config_options.overrides);
+        if (rank == 0)
+          std::cout << check_file << ": valid\n";
+      }
+      else if (rank == 0)
+        std::cout << config_options.config().to_toml(true);
+    }
+    else if (*mesh)
+      run_mesh(mesh_options.config(), mesh_options.out, comm);
+    return 0;
+  }
+  catch (const InputError& e)
+  {
+    if (rank == 0)
+      std::cerr << "heart: error: " << e.what() << "\n";
+    return 2;
+  }
+  catch (const std::exception& e)
+  {
+    // May have been thrown on one rank only: end them all.
+    std::cerr << "heart: error (rank " << rank << "): " << e.what() << "\n";
+    MPI_Abort(comm, 1);
+    return 1;
+  }
+}
+} // namespace heart

@@ -1,0 +1,17 @@
+#pragma once
+// Cavity and wall volumes of the (deformed) heart, from forms/cavity_volume.py.
+#include "geometry/heart_model.h"
+
+namespace heart
+{
+struct Volumes
+{
+  double lv_cavity, rv_cavity, myocardium; ///< m^3
+};
+
+/// Volumes in the configuration deformed by the P1 displacement `u`; a null
+/// `u` measures the reference configuration.
+Volumes measure_volumes(const HeartModel& model,
+                        std::shared_ptr<const dolfinx::fem::Function<double>> u
+                        = nullptr);
+} // namespace heart

@@ -1,0 +1,179 @@
+#include "geometry/heart_model.h"
+#include "geometry/aha_segments.h"
+#include "geometry/boundary_tags.h"
+#include "geometry/gmsh_mesher.h"
+#include "geometry/transmural_laplace.h"
+
+#include <dolfinx/common/IndexMap.h>
+#include <basix/finite-element.h>
+#include <dolfinx/fem/CoordinateElement.h>
+#include <dolfinx/fem/utils.h>
+#include <dolfinx/io/cells.h>
+#include <dolfinx/io/xdmf_utils.h>
+#include <dolfinx/mesh/cell_types.h>
+#include <dolfinx/mesh/utils.h>
+#include <fibres.h>
+#include <numeric>
+
+namespace heart
+{
+using namespace dolfinx;
+
+namespace
+{
+constexpr double mm = 1e-3;
+
+std::shared_ptr<mesh::Mesh> distribute(MPI_Comm comm, const TetrahedralMesh& m)
+{
+  // Rank 0 holds every cell; create_mesh partitions and distributes them.
+  const auto perm = io::cells::perm_gmsh(mesh::CellType::tetrahedron, 4);
+  std::vector<std::int64_t> cells(m.cells.size());
+  for (std::size_t c = 0; c < m.cells.size() / 4; ++c)
+    for (int i = 0; i < 4; ++i)
+      cells[4 * c + i] = m.cells[4 * c + perm[i]];
+  std::vector<std::int32_t> offsets(m.cells.size() / 4 + 1);
+  for (std::size_t c = 0; c < offsets.size(); ++c)
+    offsets[c] = 4 * c;
+  std::vector<double> x(m.x.size());
+  std::transform(m.x.begin(), m.x.end(), x.begin(),
+                 [](double v) { return v * mm; });
+  fem::CoordinateElement element(mesh::CellType::tetrahedron, 1);
+  return std::make_shared<mesh::Mesh>(mesh::create_mesh(
+      comm, graph::AdjacencyList<std::int64_t>(cells, offsets), element, x,
+      {x.size() / 3, 3}, mesh::GhostMode::shared_facet));
+}
+
+/// Tags entities of dimension `dim` given by input node indices.
+std::shared_ptr<mesh::MeshTags<std::int32_t>>
+transfer_tags(const std::shared_ptr<mesh::Mesh>& mesh, int dim,
+              const std::vector<std::int64_t>& entities,
+              const std::vector<std::int32_t>& values)
+{
+  mesh->topology_mutable().create_connectivity(dim, 0);
+  mesh->topology_mutable().create_connectivity(dim, mesh->topology().dim());
+  auto [local, local_values]
+      = io::xdmf_utils::distribute_entity_data(*mesh, dim, entities, values);
+  const int n = dim + 1; // vertices of a simplex
+  std::vector<std::int32_t> offsets(local_values.size() + 1);
+  for (std::size_t i = 0; i < offsets.size(); ++i)
+    offsets[i] = n * i;
+  return std::make_shared<mesh::MeshTags<std::int32_t>>(
+      mesh::create_meshtags<std::int32_t>(
+          mesh, dim, graph::AdjacencyList<std::int32_t>(local, offsets),
+          std::span<const std::int32_t>(local_values)));
+}
+
+std::shared_ptr<fem::FunctionSpace>
+dg0_space(const std::shared_ptr<mesh::Mesh>& mesh, int value_size)
+{
+  const auto element = basix::create_element(
+      basix::element::family::P, basix::cell::type::tetrahedron, 0,
+      basix::element::lagrange_variant::equispaced, true);
+  return std::make_shared<fem::FunctionSpace>(
+      fem::create_functionspace(mesh, element, value_size));
+}
+
+std::shared_ptr<fem::Function<double>>
+evaluate(const ufcx_expression& e, const std::shared_ptr<fem::FunctionSpace>& V,
+         const std::map<std::string, std::shared_ptr<const fem::Function<double>>>& w,
+         const std::map<std::string, std::shared_ptr<const fem::Constant<double>>>& c,
+         const std::string& name)
+{
+  auto f = std::make_shared<fem::Function<double>>(V);
+  f->name = name;
+  f->interpolate(fem::create_expression<double>(e, w, c, V->mesh()));
+  return f;
+}
+} // namespace
+
+HeartModel build_heart_model(MPI_Comm comm, const GenericAnatomy& anatomy,
+                             double size_mm, double endo_deg, double epi_deg)
+{
+  int rank;
+  MPI_Comm_rank(comm, &rank);
+  TetrahedralMesh tm;
+  if (rank == 0)
+    tm = mesh_anatomy(anatomy, size_mm);
+
+  HeartModel model;
+  const auto broadcast = [&](double v)
+  {
+    MPI_Bcast(&v, 1, MPI_DOUBLE, 0, comm);
+    return v;
+  };
+  constexpr double mm3 = mm * mm * mm;
+  model.reference_rv_cavity = broadcast(tm.rv_cavity_volume) * mm3;
+  model.reference_wall = broadcast(tm.wall_volume) * mm3;
+
+  auto mesh = distribute(comm, tm);
+  model.mesh = mesh;
+  model.base_point = {0, 0, anatomy.base_z * mm};
+  model.base_normal = {0, 0, 1};
+  const int tdim = 3;
+  model.boundary = transfer_tags(mesh, tdim - 1, tm.facets, tm.facet_tag);
+  const auto region = transfer_tags(mesh, tdim, tm.cells, tm.region);
+
+  // Fibres from the two transmural Laplace fields.
+  auto DG0 = dg0_space(mesh, 1);
+  auto rv_wall = std::make_shared<fem::Function<double>>(DG0);
+  {
+    auto values = rv_wall->x()->mutable_array();
+    const auto& dofmap = *DG0->dofmap();
+    for (std::size_t i = 0; i < region->indices().size(); ++i)
+      values[dofmap.cell_dofs(region->indices()[i])[0]]
+          = region->values()[i] == tags::rv_wall;
+    rv_wall->x()->scatter_fwd();
+  }
+  const auto [phi_lv, phi_rv] = transmural_fields(*model.boundary);
+  const auto radians = [](double deg)
+  { return std::make_shared<const fem::Constant<double>>(deg * M_PI / 180); };
+  const std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
+      = {{"phi_lv", phi_lv}, {"phi_rv", phi_rv}, {"rv_wall", rv_wall}};
+  const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c
+      = {{"endo_angle", radians(endo_deg)},
+         {"epi_angle", radians(epi_deg)},
+         {"long_axis", std::make_shared<const fem::Constant<double>>(
+                           std::vector<double>{0, 0, 1})}};
+  auto DG0v = dg0_space(mesh, 3);
+  model.f0 = evaluate(*expression_fibres_f0, DG0v, w, c, "f0");
+  model.s0 = evaluate(*expression_fibres_s0, DG0v, w, c, "s0");
+  model.n0 = evaluate(*expression_fibres_n0, DG0v, w, c, "n0");
+  model.depth = evaluate(*expression_fibres_depth, DG0, w, c, "depth");
+
+  // Cell labels: layer from the depth, AHA segment and level from position.
+  const auto cell_map = mesh->topology().index_map(tdim);
+  const std::int32_t num_cells = cell_map->size_local() + cell_map->num_ghosts();
+  std::vector<std::int32_t> cells(num_cells);
+  std::iota(cells.begin(), cells.end(), 0);
+  const std::vector<double> centroid = mesh::compute_midpoints(*mesh, tdim, cells);
+  std::vector<std::int32_t> in_rv(num_cells, 0);
+  for (std::size_t i = 0; i < region->indices().size(); ++i)
+    in_rv[region->indices()[i]] = region->values()[i] == tags::rv_wall;
+  std::vector<std::int32_t> segment(num_cells), layer(num_cells),
+      level(num_cells);
+  const auto depth = model.depth->x()->array();
+  for (std::int32_t k = 0; k < num_cells; ++k)
+  {
+    const std::array<double, 3> p = {centroid[3 * k] / mm,
+                                     centroid[3 * k + 1] / mm,
+                                     centroid[3 * k + 2] / mm};
+    segment[k] = in_rv[k] ? rv_free_wall_segment : aha_segment(anatomy, p);
+    level[k] = aha_level(anatomy, p);
+    const double d = depth[DG0->dofmap()->cell_dofs(k)[0]];
+    layer[k] = d < 1.0 / 3 ? endo_layer : (d < 2.0 / 3 ? mid_layer : epi_layer);
+  }
+  const auto cell_tags = [&](std::vector<std::int32_t>& v)
+  {
+    return std::make_shared<mesh::MeshTags<std::int32_t>>(
+        mesh, tdim, std::vector<std::int32_t>(cells), std::move(v));
+  };
+  model.segment = cell_tags(segment);
+  model.layer = cell_tags(layer);
+  model.level = cell_tags(level);
+  model.segment->name = "segment";
+  model.layer->name = "layer";
+  model.level->name = "level";
+  model.boundary->name = "boundary";
+  return model;
+}
+} // namespace heart

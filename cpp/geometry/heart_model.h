@@ -1,0 +1,41 @@
+#pragma once
+// The generic anatomy as finite-element data: the distributed mesh (SI units,
+// metres), its labels and its fibre field. Later stages take this plain data.
+#include "geometry/generic_anatomy.h"
+#include <dolfinx/fem/Function.h>
+#include <dolfinx/mesh/Mesh.h>
+#include <dolfinx/mesh/MeshTags.h>
+#include <memory>
+
+namespace heart
+{
+/// Transmural layer labels (thirds of the transmural depth).
+enum Layer : int { endo_layer = 1, mid_layer = 2, epi_layer = 3 };
+
+struct HeartModel
+{
+  std::shared_ptr<dolfinx::mesh::Mesh> mesh;
+  /// Boundary facets: tags::lv_endocardium, rv_endocardium, epicardium, base.
+  std::shared_ptr<dolfinx::mesh::MeshTags<std::int32_t>> boundary;
+  /// Per cell: AHA segment 1-17, 18 for the RV free wall.
+  std::shared_ptr<dolfinx::mesh::MeshTags<std::int32_t>> segment;
+  /// Per cell: Layer.
+  std::shared_ptr<dolfinx::mesh::MeshTags<std::int32_t>> layer;
+  /// Per cell: AhaLevel (basal, mid, apical, apex).
+  std::shared_ptr<dolfinx::mesh::MeshTags<std::int32_t>> level;
+  /// Per cell (DG0): fibre, sheet and sheet-normal unit vectors, and the
+  /// transmural depth (0 endocardium, 1 epicardium).
+  std::shared_ptr<dolfinx::fem::Function<double>> f0, s0, n0, depth;
+
+  /// The basal plane (m): cavities are closed there, the base moves in it.
+  std::array<double, 3> base_point, base_normal;
+
+  /// Volumes of the CAD solids the mesh approximates, m^3.
+  double reference_rv_cavity = 0, reference_wall = 0;
+};
+
+/// Meshes the anatomy (gmsh on rank 0), distributes it over `comm`, labels
+/// it and computes its fibres. `size_mm` is the target edge length.
+HeartModel build_heart_model(MPI_Comm comm, const GenericAnatomy& anatomy,
+                             double size_mm, double endo_deg, double epi_deg);
+} // namespace heart

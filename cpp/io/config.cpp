@@ -1,0 +1,282 @@
+#include "io/config.h"
+
+#include <algorithm>
+#include <charconv>
+#include <fmt/format.h>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace heart
+{
+namespace
+{
+const ConfigKey& declaration(const std::string& name)
+{
+  for (const ConfigKey& key : config_schema())
+    if (key.name == name)
+      return key;
+  throw InputError(fmt::format(
+      "unknown configuration key '{}' (`heart config` lists every key)", name));
+}
+
+std::string type_name(const ConfigValue& v)
+{
+  constexpr const char* names[] = {"a boolean", "an integer", "a number",
+                                   "a string"};
+  return names[v.index()];
+}
+
+std::string text(const ConfigValue& v)
+{
+  return std::visit(
+      [](const auto& x) -> std::string
+      {
+        using X = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<X, bool>)
+          return x ? "true" : "false";
+        else if constexpr (std::is_same_v<X, std::string>)
+          return fmt::format("\"{}\"", x);
+        else if constexpr (std::is_same_v<X, double>)
+        {
+          std::string s = fmt::format("{}", x);
+          // TOML needs a decimal point or exponent to read a float back.
+          if (s.find_first_of(".eE") == std::string::npos
+              and s.find_first_of("ni") == std::string::npos)
+            s += ".0";
+          return s;
+        }
+        else
+          return fmt::format("{}", x);
+      },
+      v);
+}
+
+/// Converts a parsed TOML node to the key's type (an integer is accepted
+/// where a number is expected).
+ConfigValue from_toml(const ConfigKey& key, const toml::node& node)
+{
+  switch (key.fallback.index())
+  {
+  case 0:
+    if (auto b = node.value_exact<bool>())
+      return *b;
+    break;
+  case 1:
+    if (auto i = node.value_exact<std::int64_t>())
+      return *i;
+    break;
+  case 2:
+    if (node.is_number())
+      return *node.value<double>();
+    break;
+  case 3:
+    if (auto s = node.value_exact<std::string>())
+      return *s;
+    break;
+  }
+  throw InputError(fmt::format("configuration key '{}' must be {}", key.name,
+                               type_name(key.fallback)));
+}
+
+template <typename X>
+bool parse_number(const std::string& s, X& x)
+{
+  const char* end = s.data() + s.size();
+  auto [ptr, ec] = std::from_chars(s.data(), end, x);
+  return ec == std::errc() and ptr == end;
+}
+} // namespace
+
+Config::Config()
+{
+  for (const ConfigKey& key : config_schema())
+    _values[key.name] = key.fallback;
+}
+
+Config Config::load(const std::optional<std::filesystem::path>& file,
+                    const std::vector<std::string>& overrides)
+{
+  Config config;
+  if (file)
+  {
+    if (!std::filesystem::is_regular_file(*file))
+      throw InputError(fmt::format(
+          "configuration file '{}' does not exist or is not a file",
+          file->string()));
+    toml::table root;
+    try
+    {
+      root = toml::parse_file(file->string());
+    }
+    catch (const toml::parse_error& e)
+    {
+      throw InputError(fmt::format(
+          "configuration file '{}' is not valid TOML (line {}, column {}): {}",
+          file->string(), e.source().begin.line, e.source().begin.column,
+          e.description()));
+    }
+    for (const auto& [section, node] : root)
+    {
+      const toml::table* table = node.as_table();
+      if (!table)
+        throw InputError(fmt::format(
+            "'{}' in '{}' must be a [section]; keys are section.key",
+            section.str(), file->string()));
+      for (const auto& [name, value] : *table)
+      {
+        const std::string full = fmt::format("{}.{}", section.str(), name.str());
+        try
+        {
+          config.set(full, from_toml(declaration(full), value));
+        }
+        catch (const InputError& e)
+        {
+          throw InputError(fmt::format("{}: {}", file->string(), e.what()));
+        }
+      }
+    }
+  }
+  for (const std::string& o : overrides)
+  {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos or eq == 0)
+      throw InputError(fmt::format(
+          "--set '{}' is malformed: expected section.key=value", o));
+    config.set_text(o.substr(0, eq), o.substr(eq + 1));
+  }
+  return config;
+}
+
+void Config::set_text(const std::string& name, const std::string& value)
+{
+  const ConfigKey& key = declaration(name);
+  const auto bad = [&]()
+  {
+    return InputError(fmt::format("configuration key '{}' must be {}, not '{}'",
+                                  name, type_name(key.fallback), value));
+  };
+  switch (key.fallback.index())
+  {
+  case 0:
+    if (value != "true" and value != "false")
+      throw bad();
+    set(name, value == "true");
+    return;
+  case 1:
+  {
+    std::int64_t i;
+    if (!parse_number(value, i))
+      throw bad();
+    set(name, i);
+    return;
+  }
+  case 2:
+  {
+    double x;
+    if (!parse_number(value, x))
+      throw bad();
+    set(name, x);
+    return;
+  }
+  default:
+  {
+    std::string s = value;
+    if (s.size() >= 2 and s.front() == '"' and s.back() == '"')
+      s = s.substr(1, s.size() - 2);
+    set(name, s);
+  }
+  }
+}
+
+void Config::set(const std::string& name, const ConfigValue& value)
+{
+  const ConfigKey& key = declaration(name);
+  if (value.index() != key.fallback.index())
+    throw InputError(fmt::format("configuration key '{}' must be {}", name,
+                                 type_name(key.fallback)));
+  if (const auto* s = std::get_if<std::string>(&value);
+      s and !key.choices.empty()
+      and std::find(key.choices.begin(), key.choices.end(), *s)
+              == key.choices.end())
+  {
+    throw InputError(fmt::format("configuration key '{}' is '{}'; it must be "
+                                 "one of: {}",
+                                 name, *s, fmt::join(key.choices, ", ")));
+  }
+  if (value.index() == 1 or value.index() == 2)
+  {
+    const double x = value.index() == 1 ? double(std::get<std::int64_t>(value))
+                                        : std::get<double>(value);
+    const bool below
+        = key.min and (key.min_exclusive ? !(x > *key.min) : !(x >= *key.min));
+    const bool above = key.max and !(x <= *key.max);
+    if (below or above)
+    {
+      throw InputError(fmt::format(
+          "configuration key '{}' is {} {}; it must be in {}{}, {}]", name, x,
+          key.unit, key.min_exclusive ? "(" : "[",
+          key.min ? fmt::format("{}", *key.min) : "-inf",
+          key.max ? fmt::format("{}", *key.max) : "inf"));
+    }
+  }
+  _values[name] = value;
+}
+
+const ConfigValue& Config::get(const std::string& name) const
+{
+  auto it = _values.find(name);
+  if (it == _values.end())
+    throw std::logic_error("undeclared configuration key " + name);
+  return it->second;
+}
+
+bool Config::boolean(const std::string& key) const
+{
+  return std::get<bool>(get(key));
+}
+std::int64_t Config::integer(const std::string& key) const
+{
+  return std::get<std::int64_t>(get(key));
+}
+double Config::real(const std::string& key) const
+{
+  return std::get<double>(get(key));
+}
+const std::string& Config::string(const std::string& key) const
+{
+  return std::get<std::string>(get(key));
+}
+
+std::string Config::to_toml(bool documented) const
+{
+  std::ostringstream out;
+  std::string section;
+  for (const ConfigKey& key : config_schema())
+  {
+    const auto dot = key.name.find('.');
+    const std::string s = key.name.substr(0, dot);
+    if (s != section)
+    {
+      out << (section.empty() ? "" : "\n") << "[" << s << "]\n";
+      section = s;
+    }
+    if (documented)
+    {
+      std::string range;
+      if (!key.choices.empty())
+        range = fmt::format("one of {}", fmt::join(key.choices, ", "));
+      else if (key.min or key.max)
+        range = fmt::format("{}{}, {}]", key.min_exclusive ? "(" : "[",
+                            key.min ? fmt::format("{}", *key.min) : "-inf",
+                            key.max ? fmt::format("{}", *key.max) : "inf");
+      out << "# " << key.meaning << "\n# unit: "
+          << (key.unit.empty() ? "-" : key.unit)
+          << (range.empty() ? "" : "; range: " + range)
+          << "; default: " << text(key.fallback) << "\n";
+    }
+    out << key.name.substr(dot + 1) << " = " << text(get(key.name)) << "\n";
+  }
+  return out.str();
+}
+
+} // namespace heart

@@ -1,0 +1,84 @@
+#include "io/result_directory.h"
+#include "io/config.h"
+
+#include <fmt/format.h>
+#include <fstream>
+#include <unistd.h>
+
+namespace heart
+{
+namespace fs = std::filesystem;
+
+ResultDirectory::ResultDirectory(MPI_Comm comm, const fs::path& path)
+    : _comm(comm), _path(path)
+{
+  MPI_Comm_rank(comm, &_rank);
+  // One staging name for all ranks, unique to this run.
+  long id = _rank == 0 ? long(getpid()) : 0;
+  MPI_Bcast(&id, 1, MPI_LONG, 0, comm);
+  _staging = _path / fmt::format(".incomplete-{}", id);
+  int ok = 1;
+  std::string reason;
+  if (_rank == 0)
+  {
+    std::error_code ec;
+    fs::create_directories(_staging, ec);
+    if (ec)
+    {
+      ok = 0;
+      reason = ec.message();
+    }
+  }
+  MPI_Bcast(&ok, 1, MPI_INT, 0, comm);
+  if (!ok)
+    throw InputError(fmt::format("cannot create output directory '{}': {}",
+                                 _path.string(),
+                                 _rank == 0 ? reason : "see rank 0"));
+}
+
+ResultDirectory::~ResultDirectory()
+{
+  if (_rank == 0 and !_committed)
+  {
+    std::error_code ec;
+    fs::remove_all(_staging, ec);
+  }
+}
+
+fs::path ResultDirectory::file(const std::string& name,
+                               const std::vector<std::string>& companions)
+{
+  _names.insert(_names.end(), companions.begin(), companions.end());
+  _names.push_back(name);
+  return _staging / name;
+}
+
+void ResultDirectory::write_summary(const nlohmann::json& summary)
+{
+  if (_rank == 0)
+  {
+    std::ofstream out(file("summary.json"));
+    out << summary.dump(2) << "\n";
+    if (!out)
+      throw std::runtime_error("cannot write summary.json in "
+                               + _staging.string());
+  }
+}
+
+void ResultDirectory::commit()
+{
+  MPI_Barrier(_comm);
+  if (_rank == 0)
+  {
+    // summary.json marks a complete result: it goes in last.
+    std::stable_partition(_names.begin(), _names.end(),
+                          [](const std::string& n) { return n != "summary.json"; });
+    for (const std::string& name : _names)
+      if (fs::exists(_staging / name))
+        fs::rename(_staging / name, _path / name);
+    fs::remove_all(_staging);
+  }
+  _committed = true;
+  MPI_Barrier(_comm);
+}
+} // namespace heart

@@ -1,0 +1,41 @@
+#pragma once
+// The output directory of a run. Files are written into a hidden staging
+// folder inside it and moved into place only by commit(), after the run has
+// succeeded: a run that fails leaves no file that looks like a result, and the
+// files of an earlier run stay untouched until the new ones replace them.
+#include <filesystem>
+#include <mpi.h>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace heart
+{
+class ResultDirectory
+{
+public:
+  /// Collective. Creates `path` (and its staging folder) if needed.
+  ResultDirectory(MPI_Comm comm, const std::filesystem::path& path);
+  ~ResultDirectory();
+  ResultDirectory(const ResultDirectory&) = delete;
+  ResultDirectory& operator=(const ResultDirectory&) = delete;
+
+  /// Where to write the file `name` (staged until commit). `companions` are
+  /// files written alongside it, such as the .h5 of an .xdmf.
+  std::filesystem::path file(const std::string& name,
+                             const std::vector<std::string>& companions = {});
+
+  /// Writes `summary.json` (rank 0) into the staging folder.
+  void write_summary(const nlohmann::json& summary);
+
+  /// Collective. Moves every staged file into place, summary.json last.
+  void commit();
+
+private:
+  MPI_Comm _comm;
+  int _rank;
+  std::filesystem::path _path, _staging;
+  std::vector<std::string> _names;
+  bool _committed = false;
+};
+} // namespace heart

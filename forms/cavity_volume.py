@@ -1,0 +1,35 @@
+# Volumes of the deformed cavities and of the deformed myocardium.
+#
+# A cavity is bounded by its endocardium and a flat cap in the basal plane
+# (point base_point, unit normal base_normal). With xi = ((x - x_b).n_b) n_b,
+# div xi = 1 and xi.n = 0 on the cap, so the cap needs no mesh:
+#   V = int_cavity div xi = - int_endo xi . (J F^-T N) dA
+# (N points out of the myocardium, i.e. into the cavity). Exact for the
+# polyhedral cavity; the base must stay in its plane.
+from ufl import (Coefficient, Constant, FacetNormal, FunctionSpace, Identity,
+                 Mesh, SpatialCoordinate, VectorElement, det, ds, dx, grad,
+                 inner, inv, tetrahedron)
+
+domain = Mesh(VectorElement("Lagrange", tetrahedron, 1))
+V = FunctionSpace(domain, VectorElement("Lagrange", tetrahedron, 1))
+
+u = Coefficient(V)  # displacement
+base_point = Constant(domain, shape=(3,))
+base_normal = Constant(domain, shape=(3,))
+
+# Facet tags of the boundary; cpp/geometry/boundary_tags.h holds the same values.
+LV_ENDOCARDIUM = 1
+RV_ENDOCARDIUM = 2
+
+X = SpatialCoordinate(domain)
+N = FacetNormal(domain)
+F = Identity(3) + grad(u)
+J = det(F)
+height = inner(X + u - base_point, base_normal)
+flux = -height * J * inner(inv(F).T * N, base_normal)
+
+lv_cavity = flux * ds(LV_ENDOCARDIUM)
+rv_cavity = flux * ds(RV_ENDOCARDIUM)
+myocardium = J * dx
+
+forms = [lv_cavity, rv_cavity, myocardium]
