@@ -1,1 +1,28 @@
+find_package(GTest REQUIRED)
+set(MPIRUN mpirun --allow-run-as-root --oversubscribe -np 2)
 
+# Pieces with closed forms, no mesh.
+add_executable(unit_tests test_main.cpp test_config.cpp test_mesh_quality.cpp
+               test_aha_segments.cpp test_generic_anatomy.cpp)
+target_link_libraries(unit_tests PRIVATE heartlib GTest::gtest)
+add_test(NAME unit COMMAND unit_tests)
+
+# The generic anatomy on meshes, serial and on two ranks.
+add_executable(heart_model_tests test_main.cpp test_heart_model.cpp)
+target_link_libraries(heart_model_tests PRIVATE heartlib GTest::gtest)
+add_test(NAME heart_model COMMAND heart_model_tests)
+add_test(NAME heart_model_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_model_tests>)
+
+# The command line: bad input, and the same figures serial and on two ranks.
+add_test(NAME cli_bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:heart>)
+add_test(NAME mesh_serial_vs_mpi2
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serial_vs_mpi.py
+                 $<TARGET_FILE:heart> mesh --set mesh.size_mm=5)
+set_tests_properties(heart_model_mpi2 mesh_serial_vs_mpi2 PROPERTIES
+                     PROCESSORS 2 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+
+# The checked-in reference of the configuration is the program's own.
+add_test(NAME config_reference_is_current
+         COMMAND bash -c "\"$0\" config | diff - \"$1\""
+                 $<TARGET_FILE:heart> ${CMAKE_SOURCE_DIR}/meshes/default.toml)

@@ -154,12 +154,15 @@ TetrahedralMesh mesh_with_gmsh(const GenericAnatomy& g, double size)
   gmsh::option::setNumber("Mesh.MeshSizeMax", size);
   gmsh::option::setNumber("Mesh.MeshSizeMin", 0.5 * size);
   gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
-  gmsh::option::setNumber("Mesh.Algorithm3D", 10); // HXT
+  // Delaunay gives the same mesh on every run (HXT does not), so serial and
+  // parallel runs, and reruns, see one mesh.
+  gmsh::option::setNumber("Mesh.Algorithm3D", 1);
   gmsh::option::setNumber("Mesh.Optimize", 1);
   // Optimise every tetrahedron whose gmsh quality is below 0.6, not only the
   // worst (default 0.3): this lifts the mean aspect ratio above the paper's.
   gmsh::option::setNumber("Mesh.OptimizeThreshold", 0.6);
   gmsh::model::mesh::generate(3);
+
 
   // Nodes, renumbered from 0.
   std::vector<std::size_t> node_tags;

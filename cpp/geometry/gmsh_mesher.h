@@ -1,6 +1,6 @@
 #pragma once
 // Tetrahedral meshing of the generic anatomy with gmsh (OpenCASCADE booleans
-// of ellipsoids, HXT volume mesher). Serial: called on one rank.
+// of ellipsoids, Delaunay volume mesher). Serial: called on one rank.
 #include "geometry/generic_anatomy.h"
 #include <cstdint>
 #include <vector>

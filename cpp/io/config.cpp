@@ -51,6 +51,15 @@ std::string text(const ConfigValue& v)
       v);
 }
 
+/// The admissible interval of a number, as "(0, inf)".
+std::string range(const ConfigKey& key)
+{
+  return fmt::format("{}{}, {}{}", key.min_exclusive or !key.min ? "(" : "[",
+                     key.min ? fmt::format("{}", *key.min) : "-inf",
+                     key.max ? fmt::format("{}", *key.max) : "inf",
+                     key.max ? "]" : ")");
+}
+
 /// Converts a parsed TOML node to the key's type (an integer is accepted
 /// where a number is expected).
 ConfigValue from_toml(const ConfigKey& key, const toml::node& node)
@@ -212,11 +221,9 @@ void Config::set(const std::string& name, const ConfigValue& value)
     const bool above = key.max and !(x <= *key.max);
     if (below or above)
     {
-      throw InputError(fmt::format(
-          "configuration key '{}' is {} {}; it must be in {}{}, {}]", name, x,
-          key.unit, key.min_exclusive ? "(" : "[",
-          key.min ? fmt::format("{}", *key.min) : "-inf",
-          key.max ? fmt::format("{}", *key.max) : "inf"));
+      throw InputError(fmt::format("configuration key '{}' is {} {}; it must "
+                                   "be in {}",
+                                   name, x, key.unit, range(key)));
     }
   }
   _values[name] = value;
@@ -266,9 +273,7 @@ std::string Config::to_toml(bool documented) const
       if (!key.choices.empty())
         range = fmt::format("one of {}", fmt::join(key.choices, ", "));
       else if (key.min or key.max)
-        range = fmt::format("{}{}, {}]", key.min_exclusive ? "(" : "[",
-                            key.min ? fmt::format("{}", *key.min) : "-inf",
-                            key.max ? fmt::format("{}", *key.max) : "inf");
+        range = heart::range(key);
       out << "# " << key.meaning << "\n# unit: "
           << (key.unit.empty() ? "-" : key.unit)
           << (range.empty() ? "" : "; range: " + range)

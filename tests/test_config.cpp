@@ -1,0 +1,104 @@
+// The configuration: defaults, files, overrides, and every kind of bad input.
+#include "io/config.h"
+
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+using namespace heart;
+namespace fs = std::filesystem;
+
+namespace
+{
+fs::path write_file(const std::string& name, const std::string& text)
+{
+  const fs::path p = fs::temp_directory_path()
+                     / ("heart-config-" + std::to_string(getpid()) + "-" + name);
+  std::ofstream(p) << text;
+  return p;
+}
+
+/// The message of the InputError thrown by f (empty if none).
+template <typename F>
+std::string input_error(F f)
+{
+  try
+  {
+    f();
+  }
+  catch (const InputError& e)
+  {
+    return e.what();
+  }
+  return "";
+}
+} // namespace
+
+TEST(Config, DefaultsMatchTheSchema)
+{
+  const Config c;
+  EXPECT_EQ(c.string("geometry.kind"), "biv");
+  EXPECT_DOUBLE_EQ(c.real("fibres.endo_deg"), 70.0);
+  EXPECT_DOUBLE_EQ(c.real("fibres.epi_deg"), -70.0);
+}
+
+TEST(Config, FileThenOverridesInThatOrder)
+{
+  const auto p = write_file("a.toml", "[geometry]\nkind = \"lv\"\nendo_short_mm = 20\n"
+                                      "[fibres]\nendo_deg = 60.5\n");
+  const Config c = Config::load(p, {"fibres.endo_deg=55", "geometry.base_z_mm=-1.5e1"});
+  EXPECT_EQ(c.string("geometry.kind"), "lv");
+  EXPECT_DOUBLE_EQ(c.real("geometry.endo_short_mm"), 20.0); // integer accepted
+  EXPECT_DOUBLE_EQ(c.real("fibres.endo_deg"), 55.0);
+  EXPECT_DOUBLE_EQ(c.real("geometry.base_z_mm"), -15.0);
+}
+
+TEST(Config, DocumentedDumpIsAValidFileWithTheSameValues)
+{
+  const Config original = Config::load(std::nullopt, {"mesh.size_mm=2.25", "geometry.kind=lv"});
+  const std::string text = original.to_toml(true);
+  EXPECT_NE(text.find("# unit: mm"), std::string::npos);
+  const Config reread = Config::load(write_file("dump.toml", text), {});
+  EXPECT_EQ(reread.to_toml(false), original.to_toml(false));
+  EXPECT_DOUBLE_EQ(reread.real("mesh.size_mm"), 2.25);
+}
+
+TEST(Config, UnknownKeysAreErrorsNamingTheKey)
+{
+  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"geometry.endo_shrot_mm=3"}); })
+                .find("geometry.endo_shrot_mm"),
+            std::string::npos);
+  const auto p = write_file("typo.toml", "[fibers]\nendo_deg = 60\n");
+  EXPECT_NE(input_error([&] { Config::load(p, {}); }).find("fibers.endo_deg"),
+            std::string::npos);
+  const auto top = write_file("top.toml", "kind = \"lv\"\n");
+  EXPECT_NE(input_error([&] { Config::load(top, {}); }).find("'kind'"), std::string::npos);
+}
+
+TEST(Config, TypesRangesAndChoicesAreChecked)
+{
+  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"geometry.endo_short_mm=-3"}); })
+                .find("geometry.endo_short_mm"),
+            std::string::npos);
+  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"geometry.endo_short_mm=0"}); }), "");
+  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"fibres.endo_deg=91"}); }), "");
+  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"mesh.size_mm=abc"}); }).find("number"),
+            std::string::npos);
+  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"geometry.kind=rv"}); }).find("biv, lv"),
+            std::string::npos);
+  const auto p = write_file("type.toml", "[mesh]\nsize_mm = \"big\"\n");
+  EXPECT_NE(input_error([&] { Config::load(p, {}); }).find("mesh.size_mm"), std::string::npos);
+}
+
+TEST(Config, MalformedOverridesAndFilesAreErrors)
+{
+  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"mesh.size_mm"}); }).find("malformed"),
+            std::string::npos);
+  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"=3"}); }), "");
+  EXPECT_NE(input_error([] { Config::load(fs::path("/nonexistent/heart.toml"), {}); })
+                .find("does not exist"),
+            std::string::npos);
+  const auto bad = write_file("bad.toml", "[mesh]\nsize_mm = = 3\n");
+  EXPECT_NE(input_error([&] { Config::load(bad, {}); }).find("line 2"), std::string::npos);
+}
