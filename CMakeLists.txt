@@ -17,19 +17,37 @@ find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 
 # UFL forms -> C kernels with FFCx, at build time. Debian's FFCx lives in the
-# system interpreter, which may not be the python3 first on PATH.
+# system interpreter, which may not be the python3 first on PATH. Forms with a
+# displacement degree (a line "DEGREE = 1") are compiled once per degree, as
+# NAME_p1 and NAME_p2.
 set(FFCX_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter with FFCx")
-set(FORMS laplace fibres cavity_volume)
-set(FORM_SOURCES)
+set(FORMS laplace fibres)
+set(DEGREE_FORMS cavity_volume mechanics)
+set(FORM_DIR ${CMAKE_BINARY_DIR}/forms)
+file(MAKE_DIRECTORY ${FORM_DIR})
+set(FORM_FILES)
 foreach(form ${FORMS})
+  list(APPEND FORM_FILES ${CMAKE_SOURCE_DIR}/forms/${form}.py)
+endforeach()
+foreach(form ${DEGREE_FORMS})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+               ${CMAKE_SOURCE_DIR}/forms/${form}.py)
+  file(READ ${CMAKE_SOURCE_DIR}/forms/${form}.py text)
+  foreach(degree 1 2)
+    string(REPLACE "DEGREE = 1" "DEGREE = ${degree}" variant "${text}")
+    file(WRITE ${FORM_DIR}/${form}_p${degree}.py "${variant}")
+    list(APPEND FORM_FILES ${FORM_DIR}/${form}_p${degree}.py)
+  endforeach()
+endforeach()
+set(FORM_SOURCES)
+foreach(file ${FORM_FILES})
+  get_filename_component(name ${file} NAME_WE)
   add_custom_command(
-    OUTPUT ${CMAKE_BINARY_DIR}/forms/${form}.c ${CMAKE_BINARY_DIR}/forms/${form}.h
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/forms
-    COMMAND ${FFCX_PYTHON} -m ffcx ${CMAKE_SOURCE_DIR}/forms/${form}.py
-            -o ${CMAKE_BINARY_DIR}/forms
-    DEPENDS ${CMAKE_SOURCE_DIR}/forms/${form}.py
-    COMMENT "FFCx: forms/${form}.py" VERBATIM)
-  list(APPEND FORM_SOURCES ${CMAKE_BINARY_DIR}/forms/${form}.c)
+    OUTPUT ${FORM_DIR}/${name}.c ${FORM_DIR}/${name}.h
+    COMMAND ${FFCX_PYTHON} -m ffcx ${file} -o ${FORM_DIR}
+    DEPENDS ${file}
+    COMMENT "FFCx: ${name}" VERBATIM)
+  list(APPEND FORM_SOURCES ${FORM_DIR}/${name}.c)
 endforeach()
 
 file(GLOB_RECURSE LIBRARY_SOURCES CONFIGURE_DEPENDS
@@ -38,7 +56,7 @@ list(FILTER LIBRARY_SOURCES EXCLUDE REGEX ".*/cpp/app/main\\.cpp$")
 
 add_library(heartlib ${LIBRARY_SOURCES} ${FORM_SOURCES})
 target_include_directories(heartlib PUBLIC ${CMAKE_SOURCE_DIR}/cpp
-                                           ${CMAKE_BINARY_DIR}/forms
+                                           ${FORM_DIR}
                                            ${GMSH_INCLUDE_DIR})
 target_link_libraries(heartlib PUBLIC dolfinx tomlplusplus::tomlplusplus
                       CLI11::CLI11 nlohmann_json::nlohmann_json

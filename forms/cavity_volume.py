@@ -10,8 +10,10 @@ from ufl import (Coefficient, Constant, FacetNormal, FunctionSpace, Identity,
                  Mesh, SpatialCoordinate, VectorElement, det, ds, dx, grad,
                  inner, inv, tetrahedron)
 
+DEGREE = 1  # of the displacement; the build compiles DEGREE = 1 and 2
+
 domain = Mesh(VectorElement("Lagrange", tetrahedron, 1))
-V = FunctionSpace(domain, VectorElement("Lagrange", tetrahedron, 1))
+V = FunctionSpace(domain, VectorElement("Lagrange", tetrahedron, DEGREE))
 
 u = Coefficient(V)  # displacement
 base_point = Constant(domain, shape=(3,))

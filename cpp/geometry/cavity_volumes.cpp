@@ -1,6 +1,7 @@
 #include "geometry/cavity_volumes.h"
 
-#include <cavity_volume.h>
+#include <cavity_volume_p1.h>
+#include <cavity_volume_p2.h>
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/utils.h>
 
@@ -14,9 +15,11 @@ Volumes measure_volumes(const HeartModel& model,
   if (!u)
   {
     auto V = std::make_shared<fem::FunctionSpace>(fem::create_functionspace(
-        functionspace_form_cavity_volume_myocardium, "u", model.mesh));
+        functionspace_form_cavity_volume_p1_myocardium, "u", model.mesh));
     u = std::make_shared<fem::Function<double>>(V);
   }
+  // Dofs per cell of the vector field: 12 for P1, 30 for P2.
+  const bool p2 = u->function_space()->element()->space_dimension() == 30;
   const auto vector = [](const std::array<double, 3>& v)
   {
     return std::make_shared<const fem::Constant<double>>(
@@ -36,8 +39,12 @@ Volumes measure_volumes(const HeartModel& model,
                   model.mesh->comm());
     return value;
   };
-  return {integrate(*form_cavity_volume_lv_cavity),
-          integrate(*form_cavity_volume_rv_cavity),
-          integrate(*form_cavity_volume_myocardium)};
+  if (p2)
+    return {integrate(*form_cavity_volume_p2_lv_cavity),
+            integrate(*form_cavity_volume_p2_rv_cavity),
+            integrate(*form_cavity_volume_p2_myocardium)};
+  return {integrate(*form_cavity_volume_p1_lv_cavity),
+          integrate(*form_cavity_volume_p1_rv_cavity),
+          integrate(*form_cavity_volume_p1_myocardium)};
 }
 } // namespace heart

@@ -9,7 +9,7 @@ struct Volumes
   double lv_cavity, rv_cavity, myocardium; ///< m^3
 };
 
-/// Volumes in the configuration deformed by the P1 displacement `u`; a null
+/// Volumes in the configuration deformed by the P1 or P2 displacement `u`; a null
 /// `u` measures the reference configuration.
 Volumes measure_volumes(const HeartModel& model,
                         std::shared_ptr<const dolfinx::fem::Function<double>> u

@@ -2,17 +2,15 @@
 #include "geometry/aha_segments.h"
 #include "geometry/boundary_tags.h"
 #include "geometry/gmsh_mesher.h"
-#include "geometry/transmural_laplace.h"
+#include "geometry/fibres.h"
 
 #include <dolfinx/common/IndexMap.h>
-#include <basix/finite-element.h>
 #include <dolfinx/fem/CoordinateElement.h>
 #include <dolfinx/fem/utils.h>
 #include <dolfinx/io/cells.h>
 #include <dolfinx/io/xdmf_utils.h>
 #include <dolfinx/mesh/cell_types.h>
 #include <dolfinx/mesh/utils.h>
-#include <fibres.h>
 #include <numeric>
 
 namespace heart
@@ -63,27 +61,6 @@ transfer_tags(const std::shared_ptr<mesh::Mesh>& mesh, int dim,
           std::span<const std::int32_t>(local_values)));
 }
 
-std::shared_ptr<fem::FunctionSpace>
-dg0_space(const std::shared_ptr<mesh::Mesh>& mesh, int value_size)
-{
-  const auto element = basix::create_element(
-      basix::element::family::P, basix::cell::type::tetrahedron, 0,
-      basix::element::lagrange_variant::equispaced, true);
-  return std::make_shared<fem::FunctionSpace>(
-      fem::create_functionspace(mesh, element, value_size));
-}
-
-std::shared_ptr<fem::Function<double>>
-evaluate(const ufcx_expression& e, const std::shared_ptr<fem::FunctionSpace>& V,
-         const std::map<std::string, std::shared_ptr<const fem::Function<double>>>& w,
-         const std::map<std::string, std::shared_ptr<const fem::Constant<double>>>& c,
-         const std::string& name)
-{
-  auto f = std::make_shared<fem::Function<double>>(V);
-  f->name = name;
-  f->interpolate(fem::create_expression<double>(e, w, c, V->mesh()));
-  return f;
-}
 } // namespace
 
 HeartModel build_heart_model(MPI_Comm comm, const GenericAnatomy& anatomy,
@@ -113,42 +90,18 @@ HeartModel build_heart_model(MPI_Comm comm, const GenericAnatomy& anatomy,
   model.boundary = transfer_tags(mesh, tdim - 1, tm.facets, tm.facet_tag);
   const auto region = transfer_tags(mesh, tdim, tm.cells, tm.region);
 
-  // Fibres from the two transmural Laplace fields.
-  auto DG0 = dg0_space(mesh, 1);
-  auto rv_wall = std::make_shared<fem::Function<double>>(DG0);
-  {
-    auto values = rv_wall->x()->mutable_array();
-    const auto& dofmap = *DG0->dofmap();
-    for (std::size_t i = 0; i < region->indices().size(); ++i)
-      values[dofmap.cell_dofs(region->indices()[i])[0]]
-          = region->values()[i] == tags::rv_wall;
-    rv_wall->x()->scatter_fwd();
-  }
-  const auto [phi_lv, phi_rv] = transmural_fields(*model.boundary);
-  const auto radians = [](double deg)
-  { return std::make_shared<const fem::Constant<double>>(deg * M_PI / 180); };
-  const std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
-      = {{"phi_lv", phi_lv}, {"phi_rv", phi_rv}, {"rv_wall", rv_wall}};
-  const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c
-      = {{"endo_angle", radians(endo_deg)},
-         {"epi_angle", radians(epi_deg)},
-         {"long_axis", std::make_shared<const fem::Constant<double>>(
-                           std::vector<double>{0, 0, 1})}};
-  auto DG0v = dg0_space(mesh, 3);
-  model.f0 = evaluate(*expression_fibres_f0, DG0v, w, c, "f0");
-  model.s0 = evaluate(*expression_fibres_s0, DG0v, w, c, "s0");
-  model.n0 = evaluate(*expression_fibres_n0, DG0v, w, c, "n0");
-  model.depth = evaluate(*expression_fibres_depth, DG0, w, c, "depth");
-
-  // Cell labels: layer from the depth, AHA segment and level from position.
+  // Cell labels: RV free wall from the mesher; fibres from the boundary tags;
+  // layer from the depth, AHA segment and level from position.
   const auto cell_map = mesh->topology().index_map(tdim);
   const std::int32_t num_cells = cell_map->size_local() + cell_map->num_ghosts();
-  std::vector<std::int32_t> cells(num_cells);
-  std::iota(cells.begin(), cells.end(), 0);
-  const std::vector<double> centroid = mesh::compute_midpoints(*mesh, tdim, cells);
   std::vector<std::int32_t> in_rv(num_cells, 0);
   for (std::size_t i = 0; i < region->indices().size(); ++i)
     in_rv[region->indices()[i]] = region->values()[i] == tags::rv_wall;
+  compute_fibres(model, in_rv, endo_deg, epi_deg);
+
+  std::vector<std::int32_t> cells(num_cells);
+  std::iota(cells.begin(), cells.end(), 0);
+  const std::vector<double> centroid = mesh::compute_midpoints(*mesh, tdim, cells);
   std::vector<std::int32_t> segment(num_cells), layer(num_cells),
       level(num_cells);
   const auto depth = model.depth->x()->array();
@@ -159,8 +112,7 @@ HeartModel build_heart_model(MPI_Comm comm, const GenericAnatomy& anatomy,
                                      centroid[3 * k + 2] / mm};
     segment[k] = in_rv[k] ? rv_free_wall_segment : aha_segment(anatomy, p);
     level[k] = aha_level(anatomy, p);
-    const double d = depth[DG0->dofmap()->cell_dofs(k)[0]];
-    layer[k] = d < 1.0 / 3 ? endo_layer : (d < 2.0 / 3 ? mid_layer : epi_layer);
+    layer[k] = transmural_layer(depth[model.depth->function_space()->dofmap()->cell_dofs(k)[0]]);
   }
   const auto cell_tags = [&](std::vector<std::int32_t>& v)
   {

@@ -1,0 +1,18 @@
+#pragma once
+// The rule-based fibre field of forms/fibres.py on a labelled heart mesh.
+#include "geometry/heart_model.h"
+#include <vector>
+
+namespace heart
+{
+/// Fills model.f0, s0, n0 and depth from the two transmural Laplace fields of
+/// model.boundary. `in_rv_wall[c]` is 1 for the local cells of the RV free wall.
+void compute_fibres(HeartModel& model, const std::vector<std::int32_t>& in_rv_wall,
+                    double endo_deg, double epi_deg);
+
+/// Layer of a transmural depth in [0, 1]: thirds of the wall.
+inline Layer transmural_layer(double depth)
+{
+  return depth < 1.0 / 3 ? endo_layer : (depth < 2.0 / 3 ? mid_layer : epi_layer);
+}
+} // namespace heart

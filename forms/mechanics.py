@@ -1,0 +1,112 @@
+# Quasi-static large-deformation mechanics of the myocardium (paper eq. 2
+# without inertia and viscosity), total Lagrangian, displacement u.
+#
+#   R(u; v) = int P : grad v dX
+#           + sum over cavities p_c int_endo_c v . (J F^-T N) dA   (follower pressure)
+#           + k_epi int_epi u . v dA                                (pericardium)
+#           + k_base int_base (u - (u.n_b) n_b) . v dA              (in-plane base springs)
+#
+# P = dW/dF + F (T_a f0 (x) f0): a passive law plus the active fibre tension
+# T_a in the second Piola-Kirchhoff stress. Every law has the volumetric
+# penalty kappa/2 (J - 1)^2 for near-incompressibility. The Jacobian is
+# ufl.derivative of the residual. Constants are SI (Pa, Pa/m).
+#
+# The build compiles this file once per displacement degree (DEGREE = 1, 2).
+from ufl import (Coefficient, Constant, FacetNormal, FiniteElement,
+                 FunctionSpace, Identity, Mesh, TestFunction, TrialFunction,
+                 VectorElement, conditional, derivative, det, diff, ds, dx,
+                 exp, grad, gt, inner, inv, outer, tetrahedron, tr, variable)
+
+DEGREE = 1
+QUADRATURE = 2 * DEGREE  # exact for the P1 linear terms; P2 quadratic terms
+
+domain = Mesh(VectorElement("Lagrange", tetrahedron, 1))
+V = FunctionSpace(domain, VectorElement("Lagrange", tetrahedron, DEGREE))
+Q0 = FunctionSpace(domain, FiniteElement("Discontinuous Lagrange", tetrahedron, 0))
+Q0v = FunctionSpace(domain, VectorElement("Discontinuous Lagrange", tetrahedron, 0))
+
+u = Coefficient(V)
+v = TestFunction(V)
+du = TrialFunction(V)
+f0 = Coefficient(Q0v)
+s0 = Coefficient(Q0v)
+n0 = Coefficient(Q0v)
+active_tension = Coefficient(Q0)
+
+# Mooney-Rivlin; Guccione; Holzapfel-Ogden; volumetric penalty.
+c1, c2 = Constant(domain), Constant(domain)
+guccione_C, bf, bt, bfs = (Constant(domain) for _ in range(4))
+a, b, a_f, b_f, a_s, b_s, a_fs, b_fs = (Constant(domain) for _ in range(8))
+kappa = Constant(domain)
+# Loads and springs.
+lv_pressure, rv_pressure = Constant(domain), Constant(domain)
+epi_spring, base_spring = Constant(domain), Constant(domain)
+base_normal = Constant(domain, shape=(3,))
+
+# Facet tags (cpp/geometry/boundary_tags.h).
+LV_ENDOCARDIUM, RV_ENDOCARDIUM, EPICARDIUM, BASE = 1, 2, 3, 4
+
+I = Identity(3)
+F = variable(I + grad(u))
+C = F.T * F
+E = (C - I) / 2
+J = det(F)
+
+
+def mooney_rivlin():
+    I1 = tr(C)
+    I2 = (I1**2 - tr(C * C)) / 2
+    return c1 * (J**(-2 / 3) * I1 - 3) + c2 * (J**(-4 / 3) * I2 - 3)
+
+
+def guccione():
+    Eff, Ess, Enn = inner(f0, E * f0), inner(s0, E * s0), inner(n0, E * n0)
+    Efs, Efn, Esn = inner(f0, E * s0), inner(f0, E * n0), inner(s0, E * n0)
+    Q = (bf * Eff**2 + bt * (Ess**2 + Enn**2 + 2 * Esn**2)
+         + bfs * 2 * (Efs**2 + Efn**2))
+    return guccione_C / 2 * (exp(Q) - 1)
+
+
+def holzapfel_ogden():
+    I1_bar = J**(-2 / 3) * tr(C)
+    I4f, I4s, I8fs = inner(f0, C * f0), inner(s0, C * s0), inner(f0, C * s0)
+    # Fibres and sheets bear load in tension only.
+    fibre = conditional(gt(I4f, 1), a_f / (2 * b_f) * (exp(b_f * (I4f - 1)**2) - 1), 0)
+    sheet = conditional(gt(I4s, 1), a_s / (2 * b_s) * (exp(b_s * (I4s - 1)**2) - 1), 0)
+    return (a / (2 * b) * (exp(b * (I1_bar - 3)) - 1) + fibre + sheet
+            + a_fs / (2 * b_fs) * (exp(b_fs * I8fs**2) - 1))
+
+
+def first_piola(W):
+    W = W + kappa / 2 * (J - 1)**2
+    return diff(W, F) + F * (active_tension * outer(f0, f0))
+
+
+def residual(P):
+    N = FacetNormal(domain)
+    metadata = {"quadrature_degree": QUADRATURE}
+    follower = J * inv(F).T * N
+    in_plane = u - inner(u, base_normal) * base_normal
+    return (inner(P, grad(v)) * dx(metadata=metadata)
+            + lv_pressure * inner(follower, v) * ds(LV_ENDOCARDIUM, metadata=metadata)
+            + rv_pressure * inner(follower, v) * ds(RV_ENDOCARDIUM, metadata=metadata)
+            + epi_spring * inner(u, v) * ds(EPICARDIUM, metadata=metadata)
+            + base_spring * inner(in_plane, v) * ds(BASE, metadata=metadata))
+
+
+P_mooney_rivlin = first_piola(mooney_rivlin())
+P_guccione = first_piola(guccione())
+P_holzapfel_ogden = first_piola(holzapfel_ogden())
+
+R_mooney_rivlin = residual(P_mooney_rivlin)
+R_guccione = residual(P_guccione)
+R_holzapfel_ogden = residual(P_holzapfel_ogden)
+J_mooney_rivlin = derivative(R_mooney_rivlin, u, du)
+J_guccione = derivative(R_guccione, u, du)
+J_holzapfel_ogden = derivative(R_holzapfel_ogden, u, du)
+
+forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
+         R_holzapfel_ogden, J_holzapfel_ogden]
+centroid = [[0.25, 0.25, 0.25]]
+expressions = [(P_mooney_rivlin, centroid), (P_guccione, centroid),
+               (P_holzapfel_ogden, centroid)]
