@@ -13,13 +13,19 @@ target_link_libraries(heart_model_tests PRIVATE heartlib GTest::gtest)
 add_test(NAME heart_model COMMAND heart_model_tests)
 add_test(NAME heart_model_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_model_tests>)
 
+# The mechanics core, serial and on two ranks.
+add_executable(mechanics_tests test_main.cpp test_mechanics.cpp)
+target_link_libraries(mechanics_tests PRIVATE heartlib GTest::gtest)
+add_test(NAME mechanics COMMAND mechanics_tests)
+add_test(NAME mechanics_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:mechanics_tests>)
+
 # The command line: bad input, and the same figures serial and on two ranks.
 add_test(NAME cli_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:heart>)
 add_test(NAME mesh_serial_vs_mpi2
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serial_vs_mpi.py
                  $<TARGET_FILE:heart> mesh --set mesh.size_mm=5)
-set_tests_properties(heart_model_mpi2 mesh_serial_vs_mpi2 PROPERTIES
+set_tests_properties(heart_model_mpi2 mechanics_mpi2 mesh_serial_vs_mpi2 PROPERTIES
                      PROCESSORS 2 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 
 # The checked-in reference of the configuration is the program's own.

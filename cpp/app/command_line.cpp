@@ -59,6 +59,13 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
   CLI::App* mesh = app.add_subcommand(
       "mesh", "generic bi-ventricular (or LV) mesh with AHA segments and fibres");
   mesh_options.add_to(*mesh, true);
+  RunOptions inflate_options;
+  std::string mesh_file;
+  CLI::App* inflate = app.add_subcommand(
+      "inflate", "quasi-static inflation by cavity pressures (and active tension)");
+  inflate_options.add_to(*inflate, true);
+  inflate->add_option("--mesh", mesh_file,
+                      "mesh.xdmf written by `heart mesh` (default: build the configured heart)");
 
   try
   {
@@ -84,6 +91,11 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
     }
     else if (*mesh)
       run_mesh(mesh_options.config(), mesh_options.out, comm);
+    else if (*inflate)
+      run_inflate(inflate_options.config(),
+                  mesh_file.empty() ? std::nullopt
+                                    : std::optional<std::filesystem::path>(mesh_file),
+                  inflate_options.out, comm);
     return 0;
   }
   catch (const InputError& e)
@@ -91,6 +103,12 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
     if (rank == 0)
       std::cerr << "heart: error: " << e.what() << "\n";
     return 2;
+  }
+  catch (const ComputationError& e)
+  {
+    if (rank == 0)
+      std::cerr << "heart: error: " << e.what() << "\n";
+    return 1;
   }
   catch (const std::exception& e)
   {

@@ -3,6 +3,7 @@
 // writes its results into a ResultDirectory.
 #include "io/config.h"
 #include <filesystem>
+#include <optional>
 #include <mpi.h>
 
 namespace heart
@@ -10,4 +11,9 @@ namespace heart
 /// `heart mesh`: the generic anatomy, its labels and fibres.
 void run_mesh(const Config& config, const std::filesystem::path& out,
               MPI_Comm comm);
+/// `heart inflate`: quasi-static loading of the heart by cavity pressures and
+/// active tension; the heart comes from `mesh_file` or is built from the
+/// configuration.
+void run_inflate(const Config& config, const std::optional<std::filesystem::path>& mesh_file,
+                 const std::filesystem::path& out, MPI_Comm comm);
 } // namespace heart

@@ -77,7 +77,10 @@ void run_mesh(const Config& config, const std::filesystem::path& out,
                "myocardium {:.1f} ml",
                v.lv_cavity * ml, v.rv_cavity * ml, v.myocardium * ml);
 
-  write_heart_model(model, results.file("mesh.xdmf", {"mesh.h5"}));
+  {
+    dolfinx::io::XDMFFile file(comm, results.file("mesh.xdmf", {"mesh.h5"}), "w");
+    write_heart_model(file, model);
+  }
   summary["wall_time_s"]
       = std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
             .count();

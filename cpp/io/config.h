@@ -6,24 +6,16 @@
 // `--set section.key=value` overrides can only change declared keys; anything
 // else is an error that names the key, so a typo is never silently ignored.
 
+#include "io/errors.h"
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
 
 namespace heart
 {
-
-/// An error in the user's input (file, key, value). The message names what
-/// and why; the command line turns it into a non-zero exit.
-class InputError : public std::runtime_error
-{
-public:
-  using std::runtime_error::runtime_error;
-};
 
 using ConfigValue = std::variant<bool, std::int64_t, double, std::string>;
 

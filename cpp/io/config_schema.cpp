@@ -59,6 +59,68 @@ const std::vector<ConfigKey>& config_schema()
        "lv: angle about z, from +x towards +y, of the anterior RV insertion "
        "that anchors the AHA sectors (biv computes it from the RV geometry)",
        -180.0, 180.0},
+      // Mechanics (cpp/mechanics). Passive constants: Mooney-Rivlin chosen
+      // so that 2 kPa inflates the default LV by about a third (114 to 150
+      // ml, a normal end-diastolic volume); the paper's values are not
+      // legible. A softer law (c1 = 2 kPa) reaches the inflation limit point
+      // of a neo-Hookean shell below 2 kPa. Guccione from Guccione et al.,
+      // J Biomech 28 (1995); Holzapfel-Ogden from Holzapfel & Ogden, Phil
+      // Trans R Soc A 367 (2009), table 1.
+      {"mechanics.degree", std::int64_t(1), "",
+       "polynomial degree of the displacement (1 or 2)", 1.0, 2.0},
+      {"material.law", std::string("mooney-rivlin"), "", "passive law", {}, {},
+       false, {"mooney-rivlin", "guccione", "holzapfel-ogden"}},
+      {"material.c1_kpa", 5.0, "kPa", "Mooney-Rivlin c1 (I1bar - 3)", 0.0, {}},
+      {"material.c2_kpa", 1.0, "kPa", "Mooney-Rivlin c2 (I2bar - 3)", 0.0, {}},
+      {"material.guccione_c_kpa", 0.876, "kPa", "Guccione C", 0.0, {}, true},
+      {"material.guccione_bf", 18.48, "", "Guccione b_f (fibre)", 0.0, {}},
+      {"material.guccione_bt", 3.58, "", "Guccione b_t (transverse)", 0.0, {}},
+      {"material.guccione_bfs", 1.627, "", "Guccione b_fs (fibre-sheet shear)",
+       0.0, {}},
+      {"material.ho_a_kpa", 0.059, "kPa", "Holzapfel-Ogden a", 0.0, {}, true},
+      {"material.ho_b", 8.023, "", "Holzapfel-Ogden b", 0.0, {}, true},
+      {"material.ho_af_kpa", 18.472, "kPa", "Holzapfel-Ogden a_f", 0.0, {}},
+      {"material.ho_bf", 16.026, "", "Holzapfel-Ogden b_f", 0.0, {}, true},
+      {"material.ho_as_kpa", 2.481, "kPa", "Holzapfel-Ogden a_s", 0.0, {}},
+      {"material.ho_bs", 11.12, "", "Holzapfel-Ogden b_s", 0.0, {}, true},
+      {"material.ho_afs_kpa", 0.216, "kPa", "Holzapfel-Ogden a_fs", 0.0, {}},
+      {"material.ho_bfs", 11.436, "", "Holzapfel-Ogden b_fs", 0.0, {}, true},
+      {"material.kappa_kpa", 1000.0, "kPa",
+       "bulk modulus of the volumetric penalty kappa/2 (J - 1)^2", 0.0, {},
+       true},
+      {"active.tension_kpa", 0.0, "kPa",
+       "uniform active fibre tension T_a (second Piola-Kirchhoff T_a f0 x f0)",
+       0.0, {}},
+      {"load.lv_pressure_kpa", 2.0, "kPa", "LV cavity pressure (follower load)",
+       {}, {}},
+      {"load.rv_pressure_kpa", 0.5, "kPa", "RV cavity pressure (follower load)",
+       {}, {}},
+      {"load.steps", std::int64_t(10), "", "load steps from zero to the pressures",
+       1.0, 10000.0},
+      {"boundary.base", std::string("sliding"), "",
+       "base condition: 'fixed' (no motion) or 'sliding' (no motion along the "
+       "base normal; in-plane rigid motions held by boundary.base_spring)",
+       {}, {}, false, {"fixed", "sliding"}},
+      {"boundary.base_spring_kpa_per_mm", 0.01, "kPa/mm",
+       "in-plane springs on the base for the sliding condition (weak: they "
+       "only remove the in-plane rigid motions)",
+       0.0, {}},
+      {"boundary.epi_spring_kpa_per_mm", 0.0, "kPa/mm",
+       "Robin springs on the epicardium (pericardium)", 0.0, {}},
+      {"solver.linear", std::string("mumps"), "",
+       "linear solver of Newton: 'mumps' (direct LU) or 'gamg' (GMRES with "
+       "algebraic multigrid and the rigid-body near-null space)",
+       {}, {}, false, {"mumps", "gamg"}},
+      {"solver.rtol", 1e-10, "", "Newton: residual norm relative to the first",
+       0.0, 1.0, true},
+      {"solver.atol", 1e-9, "N", "Newton: absolute residual norm", 0.0, {},
+       true},
+      {"solver.max_iterations", std::int64_t(25), "",
+       "Newton iterations before a load step is halved", 1.0, 1000.0},
+      {"solver.min_step_fraction", 1.0 / 64, "",
+       "smallest load increment, as a fraction of one load step, before the "
+       "run stops with an error",
+       0.0, 1.0, true},
   };
   return schema;
 }

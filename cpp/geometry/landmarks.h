@@ -1,0 +1,16 @@
+#pragma once
+// Landmark points of a heart model, and field values there.
+#include "geometry/heart_model.h"
+#include <array>
+
+namespace heart
+{
+/// The vertex of the facets tagged `tag` lowest along z (the long axis,
+/// apex towards -z): the apex of that surface. Collective; metres.
+std::array<double, 3> lowest_point(const HeartModel& model, int tag);
+
+/// Value of a vector Lagrange field at one of its dof points (a mesh vertex
+/// is one for P1 and P2). Collective.
+std::array<double, 3> value_at_node(const dolfinx::fem::Function<double>& u,
+                                    const std::array<double, 3>& point);
+} // namespace heart

@@ -1,0 +1,50 @@
+#include "mechanics/load_stepping.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+namespace heart
+{
+void apply_loads(MechanicsProblem& problem, const Loads& loads, double s)
+{
+  problem.set("lv_pressure", s * loads.lv_pressure);
+  problem.set("rv_pressure", s * loads.rv_pressure);
+  auto t = problem.active_tension->x()->mutable_array();
+  std::fill(t.begin(), t.end(), s * loads.active_tension);
+}
+
+void ramp_loads(MechanicsProblem& problem, NewtonSolver& newton, const Loads& loads, int steps,
+                double min_step_fraction, const std::function<void(const ConvergedStep&)>& on_step)
+{
+  const double nominal = 1.0 / steps;
+  double s = 0, ds = nominal;
+  std::vector<double> start(problem.u->x()->array().begin(), problem.u->x()->array().end());
+  while (s < 1 - 1e-12)
+  {
+    ds = std::min(ds, 1 - s);
+    apply_loads(problem, loads, s + ds);
+    const NewtonReport report = newton.solve();
+    if (report.converged)
+    {
+      s += ds;
+      std::copy(problem.u->x()->array().begin(), problem.u->x()->array().end(), start.begin());
+      on_step({s, {s * loads.lv_pressure, s * loads.rv_pressure, s * loads.active_tension},
+               report.iterations});
+      ds = nominal;
+      continue;
+    }
+    // Back to the last converged state, with half the increment.
+    std::copy(start.begin(), start.end(), problem.u->x()->mutable_array().begin());
+    if (ds / 2 < min_step_fraction * nominal)
+      throw ComputationError(fmt::format(
+          "Newton did not converge at load factor {:.4g} (LV {:.4g} kPa, RV {:.4g} kPa, "
+          "active tension {:.4g} kPa), even with the increment halved to {:.3g} of a "
+          "step: {}; residual {:.3e} N after {} iterations",
+          s + ds, (s + ds) * loads.lv_pressure / 1e3, (s + ds) * loads.rv_pressure / 1e3,
+          (s + ds) * loads.active_tension / 1e3, ds / nominal, report.reason,
+          report.residual, report.iterations));
+    spdlog::warn("load factor {:.4g}: {}; halving the increment", s + ds, report.reason);
+    ds /= 2;
+  }
+}
+} // namespace heart

@@ -1,0 +1,181 @@
+#include "mechanics/mechanics_problem.h"
+#include "geometry/boundary_tags.h"
+
+#include <basix/finite-element.h>
+#include <dolfinx/fem/assembler.h>
+#include <dolfinx/fem/petsc.h>
+#include <dolfinx/fem/utils.h>
+#include <dolfinx/la/petsc.h>
+#include <fmt/format.h>
+#include <mechanics_p1.h>
+#include <mechanics_p2.h>
+
+namespace heart
+{
+using namespace dolfinx;
+
+namespace
+{
+/// The generated forms of one degree and law.
+struct GeneratedForms
+{
+  ufcx_form *R, *J;
+  ufcx_expression* P;
+  ufcx_function_space* (*space)(const char*);
+};
+
+GeneratedForms generated(int degree, const std::string& law)
+{
+  if (degree == 1)
+  {
+    if (law == "guccione")
+      return {form_mechanics_p1_R_guccione, form_mechanics_p1_J_guccione,
+              expression_mechanics_p1_P_guccione, functionspace_form_mechanics_p1_R_guccione};
+    if (law == "holzapfel-ogden")
+      return {form_mechanics_p1_R_holzapfel_ogden, form_mechanics_p1_J_holzapfel_ogden,
+              expression_mechanics_p1_P_holzapfel_ogden,
+              functionspace_form_mechanics_p1_R_holzapfel_ogden};
+    return {form_mechanics_p1_R_mooney_rivlin, form_mechanics_p1_J_mooney_rivlin,
+            expression_mechanics_p1_P_mooney_rivlin, functionspace_form_mechanics_p1_R_mooney_rivlin};
+  }
+  if (law == "guccione")
+    return {form_mechanics_p2_R_guccione, form_mechanics_p2_J_guccione,
+            expression_mechanics_p2_P_guccione, functionspace_form_mechanics_p2_R_guccione};
+  if (law == "holzapfel-ogden")
+    return {form_mechanics_p2_R_holzapfel_ogden, form_mechanics_p2_J_holzapfel_ogden,
+            expression_mechanics_p2_P_holzapfel_ogden,
+            functionspace_form_mechanics_p2_R_holzapfel_ogden};
+  return {form_mechanics_p2_R_mooney_rivlin, form_mechanics_p2_J_mooney_rivlin,
+          expression_mechanics_p2_P_mooney_rivlin, functionspace_form_mechanics_p2_R_mooney_rivlin};
+}
+
+std::shared_ptr<fem::FunctionSpace> dg0(const std::shared_ptr<mesh::Mesh>& mesh, int size)
+{
+  const auto e = basix::create_element(basix::element::family::P, basix::cell::type::tetrahedron,
+                                       0, basix::element::lagrange_variant::equispaced, true);
+  return std::make_shared<fem::FunctionSpace>(fem::create_functionspace(mesh, e, size));
+}
+} // namespace
+
+MechanicsParameters MechanicsParameters::from_config(const Config& c)
+{
+  MechanicsParameters p;
+  p.degree = c.integer("mechanics.degree");
+  p.law = c.string("material.law");
+  constexpr double kpa = 1e3, per_mm = 1e3;
+  const std::pair<const char*, const char*> kpa_keys[] = {
+      {"c1", "material.c1_kpa"},         {"c2", "material.c2_kpa"},
+      {"guccione_C", "material.guccione_c_kpa"}, {"a", "material.ho_a_kpa"},
+      {"a_f", "material.ho_af_kpa"},     {"a_s", "material.ho_as_kpa"},
+      {"a_fs", "material.ho_afs_kpa"},   {"kappa", "material.kappa_kpa"}};
+  for (auto [name, key] : kpa_keys)
+    p.constants[name] = c.real(key) * kpa;
+  const std::pair<const char*, const char*> plain_keys[] = {
+      {"bf", "material.guccione_bf"}, {"bt", "material.guccione_bt"},
+      {"bfs", "material.guccione_bfs"}, {"b", "material.ho_b"},
+      {"b_f", "material.ho_bf"},      {"b_s", "material.ho_bs"},
+      {"b_fs", "material.ho_bfs"}};
+  for (auto [name, key] : plain_keys)
+    p.constants[name] = c.real(key);
+  p.constants["epi_spring"] = c.real("boundary.epi_spring_kpa_per_mm") * kpa * per_mm;
+  p.constants["base_spring"] = c.string("boundary.base") == "sliding"
+                                   ? c.real("boundary.base_spring_kpa_per_mm") * kpa * per_mm
+                                   : 0.0;
+  return p;
+}
+
+MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParameters& p)
+    : _model(model), _degree(p.degree), _law(p.law)
+{
+  const GeneratedForms g = generated(p.degree, p.law);
+  _V = std::make_shared<fem::FunctionSpace>(fem::create_functionspace(g.space, "u", model.mesh));
+  u = std::make_shared<fem::Function<double>>(_V);
+  u->name = "displacement";
+  active_tension = std::make_shared<fem::Function<double>>(dg0(model.mesh, 1));
+  for (const auto& [name, value] : p.constants)
+    _constants[name] = std::make_shared<fem::Constant<double>>(value);
+  for (const char* load : {"lv_pressure", "rv_pressure"})
+    _constants[load] = std::make_shared<fem::Constant<double>>(0.0);
+  _constants["base_normal"] = std::make_shared<fem::Constant<double>>(
+      std::vector<double>(model.base_normal.begin(), model.base_normal.end()));
+
+  const std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
+      = {{"u", u}, {"f0", model.f0}, {"s0", model.s0}, {"n0", model.n0},
+         {"active_tension", active_tension}};
+  const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
+                                                                               _constants.end());
+  const std::map<fem::IntegralType, const mesh::MeshTags<int>*> subdomains
+      = {{fem::IntegralType::exterior_facet, model.boundary.get()}};
+  _R = std::make_shared<fem::Form<double>>(fem::create_form<double>(*g.R, {_V}, w, c, subdomains));
+  _J = std::make_shared<fem::Form<double>>(
+      fem::create_form<double>(*g.J, {_V, _V}, w, c, subdomains));
+}
+
+void MechanicsProblem::set(const std::string& name, double value)
+{
+  auto it = _constants.find(name);
+  if (it == _constants.end())
+    throw std::logic_error("no constant " + name + " in the mechanics forms");
+  it->second->value = {value};
+}
+
+double MechanicsProblem::get(const std::string& name) const
+{
+  return _constants.at(name)->value.at(0);
+}
+
+void MechanicsProblem::set_bcs(std::vector<std::shared_ptr<const fem::DirichletBC<double>>> bcs)
+{
+  _bcs = std::move(bcs);
+}
+
+void MechanicsProblem::residual(la::Vector<double>& b) const
+{
+  b.set(0);
+  fem::assemble_vector(b.mutable_array(), *_R);
+  b.scatter_rev(std::plus<double>());
+  fem::set_bc<double>(b.mutable_array(), _bcs, u->x()->array(), -1.0);
+}
+
+Mat MechanicsProblem::create_matrix() const { return fem::petsc::create_matrix(*_J, "baij"); }
+
+void MechanicsProblem::jacobian(Mat A) const
+{
+  MatZeroEntries(A);
+  fem::assemble_matrix(la::petsc::Matrix::set_block_fn(A, ADD_VALUES), *_J, _bcs);
+  MatAssemblyBegin(A, MAT_FLUSH_ASSEMBLY);
+  MatAssemblyEnd(A, MAT_FLUSH_ASSEMBLY);
+  fem::set_diagonal<double>(la::petsc::Matrix::set_fn(A, INSERT_VALUES), *_V, _bcs);
+  MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY);
+  MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY);
+}
+
+std::shared_ptr<fem::Function<double>> MechanicsProblem::first_piola_stress() const
+{
+  const GeneratedForms g = generated(_degree, _law);
+  const std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
+      = {{"u", u}, {"f0", _model.f0}, {"s0", _model.s0}, {"n0", _model.n0},
+         {"active_tension", active_tension}};
+  const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
+                                                                               _constants.end());
+  auto P = std::make_shared<fem::Function<double>>(dg0(_model.mesh, 9));
+  P->interpolate(fem::create_expression<double>(*g.P, w, c, _model.mesh));
+  return P;
+}
+
+std::vector<std::shared_ptr<const fem::DirichletBC<double>>>
+base_condition(const MechanicsProblem& problem, const std::string& kind)
+{
+  const HeartModel& model = problem.model();
+  const std::vector<std::int32_t> base = model.boundary->find(tags::base);
+  auto V = problem.space();
+  if (kind == "fixed")
+    return {std::make_shared<const fem::DirichletBC<double>>(
+        std::vector<double>{0, 0, 0}, fem::locate_dofs_topological(*V, 2, base), V)};
+  if (std::abs(model.base_normal[2]) < 1 - 1e-12)
+    throw InputError("boundary.base = \"sliding\" needs a base plane normal to z");
+  auto Vz = V->sub({2});
+  return {std::make_shared<const fem::DirichletBC<double>>(
+      0.0, fem::locate_dofs_topological(*Vz, 2, base), Vz)};
+}
+} // namespace heart

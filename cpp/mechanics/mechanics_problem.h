@@ -1,0 +1,75 @@
+#pragma once
+// The discrete quasi-static mechanics problem of forms/mechanics.py on a heart
+// model: the displacement, the residual and its Jacobian, and the constants
+// (material, loads, springs) that parametrise them.
+#include "geometry/heart_model.h"
+#include "io/config.h"
+
+#include <dolfinx/fem/DirichletBC.h>
+#include <dolfinx/fem/Form.h>
+#include <dolfinx/fem/Function.h>
+#include <dolfinx/la/Vector.h>
+#include <map>
+#include <petscmat.h>
+
+namespace heart
+{
+/// Material, degree and springs: what fixes the forms.
+struct MechanicsParameters
+{
+  int degree = 1;
+  std::string law = "mooney-rivlin";
+  /// Constants of forms/mechanics.py by name, SI (Pa, Pa/m).
+  std::map<std::string, double> constants;
+
+  static MechanicsParameters from_config(const Config& config);
+};
+
+class MechanicsProblem
+{
+public:
+  MechanicsProblem(const HeartModel& model, const MechanicsParameters& parameters);
+
+  const HeartModel& model() const { return _model; }
+  std::shared_ptr<const dolfinx::fem::FunctionSpace> space() const { return _V; }
+  int degree() const { return _degree; }
+
+  /// The unknown displacement (m).
+  std::shared_ptr<dolfinx::fem::Function<double>> u;
+  /// Active fibre tension per cell (Pa).
+  std::shared_ptr<dolfinx::fem::Function<double>> active_tension;
+
+  /// Sets a constant of the forms (e.g. "lv_pressure", Pa).
+  void set(const std::string& name, double value);
+  double get(const std::string& name) const;
+
+  void set_bcs(std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<double>>> bcs);
+  const std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<double>>>& bcs() const
+  {
+    return _bcs;
+  }
+
+  /// R(u), with the rows of the Dirichlet dofs set to u - g.
+  void residual(dolfinx::la::Vector<double>& b) const;
+  /// dR/du, with identity rows and columns at the Dirichlet dofs.
+  void jacobian(Mat A) const;
+  Mat create_matrix() const;
+
+  /// First Piola-Kirchhoff stress per cell (for verification).
+  std::shared_ptr<dolfinx::fem::Function<double>> first_piola_stress() const;
+
+private:
+  const HeartModel& _model;
+  int _degree;
+  std::string _law;
+  std::shared_ptr<dolfinx::fem::FunctionSpace> _V;
+  std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>> _constants;
+  std::shared_ptr<dolfinx::fem::Form<double>> _R, _J;
+  std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<double>>> _bcs;
+};
+
+/// The base condition of [boundary] base: "fixed" (all components) or
+/// "sliding" (the component along the base normal, which must be z).
+std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<double>>>
+base_condition(const MechanicsProblem& problem, const std::string& kind);
+} // namespace heart

@@ -1,0 +1,131 @@
+#include "mechanics/newton_solver.h"
+
+#include <cmath>
+#include <dolfinx/common/IndexMap.h>
+#include <fmt/format.h>
+#include <petscksp.h>
+
+namespace heart
+{
+using namespace dolfinx;
+
+namespace
+{
+/// The six rigid-body modes of a vector P1/P2 space, for GAMG.
+MatNullSpace rigid_body_modes(const fem::FunctionSpace& V)
+{
+  const auto map = V.dofmap()->index_map;
+  const int bs = V.dofmap()->index_map_bs();
+  const std::int32_t n = map->size_local();
+  const std::vector<double> x = V.tabulate_dof_coordinates(false);
+  std::vector<la::Vector<double>> modes;
+  for (int k = 0; k < 6; ++k)
+    modes.emplace_back(map, bs);
+  for (std::int32_t i = 0; i < n; ++i)
+  {
+    const double* p = &x[3 * i];
+    for (int d = 0; d < 3; ++d)
+      modes[d].mutable_array()[bs * i + d] = 1;
+    // Rotations about x, y, z.
+    modes[3].mutable_array()[bs * i + 1] = -p[2];
+    modes[3].mutable_array()[bs * i + 2] = p[1];
+    modes[4].mutable_array()[bs * i + 0] = p[2];
+    modes[4].mutable_array()[bs * i + 2] = -p[0];
+    modes[5].mutable_array()[bs * i + 0] = -p[1];
+    modes[5].mutable_array()[bs * i + 1] = p[0];
+  }
+  // PETSc wants an orthonormal basis.
+  std::vector<Vec> vecs;
+  for (auto& m : modes)
+    vecs.push_back(la::petsc::create_vector_wrap(m));
+  for (std::size_t k = 0; k < vecs.size(); ++k)
+  {
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      PetscScalar d;
+      VecDot(vecs[k], vecs[j], &d);
+      VecAXPY(vecs[k], -d, vecs[j]);
+    }
+    VecNormalize(vecs[k], nullptr);
+  }
+  MatNullSpace space;
+  MatNullSpaceCreate(map->comm(), PETSC_FALSE, vecs.size(), vecs.data(), &space);
+  for (Vec& v : vecs)
+    VecDestroy(&v);
+  return space;
+}
+} // namespace
+
+NewtonSettings NewtonSettings::from_config(const Config& c)
+{
+  return {c.string("solver.linear"), c.real("solver.rtol"), c.real("solver.atol"),
+          int(c.integer("solver.max_iterations"))};
+}
+
+NewtonSolver::NewtonSolver(MechanicsProblem& problem, const NewtonSettings& settings)
+    : _problem(problem), _settings(settings), _A(problem.create_matrix(), false),
+      _ksp(problem.space()->mesh()->comm())
+{
+  _ksp.set_options_prefix("mechanics_");
+  if (settings.linear == "mumps")
+  {
+    la::petsc::options::set("mechanics_ksp_type", "preonly");
+    la::petsc::options::set("mechanics_pc_type", "lu");
+    la::petsc::options::set("mechanics_pc_factor_mat_solver_type", "mumps");
+  }
+  else
+  {
+    la::petsc::options::set("mechanics_ksp_type", "gmres");
+    la::petsc::options::set("mechanics_ksp_rtol", 1e-10);
+    la::petsc::options::set("mechanics_ksp_max_it", 1000);
+    la::petsc::options::set("mechanics_pc_type", "gamg");
+    _near_null_space = rigid_body_modes(*problem.space());
+    MatSetNearNullSpace(_A.mat(), _near_null_space);
+  }
+  _ksp.set_from_options();
+}
+
+NewtonSolver::~NewtonSolver()
+{
+  if (_near_null_space)
+    MatNullSpaceDestroy(&_near_null_space);
+}
+
+NewtonReport NewtonSolver::solve()
+{
+  const auto& V = *_problem.space();
+  la::Vector<double> b(V.dofmap()->index_map, V.dofmap()->index_map_bs());
+  la::Vector<double> du(V.dofmap()->index_map, V.dofmap()->index_map_bs());
+  la::petsc::Vector b_petsc(la::petsc::create_vector_wrap(b), false);
+  la::petsc::Vector du_petsc(la::petsc::create_vector_wrap(du), false);
+  auto u = _problem.u->x()->mutable_array();
+
+  _problem.residual(b);
+  double r0 = la::norm(b), r = r0;
+  for (int it = 0; it <= _settings.max_iterations; ++it)
+  {
+    if (!std::isfinite(r))
+      return {false, it, r, "the residual is not finite (inverted elements)"};
+    if (r <= _settings.atol or r <= _settings.rtol * r0)
+      return {true, it, r, ""};
+    if (it == _settings.max_iterations)
+      break;
+    _problem.jacobian(_A.mat());
+    _ksp.set_operator(_A.mat());
+    // J du = R, then u -= du (R already holds u - g at Dirichlet rows).
+    const int solved = _ksp.solve(du_petsc.vec(), b_petsc.vec());
+    KSPConvergedReason why;
+    KSPGetConvergedReason(_ksp.ksp(), &why);
+    if (why < 0)
+      return {false, it, r, fmt::format("the linear solver failed ({}, {})", KSPConvergedReasons[why], solved)};
+    du.scatter_fwd();
+    const auto d = du.array();
+    for (std::size_t i = 0; i < u.size(); ++i)
+      u[i] -= d[i];
+    _problem.residual(b);
+    r = la::norm(b);
+  }
+  return {false, _settings.max_iterations, r,
+          fmt::format("no convergence in {} iterations", _settings.max_iterations)};
+}
+} // namespace heart

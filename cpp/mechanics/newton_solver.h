@@ -1,0 +1,49 @@
+#pragma once
+// Newton's method on a MechanicsProblem: J(u) du = -R(u), u += du, with a
+// PETSc linear solver (MUMPS LU, or GMRES + GAMG with the rigid-body
+// near-null space for meshes beyond a direct solver's reach).
+#include "mechanics/mechanics_problem.h"
+#include <dolfinx/la/petsc.h>
+#include <memory>
+
+namespace heart
+{
+struct NewtonSettings
+{
+  std::string linear = "mumps";
+  double rtol = 1e-10, atol = 1e-9;
+  int max_iterations = 25;
+
+  static NewtonSettings from_config(const Config& config);
+};
+
+struct NewtonReport
+{
+  bool converged;
+  int iterations;
+  double residual;    ///< final residual norm (N)
+  std::string reason; ///< why it stopped, when it did not converge
+};
+
+class NewtonSolver
+{
+public:
+  NewtonSolver(MechanicsProblem& problem, const NewtonSettings& settings);
+  ~NewtonSolver();
+  NewtonSolver(const NewtonSolver&) = delete;
+  NewtonSolver& operator=(const NewtonSolver&) = delete;
+
+  /// Solves R(u) = 0 from the current u. On failure u holds the last iterate.
+  NewtonReport solve();
+
+  /// The Jacobian at the last iterate (for Taylor tests and sensitivities).
+  Mat jacobian() const { return _A.mat(); }
+
+private:
+  MechanicsProblem& _problem;
+  NewtonSettings _settings;
+  dolfinx::la::petsc::Matrix _A;
+  dolfinx::la::petsc::KrylovSolver _ksp;
+  MatNullSpace _near_null_space = nullptr;
+};
+} // namespace heart

@@ -1,0 +1,288 @@
+// The quasi-static mechanics core against closed forms, finite differences
+// and its own convergence. Collective: runs serially and on two ranks.
+#include "geometry/boundary_tags.h"
+#include "geometry/cavity_volumes.h"
+#include "geometry/landmarks.h"
+#include "mechanics/load_stepping.h"
+
+#include <basix/finite-element.h>
+#include <cmath>
+#include <dolfinx/common/IndexMap.h>
+#include <dolfinx/fem/utils.h>
+#include <dolfinx/la/petsc.h>
+#include <dolfinx/mesh/generation.h>
+#include <gtest/gtest.h>
+
+using namespace heart;
+using namespace dolfinx;
+using Diagonal = std::array<double, 3>;
+
+namespace
+{
+constexpr double kpa = 1e3;
+
+double max_over_ranks(double v)
+{
+  MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  return v;
+}
+
+/// A unit cube with fibres along x, sheets along y and no tagged facets.
+HeartModel unit_cube()
+{
+  HeartModel m;
+  m.mesh = std::make_shared<mesh::Mesh>(mesh::create_box(MPI_COMM_WORLD, {{{0, 0, 0}, {1, 1, 1}}},
+                                                         {3, 3, 3}, mesh::CellType::tetrahedron,
+                                                         mesh::GhostMode::shared_facet));
+  m.mesh->topology_mutable().create_connectivity(2, 3);
+  m.boundary = std::make_shared<mesh::MeshTags<std::int32_t>>(m.mesh, 2, std::vector<std::int32_t>{},
+                                                              std::vector<std::int32_t>{});
+  const auto e = basix::create_element(basix::element::family::P, basix::cell::type::tetrahedron, 0,
+                                       basix::element::lagrange_variant::equispaced, true);
+  auto Q = std::make_shared<fem::FunctionSpace>(fem::create_functionspace(m.mesh, e, 3));
+  const auto constant = [&](Diagonal d)
+  {
+    auto f = std::make_shared<fem::Function<double>>(Q);
+    f->interpolate([d](auto&& x) -> xt::xarray<double>
+                   {
+                     xt::xarray<double> v = xt::zeros<double>({std::size_t(3), x.shape(1)});
+                     for (std::size_t i = 0; i < x.shape(1); ++i)
+                       for (int k = 0; k < 3; ++k)
+                         v(k, i) = d[k];
+                     return v;
+                   });
+    return f;
+  };
+  m.f0 = constant({1, 0, 0});
+  m.s0 = constant({0, 1, 0});
+  m.n0 = constant({0, 0, 1});
+  m.base_normal = {0, 0, 1};
+  return m;
+}
+
+/// Closed-form first Piola-Kirchhoff stress (diagonal) of F = diag(l), with
+/// f0 = e1, s0 = e2, n0 = e3, from the strain energies written by hand.
+Diagonal closed_form_stress(const std::string& law, const std::map<std::string, double>& k,
+                            const Diagonal& l, double tension)
+{
+  const double J = l[0] * l[1] * l[2];
+  const double I1 = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
+  const double I2 = l[0] * l[0] * l[1] * l[1] + l[1] * l[1] * l[2] * l[2] + l[0] * l[0] * l[2] * l[2];
+  Diagonal P;
+  for (int i = 0; i < 3; ++i)
+  {
+    const double li = l[i];
+    const double dI1bar = std::pow(J, -2.0 / 3) * (2 * li - 2.0 / 3 * I1 / li);
+    double p = k.at("kappa") * (J - 1) * J / li;
+    if (law == "mooney-rivlin")
+      p += k.at("c1") * dI1bar
+           + k.at("c2") * std::pow(J, -4.0 / 3) * (2 * li * (I1 - li * li) - 4.0 / 3 * I2 / li);
+    else if (law == "guccione")
+    {
+      const Diagonal e = {(l[0] * l[0] - 1) / 2, (l[1] * l[1] - 1) / 2, (l[2] * l[2] - 1) / 2};
+      const double Q = k.at("bf") * e[0] * e[0] + k.at("bt") * (e[1] * e[1] + e[2] * e[2]);
+      p += li * k.at("guccione_C") * std::exp(Q) * (i == 0 ? k.at("bf") : k.at("bt")) * e[i];
+    }
+    else
+    {
+      const double I1bar = std::pow(J, -2.0 / 3) * I1;
+      p += k.at("a") / 2 * std::exp(k.at("b") * (I1bar - 3)) * dI1bar;
+      const double I4 = li * li;
+      const char* a = i == 0 ? "a_f" : "a_s";
+      const char* b = i == 0 ? "b_f" : "b_s";
+      if (i < 2 and I4 > 1)
+        p += 2 * k.at(a) * li * (I4 - 1) * std::exp(k.at(b) * (I4 - 1) * (I4 - 1));
+    }
+    if (i == 0)
+      p += li * tension;
+    P[i] = p;
+  }
+  return P;
+}
+
+/// Solves the cube with u = (F - I) X imposed on its whole boundary and
+/// returns max |P_h - P| / |P| over the cells.
+double homogeneous_stress_error(const std::string& law, const Diagonal& stretch, double tension)
+{
+  const HeartModel cube = unit_cube();
+  MechanicsParameters parameters = MechanicsParameters::from_config(Config());
+  parameters.law = law;
+  MechanicsProblem problem(cube, parameters);
+  auto g = std::make_shared<fem::Function<double>>(std::const_pointer_cast<fem::FunctionSpace>(problem.space()));
+  g->interpolate([stretch](auto&& x) -> xt::xarray<double>
+                 {
+                   xt::xarray<double> v = xt::zeros<double>({std::size_t(3), x.shape(1)});
+                   for (std::size_t i = 0; i < x.shape(1); ++i)
+                     for (int k = 0; k < 3; ++k)
+                       v(k, i) = (stretch[k] - 1) * x(k, i);
+                   return v;
+                 });
+  const auto facets = mesh::exterior_facet_indices(cube.mesh->topology());
+  auto bc = std::make_shared<const fem::DirichletBC<double>>(
+      g, fem::locate_dofs_topological(*problem.space(), 2, facets));
+  problem.set_bcs({bc});
+  bc->set(problem.u->x()->mutable_array());
+  apply_loads(problem, {0, 0, tension}, 1);
+  // Tolerances near round-off: the figure checked is the stress itself.
+  NewtonSolver newton(problem, NewtonSettings{"mumps", 1e-15, 1e-9, 50});
+  newton.solve(); // may stop at round-off short of rtol
+
+  const Diagonal P = closed_form_stress(law, parameters.constants, stretch, tension);
+  const double scale = std::sqrt(P[0] * P[0] + P[1] * P[1] + P[2] * P[2]);
+  const auto Ph = problem.first_piola_stress();
+  const auto values = Ph->x()->array();
+  double worst = 0;
+  for (std::size_t c = 0; c < values.size() / 9; ++c)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        worst = std::max(worst, std::abs(values[9 * c + 3 * i + j] - (i == j ? P[i] : 0)) / scale);
+  return max_over_ranks(worst);
+}
+
+HeartModel coarse_lv(double size_mm)
+{
+  Config c;
+  c.set_text("geometry.kind", "lv");
+  return build_heart_model(MPI_COMM_WORLD, GenericAnatomy::from_config(c), size_mm, 70, -70);
+}
+} // namespace
+
+class HomogeneousCube : public ::testing::TestWithParam<std::string>
+{
+};
+
+TEST_P(HomogeneousCube, StressMatchesTheClosedForm)
+{
+  const double l = 1.1;
+  EXPECT_LT(homogeneous_stress_error(GetParam(), {l, 1 / std::sqrt(l), 1 / std::sqrt(l)}, 0), 1e-8)
+      << "uniaxial";
+  EXPECT_LT(homogeneous_stress_error(GetParam(), {l, l, 1 / (l * l)}, 0), 1e-8) << "equibiaxial";
+  // Not isochoric: the volumetric penalty and the active tension too.
+  EXPECT_LT(homogeneous_stress_error(GetParam(), {1.05, 1.02, 0.99}, 20 * kpa), 1e-8) << "triaxial";
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryLaw, HomogeneousCube,
+                         ::testing::Values("mooney-rivlin", "guccione", "holzapfel-ogden"));
+
+class JacobianTaylorTest : public ::testing::TestWithParam<std::string>
+{
+};
+
+// |R(u + e du) - R(u) - e J(u) du| must fall as e^2: the Newton matrix is the
+// exact derivative of the residual, follower pressure and springs included.
+TEST_P(JacobianTaylorTest, RemainderIsSecondOrder)
+{
+  const HeartModel m = coarse_lv(9);
+  MechanicsParameters parameters = MechanicsParameters::from_config(Config());
+  parameters.law = GetParam();
+  parameters.constants["epi_spring"] = 1e5;
+  MechanicsProblem problem(m, parameters);
+  apply_loads(problem, {1.5 * kpa, 0, 10 * kpa}, 1);
+  const auto smooth = [](double a, double b, double c)
+  {
+    return [=](auto&& x) -> xt::xarray<double>
+    {
+      xt::xarray<double> v = xt::zeros<double>({std::size_t(3), x.shape(1)});
+      for (std::size_t i = 0; i < x.shape(1); ++i)
+      {
+        v(0, i) = a * std::sin(40 * x(1, i)) * x(2, i) + c * x(0, i);
+        v(1, i) = b * std::cos(30 * x(0, i)) + a * x(2, i) + c * x(1, i);
+        v(2, i) = c * x(0, i) * x(1, i) * 100 + c * x(2, i);
+      }
+      return v;
+    };
+  };
+  // A 10 % dilatation with a ripple of a few percent: large strains, and
+  // every fibre and sheet in tension, away from the tension-only switch of
+  // Holzapfel-Ogden where the residual is only once differentiable.
+  problem.u->interpolate(smooth(0.001, 0.0001, 0.1));
+  fem::Function<double> direction(std::const_pointer_cast<fem::FunctionSpace>(problem.space()));
+  direction.interpolate(smooth(-0.01, 0.003, 0.02));
+
+  const auto& V = *problem.space();
+  la::Vector<double> r0(V.dofmap()->index_map, 3), r(V.dofmap()->index_map, 3),
+      jd(V.dofmap()->index_map, 3);
+  problem.residual(r0);
+  la::petsc::Matrix A(problem.create_matrix(), false);
+  problem.jacobian(A.mat());
+  la::petsc::Vector d_petsc(la::petsc::create_vector_wrap(*direction.x()), false);
+  la::petsc::Vector jd_petsc(la::petsc::create_vector_wrap(jd), false);
+  MatMult(A.mat(), d_petsc.vec(), jd_petsc.vec());
+
+  const std::vector<double> u0(problem.u->x()->array().begin(), problem.u->x()->array().end());
+  std::vector<double> remainder;
+  for (double eps : {1e-3, 5e-4, 2.5e-4})
+  {
+    auto u = problem.u->x()->mutable_array();
+    const auto d = direction.x()->array();
+    for (std::size_t i = 0; i < u.size(); ++i)
+      u[i] = u0[i] + eps * d[i];
+    problem.residual(r);
+    auto rv = r.mutable_array();
+    for (std::size_t i = 0; i < rv.size(); ++i)
+      rv[i] -= r0.array()[i] + eps * jd.array()[i];
+    remainder.push_back(la::norm(r));
+  }
+  for (std::size_t k = 1; k < remainder.size(); ++k)
+    EXPECT_NEAR(std::log2(remainder[k - 1] / remainder[k]), 2.0, 0.1) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryLaw, JacobianTaylorTest,
+                         ::testing::Values("mooney-rivlin", "guccione", "holzapfel-ogden"));
+
+TEST(LvInflation, PressureVolumeCurveIsMonotoneSmoothAndStartsAtTheAnalyticVolume)
+{
+  const HeartModel m = coarse_lv(6);
+  const GenericAnatomy g = GenericAnatomy::from_config(Config::load(std::nullopt, {"geometry.kind=lv"}));
+  MechanicsProblem problem(m, MechanicsParameters::from_config(Config()));
+  problem.set_bcs(base_condition(problem, "sliding"));
+  NewtonSolver newton(problem, NewtonSettings{});
+  std::vector<double> volume = {measure_volumes(m, problem.u).lv_cavity};
+  EXPECT_NEAR(volume[0] / (g.lv_cavity_volume() * 1e-9), 1, 0.02);
+  ramp_loads(problem, newton, {2 * kpa, 0, 0}, 8, 1.0 / 64,
+             [&](const ConvergedStep&) { volume.push_back(measure_volumes(m, problem.u).lv_cavity); });
+  ASSERT_EQ(volume.size(), 9u);
+  for (std::size_t k = 1; k < volume.size(); ++k)
+    EXPECT_GT(volume[k], volume[k - 1]);
+  // Smooth: the compliance dV/dp changes by less than 20 % from step to step.
+  for (std::size_t k = 2; k < volume.size(); ++k)
+  {
+    const double d0 = volume[k - 1] - volume[k - 2], d1 = volume[k] - volume[k - 1];
+    EXPECT_LT(std::abs(d1 - d0), 0.2 * d0);
+  }
+}
+
+namespace
+{
+/// Vertical displacement (mm) of the LV endocardial apex at 2 kPa.
+double apex_displacement(double size_mm, int degree)
+{
+  const HeartModel m = coarse_lv(size_mm);
+  MechanicsParameters p = MechanicsParameters::from_config(Config());
+  p.degree = degree;
+  MechanicsProblem problem(m, p);
+  problem.set_bcs(base_condition(problem, "sliding"));
+  NewtonSolver newton(problem, NewtonSettings{});
+  ramp_loads(problem, newton, {2 * kpa, 0, 0}, 4, 1.0 / 64, [](const ConvergedStep&) {});
+  return value_at_node(*problem.u, lowest_point(m, tags::lv_endocardium))[2] * 1e3;
+}
+} // namespace
+
+TEST(LvInflation, ApexDisplacementConvergesUnderRefinementAndFromP1ToP2)
+{
+  const double h1 = apex_displacement(9, 1), h2 = apex_displacement(6, 1),
+               h3 = apex_displacement(4, 1), q1 = apex_displacement(9, 2),
+               q2 = apex_displacement(6, 2);
+  int rank;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank == 0)
+    std::printf("apex displacement (mm): P1 h=9,6,4: %.4f %.4f %.4f; P2 h=9,6: %.4f %.4f\n", h1, h2,
+                h3, q1, q2);
+  // Successive differences shrink (a Cauchy sequence); P2 changes less
+  // between the two coarse meshes than P1 does, and the P1 results approach
+  // the finer P2 one (P1 tetrahedra lock under near-incompressibility).
+  EXPECT_LT(std::abs(h3 - h2), std::abs(h2 - h1));
+  EXPECT_LT(std::abs(q2 - q1), std::abs(h2 - h1));
+  EXPECT_LT(std::abs(h3 - q2), std::abs(h2 - q2));
+  EXPECT_LT(std::abs(h2 - q2), std::abs(h1 - q2));
+}
