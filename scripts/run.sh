@@ -7,4 +7,5 @@ source "$root/scripts/setup.sh"
 out=${1:-$root/results}
 "$BUILD_DIR/heart" mesh --out "$out/mesh"
 /usr/bin/python3 "$root/scripts/render_mesh.py" "$out/mesh/mesh.h5" "$out/mesh"
+"$BUILD_DIR/heart" inflate --mesh "$out/mesh/mesh.xdmf" --out "$out/inflate"
 echo "results in $out"

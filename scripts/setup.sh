@@ -8,7 +8,7 @@ packages=(build-essential cmake pkg-config git
   libdolfinx-dev python3-dolfinx python3-ffcx python3-ufl python3-basix
   libbasix-dev petsc-dev libopenmpi-dev openmpi-bin gmsh libgmsh-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
-  libgtest-dev python3-matplotlib python3-h5py python3-numpy
+  libgtest-dev python3-matplotlib python3-h5py python3-numpy time
   libopenblas0-pthread)
 missing=()
 for p in "${packages[@]}"; do

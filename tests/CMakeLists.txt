@@ -25,7 +25,10 @@ add_test(NAME cli_bad_input
 add_test(NAME mesh_serial_vs_mpi2
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serial_vs_mpi.py
                  $<TARGET_FILE:heart> mesh --set mesh.size_mm=5)
-set_tests_properties(heart_model_mpi2 mechanics_mpi2 mesh_serial_vs_mpi2 PROPERTIES
+add_test(NAME inflate_serial_vs_mpi2
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serial_vs_mpi.py
+                 $<TARGET_FILE:heart> inflate --set mesh.size_mm=6 --set load.steps=3)
+set_tests_properties(heart_model_mpi2 mechanics_mpi2 mesh_serial_vs_mpi2 inflate_serial_vs_mpi2 PROPERTIES
                      PROCESSORS 2 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 
 # The checked-in reference of the configuration is the program's own.

@@ -8,16 +8,17 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failures=0 passed=0
 
-# expect_error NAME PATTERN ARGS...: exit code 2, PATTERN on stderr, no result files.
+# expect_error NAME CODE PATTERN ARGS...: exit code CODE (2 bad input, 1 a
+# computation that failed), PATTERN on stderr, no result files.
 expect_error() {
-  local name=$1 pattern=$2
-  shift 2
+  local name=$1 expected=$2 pattern=$3
+  shift 3
   local out="$work/$name"
   "$heart" "$@" --out "$out" >"$work/$name.stdout" 2>"$work/$name.stderr"
   local code=$?
   local leftovers
   leftovers=$(find "$out" -mindepth 1 2>/dev/null | wc -l)
-  if [[ $code -ne 2 ]] || ! grep -q -- "$pattern" "$work/$name.stderr" || [[ $leftovers -ne 0 ]]; then
+  if [[ $code -ne $expected ]] || ! grep -q -- "$pattern" "$work/$name.stderr" || [[ $leftovers -ne 0 ]]; then
     echo "FAIL $name: exit $code, files left $leftovers, stderr: $(cat "$work/$name.stderr")"
     failures=$((failures + 1))
   else
@@ -32,18 +33,23 @@ printf '[geometry\nkind = "lv"\n' >"$work/corrupt.toml"
 printf '[geometry]\nkind = "lv"\n' >"$work/unreadable.toml"
 chmod 000 "$work/unreadable.toml"
 
-expect_error negative_radius "geometry.endo_short_mm" mesh --config "$work/negative.toml"
-expect_error negative_radius_set "geometry.epi_long_mm" mesh --set geometry.epi_long_mm=-1
-expect_error endo_outside_epi "epi_short_mm" mesh --config "$work/inverted.toml"
-expect_error unknown_key_file "mesh.siz_mm" mesh --config "$work/unknown.toml"
-expect_error unknown_key_set "fibres.endo_dge" mesh --set fibres.endo_dge=60
-expect_error missing_config "does not exist" mesh --config "$work/absent.toml"
-expect_error corrupt_config "not valid TOML" mesh --config "$work/corrupt.toml"
-expect_error malformed_set "malformed" mesh --set geometry.kind
-expect_error wrong_type "must be a number" mesh --set mesh.size_mm=fine
-expect_error wrong_choice "biv, lv" mesh --set geometry.kind=atrium
+expect_error negative_radius 2 "geometry.endo_short_mm" mesh --config "$work/negative.toml"
+expect_error negative_radius_set 2 "geometry.epi_long_mm" mesh --set geometry.epi_long_mm=-1
+expect_error endo_outside_epi 2 "epi_short_mm" mesh --config "$work/inverted.toml"
+expect_error unknown_key_file 2 "mesh.siz_mm" mesh --config "$work/unknown.toml"
+expect_error unknown_key_set 2 "fibres.endo_dge" mesh --set fibres.endo_dge=60
+expect_error missing_config 2 "does not exist" mesh --config "$work/absent.toml"
+expect_error corrupt_config 2 "not valid TOML" mesh --config "$work/corrupt.toml"
+expect_error malformed_set 2 "malformed" mesh --set geometry.kind
+expect_error wrong_type 2 "must be a number" mesh --set mesh.size_mm=fine
+expect_error wrong_choice 2 "biv, lv" mesh --set geometry.kind=atrium
+expect_error negative_constant 2 "material.c1_kpa" inflate --set material.c1_kpa=-1
+expect_error missing_mesh 2 "absent.xdmf" inflate --mesh "$work/absent.xdmf"
+expect_error corrupt_mesh 2 "corrupt.toml" inflate --mesh "$work/corrupt.toml"
+expect_error unreachable_pressure 1 "did not converge" inflate --set geometry.kind=lv \
+  --set mesh.size_mm=9 --set load.lv_pressure_kpa=80 --set load.steps=2 --set solver.min_step_fraction=0.1
 if [[ $(id -u) -ne 0 ]]; then # root reads any file
-  expect_error unreadable_config "unreadable.toml" mesh --config "$work/unreadable.toml"
+  expect_error unreadable_config 2 "unreadable.toml" mesh --config "$work/unreadable.toml"
 fi
 
 # An earlier result survives a failed run.

@@ -5,7 +5,6 @@
 #include "geometry/landmarks.h"
 #include "mechanics/load_stepping.h"
 
-#include <basix/finite-element.h>
 #include <cmath>
 #include <dolfinx/common/IndexMap.h>
 #include <dolfinx/fem/utils.h>
@@ -37,9 +36,7 @@ HeartModel unit_cube()
   m.mesh->topology_mutable().create_connectivity(2, 3);
   m.boundary = std::make_shared<mesh::MeshTags<std::int32_t>>(m.mesh, 2, std::vector<std::int32_t>{},
                                                               std::vector<std::int32_t>{});
-  const auto e = basix::create_element(basix::element::family::P, basix::cell::type::tetrahedron, 0,
-                                       basix::element::lagrange_variant::equispaced, true);
-  auto Q = std::make_shared<fem::FunctionSpace>(fem::create_functionspace(m.mesh, e, 3));
+  auto Q = dg0_space(m.mesh, 3);
   const auto constant = [&](Diagonal d)
   {
     auto f = std::make_shared<fem::Function<double>>(Q);

@@ -32,10 +32,11 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
   const MechanicsParameters parameters = MechanicsParameters::from_config(config);
   const NewtonSettings settings = NewtonSettings::from_config(config);
   const double endo = config.real("fibres.endo_deg"), epi = config.real("fibres.epi_deg");
-  const HeartModel model
-      = mesh_file ? read_heart_model(comm, *mesh_file, endo, epi)
-                  : build_heart_model(comm, GenericAnatomy::from_config(config),
-                                      config.real("mesh.size_mm"), endo, epi);
+  const std::optional<GenericAnatomy> anatomy
+      = mesh_file ? std::nullopt : std::optional(GenericAnatomy::from_config(config));
+  const HeartModel model = anatomy ? build_heart_model(comm, *anatomy, config.real("mesh.size_mm"),
+                                                       endo, epi)
+                                   : read_heart_model(comm, *mesh_file, endo, epi);
   ResultDirectory results(comm, out);
 
   MechanicsProblem problem(model, parameters);
@@ -113,6 +114,8 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
         {"epi_reference_mm", mm(epi_apex)},
         {"epi_deformed_mm", mm(moved(epi_apex))}}},
   };
+  if (anatomy) // the unloaded cavity against the closed form it meshes
+    summary["lv_volume_closed_form_ml"] = anatomy->lv_cavity_volume() * 1e-9 * ml;
   int rank;
   MPI_Comm_rank(comm, &rank);
   const auto pv = results.file("pv.csv");

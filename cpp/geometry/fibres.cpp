@@ -1,7 +1,6 @@
 #include "geometry/fibres.h"
 #include "geometry/transmural_laplace.h"
 
-#include <basix/finite-element.h>
 #include <dolfinx/fem/utils.h>
 #include <fibres.h>
 
@@ -11,16 +10,6 @@ using namespace dolfinx;
 
 namespace
 {
-std::shared_ptr<fem::FunctionSpace>
-dg0_space(const std::shared_ptr<mesh::Mesh>& mesh, int value_size)
-{
-  const auto element = basix::create_element(
-      basix::element::family::P, basix::cell::type::tetrahedron, 0,
-      basix::element::lagrange_variant::equispaced, true);
-  return std::make_shared<fem::FunctionSpace>(
-      fem::create_functionspace(mesh, element, value_size));
-}
-
 std::shared_ptr<fem::Function<double>>
 evaluate(const ufcx_expression& e, const std::shared_ptr<fem::FunctionSpace>& V,
          const std::map<std::string, std::shared_ptr<const fem::Function<double>>>& w,

@@ -4,6 +4,7 @@
 #include "geometry/gmsh_mesher.h"
 #include "geometry/fibres.h"
 
+#include <basix/finite-element.h>
 #include <dolfinx/common/IndexMap.h>
 #include <dolfinx/fem/CoordinateElement.h>
 #include <dolfinx/fem/utils.h>
@@ -62,6 +63,16 @@ transfer_tags(const std::shared_ptr<mesh::Mesh>& mesh, int dim,
 }
 
 } // namespace
+
+std::shared_ptr<fem::FunctionSpace> dg0_space(const std::shared_ptr<mesh::Mesh>& mesh,
+                                              int value_size)
+{
+  const auto element = basix::create_element(
+      basix::element::family::P, basix::cell::type::tetrahedron, 0,
+      basix::element::lagrange_variant::equispaced, true);
+  return std::make_shared<fem::FunctionSpace>(
+      fem::create_functionspace(mesh, element, value_size));
+}
 
 HeartModel build_heart_model(MPI_Comm comm, const GenericAnatomy& anatomy,
                              double size_mm, double endo_deg, double epi_deg)

@@ -34,6 +34,10 @@ struct HeartModel
   double reference_rv_cavity = 0, reference_wall = 0;
 };
 
+/// The space of cell-wise constant fields (DG0) with `value_size` components.
+std::shared_ptr<dolfinx::fem::FunctionSpace>
+dg0_space(const std::shared_ptr<dolfinx::mesh::Mesh>& mesh, int value_size);
+
 /// Meshes the anatomy (gmsh on rank 0), distributes it over `comm`, labels
 /// it and computes its fibres. `size_mm` is the target edge length.
 HeartModel build_heart_model(MPI_Comm comm, const GenericAnatomy& anatomy,

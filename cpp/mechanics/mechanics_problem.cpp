@@ -1,7 +1,6 @@
 #include "mechanics/mechanics_problem.h"
 #include "geometry/boundary_tags.h"
 
-#include <basix/finite-element.h>
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/petsc.h>
 #include <dolfinx/fem/utils.h>
@@ -24,37 +23,25 @@ struct GeneratedForms
   ufcx_function_space* (*space)(const char*);
 };
 
+#define GENERATED_FORMS(p, law)                                                            \
+  GeneratedForms                                                                           \
+  {                                                                                        \
+    form_mechanics_##p##_R_##law, form_mechanics_##p##_J_##law,                            \
+        expression_mechanics_##p##_P_##law, functionspace_form_mechanics_##p##_R_##law     \
+  }
+
 GeneratedForms generated(int degree, const std::string& law)
 {
-  if (degree == 1)
-  {
-    if (law == "guccione")
-      return {form_mechanics_p1_R_guccione, form_mechanics_p1_J_guccione,
-              expression_mechanics_p1_P_guccione, functionspace_form_mechanics_p1_R_guccione};
-    if (law == "holzapfel-ogden")
-      return {form_mechanics_p1_R_holzapfel_ogden, form_mechanics_p1_J_holzapfel_ogden,
-              expression_mechanics_p1_P_holzapfel_ogden,
-              functionspace_form_mechanics_p1_R_holzapfel_ogden};
-    return {form_mechanics_p1_R_mooney_rivlin, form_mechanics_p1_J_mooney_rivlin,
-            expression_mechanics_p1_P_mooney_rivlin, functionspace_form_mechanics_p1_R_mooney_rivlin};
-  }
-  if (law == "guccione")
-    return {form_mechanics_p2_R_guccione, form_mechanics_p2_J_guccione,
-            expression_mechanics_p2_P_guccione, functionspace_form_mechanics_p2_R_guccione};
-  if (law == "holzapfel-ogden")
-    return {form_mechanics_p2_R_holzapfel_ogden, form_mechanics_p2_J_holzapfel_ogden,
-            expression_mechanics_p2_P_holzapfel_ogden,
-            functionspace_form_mechanics_p2_R_holzapfel_ogden};
-  return {form_mechanics_p2_R_mooney_rivlin, form_mechanics_p2_J_mooney_rivlin,
-          expression_mechanics_p2_P_mooney_rivlin, functionspace_form_mechanics_p2_R_mooney_rivlin};
+  const std::map<std::pair<int, std::string>, GeneratedForms> forms = {
+      {{1, "mooney-rivlin"}, GENERATED_FORMS(p1, mooney_rivlin)},
+      {{1, "guccione"}, GENERATED_FORMS(p1, guccione)},
+      {{1, "holzapfel-ogden"}, GENERATED_FORMS(p1, holzapfel_ogden)},
+      {{2, "mooney-rivlin"}, GENERATED_FORMS(p2, mooney_rivlin)},
+      {{2, "guccione"}, GENERATED_FORMS(p2, guccione)},
+      {{2, "holzapfel-ogden"}, GENERATED_FORMS(p2, holzapfel_ogden)}};
+  return forms.at({degree, law});
 }
-
-std::shared_ptr<fem::FunctionSpace> dg0(const std::shared_ptr<mesh::Mesh>& mesh, int size)
-{
-  const auto e = basix::create_element(basix::element::family::P, basix::cell::type::tetrahedron,
-                                       0, basix::element::lagrange_variant::equispaced, true);
-  return std::make_shared<fem::FunctionSpace>(fem::create_functionspace(mesh, e, size));
-}
+#undef GENERATED_FORMS
 } // namespace
 
 MechanicsParameters MechanicsParameters::from_config(const Config& c)
@@ -91,7 +78,7 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
   _V = std::make_shared<fem::FunctionSpace>(fem::create_functionspace(g.space, "u", model.mesh));
   u = std::make_shared<fem::Function<double>>(_V);
   u->name = "displacement";
-  active_tension = std::make_shared<fem::Function<double>>(dg0(model.mesh, 1));
+  active_tension = std::make_shared<fem::Function<double>>(dg0_space(model.mesh, 1));
   for (const auto& [name, value] : p.constants)
     _constants[name] = std::make_shared<fem::Constant<double>>(value);
   for (const char* load : {"lv_pressure", "rv_pressure"})
@@ -158,7 +145,7 @@ std::shared_ptr<fem::Function<double>> MechanicsProblem::first_piola_stress() co
          {"active_tension", active_tension}};
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
                                                                                _constants.end());
-  auto P = std::make_shared<fem::Function<double>>(dg0(_model.mesh, 9));
+  auto P = std::make_shared<fem::Function<double>>(dg0_space(_model.mesh, 9));
   P->interpolate(fem::create_expression<double>(*g.P, w, c, _model.mesh));
   return P;
 }
