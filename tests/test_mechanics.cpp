@@ -283,3 +283,25 @@ TEST(LvInflation, ApexDisplacementConvergesUnderRefinementAndFromP1ToP2)
   EXPECT_LT(std::abs(h3 - q2), std::abs(h2 - q2));
   EXPECT_LT(std::abs(h2 - q2), std::abs(h1 - q2));
 }
+
+// The iterative linear solver (GMRES + GAMG with rigid-body modes) reaches
+// the same inflated state as the direct one. Compressible (kappa = 20 kPa):
+// for the default kappa, GAMG on P1 near-incompressibility does not converge.
+TEST(LvInflation, GamgAndMumpsAgree)
+{
+  const HeartModel m = coarse_lv(6); // at 9 mm the coarse levels degenerate
+  MechanicsParameters parameters = MechanicsParameters::from_config(Config());
+  parameters.constants["kappa"] = 20 * kpa;
+  double volume[2];
+  for (int k = 0; k < 2; ++k)
+  {
+    MechanicsProblem problem(m, parameters);
+    problem.set_bcs(base_condition(problem, "fixed"));
+    NewtonSettings settings;
+    settings.linear = k == 0 ? "mumps" : "gamg";
+    NewtonSolver newton(problem, settings);
+    ramp_loads(problem, newton, {2 * kpa, 0, 5 * kpa}, 4, 1.0 / 64, [](const ConvergedStep&) {});
+    volume[k] = measure_volumes(m, problem.u).lv_cavity;
+  }
+  EXPECT_NEAR(volume[1] / volume[0], 1, 1e-8);
+}

@@ -124,7 +124,8 @@ void MechanicsProblem::residual(la::Vector<double>& b) const
   fem::set_bc<double>(b.mutable_array(), _bcs, u->x()->array(), -1.0);
 }
 
-Mat MechanicsProblem::create_matrix() const { return fem::petsc::create_matrix(*_J, "baij"); }
+// AIJ: GAMG in PETSc 3.18 cannot coarsen a BAIJ matrix.
+Mat MechanicsProblem::create_matrix() const { return fem::petsc::create_matrix(*_J, "aij"); }
 
 void MechanicsProblem::jacobian(Mat A) const
 {

@@ -66,23 +66,32 @@ NewtonSolver::NewtonSolver(MechanicsProblem& problem, const NewtonSettings& sett
     : _problem(problem), _settings(settings), _A(problem.create_matrix(), false),
       _ksp(problem.space()->mesh()->comm())
 {
-  _ksp.set_options_prefix("mechanics_");
+  // Configured on the KSP itself, not in PETSc's global options database, so
+  // that solvers of different kinds do not see each other's settings.
+  KSP ksp = _ksp.ksp();
+  PC pc;
+  KSPGetPC(ksp, &pc);
   if (settings.linear == "mumps")
   {
-    la::petsc::options::set("mechanics_ksp_type", "preonly");
-    la::petsc::options::set("mechanics_pc_type", "lu");
-    la::petsc::options::set("mechanics_pc_factor_mat_solver_type", "mumps");
+    KSPSetType(ksp, KSPPREONLY);
+    PCSetType(pc, PCLU);
+    PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
   }
   else
   {
-    la::petsc::options::set("mechanics_ksp_type", "gmres");
-    la::petsc::options::set("mechanics_ksp_rtol", 1e-10);
-    la::petsc::options::set("mechanics_ksp_max_it", 1000);
-    la::petsc::options::set("mechanics_pc_type", "gamg");
+    KSPSetType(ksp, KSPGMRES);
+    KSPGMRESSetRestart(ksp, 100);
+    KSPSetTolerances(ksp, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 1000);
+    PCSetType(pc, PCGAMG);
+    // Smoothed aggregation fails in its eigenvalue estimate on these
+    // (non-symmetric) Jacobians; plain aggregation works.
+    PCGAMGSetNSmooths(pc, 0);
     _near_null_space = rigid_body_modes(*problem.space());
     MatSetNearNullSpace(_A.mat(), _near_null_space);
   }
-  _ksp.set_from_options();
+  // Options with the prefix mechanics_ (PETSC_OPTIONS) may refine these.
+  KSPSetOptionsPrefix(ksp, "mechanics_");
+  KSPSetFromOptions(ksp);
 }
 
 NewtonSolver::~NewtonSolver()
@@ -113,11 +122,21 @@ NewtonReport NewtonSolver::solve()
     _problem.jacobian(_A.mat());
     _ksp.set_operator(_A.mat());
     // J du = R, then u -= du (R already holds u - g at Dirichlet rows).
-    const int solved = _ksp.solve(du_petsc.vec(), b_petsc.vec());
+    int solved = 0;
+    try
+    {
+      solved = _ksp.solve(du_petsc.vec(), b_petsc.vec());
+    }
+    catch (const std::runtime_error& e) // PETSc errors arrive as exceptions
+    {
+      return {false, it, r, fmt::format("the linear solver failed: {}", e.what())};
+    }
     KSPConvergedReason why;
     KSPGetConvergedReason(_ksp.ksp(), &why);
     if (why < 0)
-      return {false, it, r, fmt::format("the linear solver failed ({}, {})", KSPConvergedReasons[why], solved)};
+      return {false, it, r,
+              fmt::format("the linear solver failed ({} after {} iterations)",
+                          KSPConvergedReasons[why], solved)};
     du.scatter_fwd();
     const auto d = du.array();
     for (std::size_t i = 0; i < u.size(); ++i)
