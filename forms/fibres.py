@@ -33,7 +33,10 @@ def normalise(v):
 
 
 depth = (1 - rv_wall) * (1 - phi_lv) + rv_wall * (1 - phi_rv)
-e_t = normalise(grad(depth))
+# A cell with all its vertices on one surface (a sliver a fine mesh may hold)
+# has no depth gradient: any frame is then as good as another, but a finite one.
+g = grad(depth)
+e_t = conditional(gt(inner(g, g), 1e-6), normalise(g), long_axis)
 e_l_raw = long_axis - inner(long_axis, e_t) * e_t
 # At the very apex the wall is normal to the long axis and e_l is undefined;
 # any tangent direction is then as good as another.

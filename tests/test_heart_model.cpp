@@ -149,9 +149,9 @@ TEST_F(SphericalShell, FibresFollowTheHelixRuleAndFormAnOrthonormalFrame)
     const Vec3 x = {centroid[3 * c], centroid[3 * c + 1], centroid[3 * c + 2]};
     const Vec3 f = cell_vector(*shell->f0, c), s = cell_vector(*shell->s0, c),
                m = cell_vector(*shell->n0, c);
-    worst_frame = std::max({worst_frame, std::abs(dot(f, f) - 1), std::abs(dot(s, s) - 1),
-                            std::abs(dot(m, m) - 1), std::abs(dot(f, s)), std::abs(dot(f, m)),
-                            std::abs(dot(s, m))});
+    for (double e : {std::abs(dot(f, f) - 1), std::abs(dot(s, s) - 1), std::abs(dot(m, m) - 1),
+                     std::abs(dot(f, s)), std::abs(dot(f, m)), std::abs(dot(s, m))})
+      worst_frame = std::isfinite(e) ? std::max(worst_frame, e) : 1e300;
     // Exact frame of the sphere: radial, circumferential, meridional.
     // Towards the apex the long axis is nearly normal to the wall and its
     // projection, hence the helix angle, is ill-conditioned: measure where the
@@ -232,4 +232,20 @@ TEST(DefaultBiventricle, QualitySegmentsSurfacesAndVolumes)
       wrong_side += centroid[3 * c] <= 0;
   }
   EXPECT_EQ(sum_over_ranks(wrong_side), 0);
+}
+
+// At 2.5 mm gmsh leaves a sliver with all four vertices on the endocardium,
+// where the transmural depth has no gradient: the frame must stay finite.
+TEST(FineLv, FibreFrameIsFiniteAndUnitInEveryCell)
+{
+  const HeartModel m = model(anatomy({"geometry.kind=lv"}), 2.5);
+  const std::int32_t owned = m.mesh->topology().index_map(3)->size_local();
+  double bad = 0;
+  for (std::int32_t c = 0; c < owned; ++c)
+    for (const auto* f : {m.f0.get(), m.s0.get(), m.n0.get()})
+    {
+      const Vec3 v = cell_vector(*f, c);
+      bad += !(std::abs(dot(v, v) - 1) < 1e-12); // false for NaN too
+    }
+  EXPECT_EQ(sum_over_ranks(bad), 0);
 }
