@@ -102,3 +102,28 @@ TEST(Config, MalformedOverridesAndFilesAreErrors)
   const auto bad = write_file("bad.toml", "[mesh]\nsize_mm = = 3\n");
   EXPECT_NE(input_error([&] { Config::load(bad, {}); }).find("line 2"), std::string::npos);
 }
+
+TEST(Config, ListsOfNumbersFromFilesAndOverrides)
+{
+  std::string eighteen = "[";
+  for (int i = 1; i <= 18; ++i)
+    eighteen += std::to_string(i) + (i < 18 ? ", " : "]");
+  const auto p = write_file("list.toml", "[active]\nsegment_tension_kpa = " + eighteen + "\n");
+  const Config c = Config::load(p, {});
+  ASSERT_EQ(c.numbers("active.segment_tension_kpa").size(), 18u);
+  EXPECT_DOUBLE_EQ(c.numbers("active.segment_tension_kpa")[17], 18.0);
+  EXPECT_TRUE(Config().numbers("active.segment_tension_kpa").empty());
+  const Config d = Config::load(std::nullopt, {"active.segment_tension_kpa=" + eighteen});
+  EXPECT_EQ(d.numbers("active.segment_tension_kpa"), c.numbers("active.segment_tension_kpa"));
+  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"active.segment_tension_kpa=[1, 2]"}); })
+                .find("18"),
+            std::string::npos);
+  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"active.segment_tension_kpa=[1, 2"}); })
+                .find("list of numbers"),
+            std::string::npos);
+  std::string negative = eighteen;
+  negative.replace(1, 1, "-1");
+  EXPECT_NE(input_error([&] { Config::load(std::nullopt, {"active.segment_tension_kpa=" + negative}); })
+                .find("-1"),
+            std::string::npos);
+}

@@ -11,6 +11,7 @@
 #include <dolfinx/la/petsc.h>
 #include <dolfinx/mesh/generation.h>
 #include <gtest/gtest.h>
+#include <numeric>
 
 using namespace heart;
 using namespace dolfinx;
@@ -54,6 +55,12 @@ HeartModel unit_cube()
   m.s0 = constant({0, 1, 0});
   m.n0 = constant({0, 0, 1});
   m.base_normal = {0, 0, 1};
+  // Every cell in segment 1.
+  const auto cells = m.mesh->topology().index_map(3);
+  std::vector<std::int32_t> all(cells->size_local() + cells->num_ghosts());
+  std::iota(all.begin(), all.end(), 0);
+  m.segment = std::make_shared<mesh::MeshTags<std::int32_t>>(
+      m.mesh, 3, std::vector<std::int32_t>(all), std::vector<std::int32_t>(all.size(), 1));
   return m;
 }
 
@@ -99,7 +106,8 @@ Diagonal closed_form_stress(const std::string& law, const std::map<std::string, 
 
 /// Solves the cube with u = (F - I) X imposed on its whole boundary and
 /// returns max |P_h - P| / |P| over the cells.
-double homogeneous_stress_error(const std::string& law, const Diagonal& stretch, double tension)
+double homogeneous_stress_error(const std::string& law, const Diagonal& stretch, double tension,
+                                bool per_segment = false)
 {
   const HeartModel cube = unit_cube();
   MechanicsParameters parameters = MechanicsParameters::from_config(Config());
@@ -119,7 +127,10 @@ double homogeneous_stress_error(const std::string& law, const Diagonal& stretch,
       g, fem::locate_dofs_topological(*problem.space(), 2, facets));
   problem.set_bcs({bc});
   bc->set(problem.u->x()->mutable_array());
-  apply_loads(problem, {0, 0, tension}, 1);
+  Loads loads = {0, 0, tension};
+  if (per_segment) // the same tension, given for segment 1 (the cube's)
+    loads = {0, 0, 0, std::vector<double>(18, 0.0)}, loads.segment_tension[0] = tension;
+  apply_loads(problem, loads, 1);
   // Tolerances near round-off: the figure checked is the stress itself.
   NewtonSolver newton(problem, NewtonSettings{"mumps", 1e-15, 1e-9, 50});
   newton.solve(); // may stop at round-off short of rtol
@@ -156,6 +167,8 @@ TEST_P(HomogeneousCube, StressMatchesTheClosedForm)
   EXPECT_LT(homogeneous_stress_error(GetParam(), {l, l, 1 / (l * l)}, 0), 1e-8) << "equibiaxial";
   // Not isochoric: the volumetric penalty and the active tension too.
   EXPECT_LT(homogeneous_stress_error(GetParam(), {1.05, 1.02, 0.99}, 20 * kpa), 1e-8) << "triaxial";
+  EXPECT_LT(homogeneous_stress_error(GetParam(), {1.05, 1.02, 0.99}, 20 * kpa, true), 1e-8)
+      << "triaxial, tension given per segment";
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryLaw, HomogeneousCube,

@@ -77,9 +77,11 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
   };
   record(0, 0, {}, v0, 0);
 
-  const Loads target = {config.real("load.lv_pressure_kpa") / kpa,
-                        config.real("load.rv_pressure_kpa") / kpa,
-                        config.real("active.tension_kpa") / kpa};
+  Loads target = {config.real("load.lv_pressure_kpa") / kpa,
+                  config.real("load.rv_pressure_kpa") / kpa,
+                  config.real("active.tension_kpa") / kpa};
+  for (double t : config.numbers("active.segment_tension_kpa"))
+    target.segment_tension.push_back(t / kpa);
   int step = 0;
   ramp_loads(problem, newton, target, config.integer("load.steps"),
              config.real("solver.min_step_fraction"),

@@ -22,8 +22,17 @@ const ConfigKey& declaration(const std::string& name)
 std::string type_name(const ConfigValue& v)
 {
   constexpr const char* names[] = {"a boolean", "an integer", "a number",
-                                   "a string"};
+                                   "a string", "a list of numbers"};
   return names[v.index()];
+}
+
+std::string real_text(double x)
+{
+  std::string s = fmt::format("{}", x);
+  // TOML needs a decimal point or exponent to read a float back.
+  if (s.find_first_of(".eE") == std::string::npos and s.find_first_of("ni") == std::string::npos)
+    s += ".0";
+  return s;
 }
 
 std::string text(const ConfigValue& v)
@@ -37,13 +46,13 @@ std::string text(const ConfigValue& v)
         else if constexpr (std::is_same_v<X, std::string>)
           return fmt::format("\"{}\"", x);
         else if constexpr (std::is_same_v<X, double>)
+          return real_text(x);
+        else if constexpr (std::is_same_v<X, std::vector<double>>)
         {
-          std::string s = fmt::format("{}", x);
-          // TOML needs a decimal point or exponent to read a float back.
-          if (s.find_first_of(".eE") == std::string::npos
-              and s.find_first_of("ni") == std::string::npos)
-            s += ".0";
-          return s;
+          std::vector<std::string> items;
+          for (double e : x)
+            items.push_back(real_text(e));
+          return fmt::format("[{}]", fmt::join(items, ", "));
         }
         else
           return fmt::format("{}", x);
@@ -81,6 +90,16 @@ ConfigValue from_toml(const ConfigKey& key, const toml::node& node)
   case 3:
     if (auto s = node.value_exact<std::string>())
       return *s;
+    break;
+  case 4:
+    if (const toml::array* a = node.as_array();
+        a and std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_number(); }))
+    {
+      std::vector<double> x;
+      for (const toml::node& e : *a)
+        x.push_back(*e.value<double>());
+      return x;
+    }
     break;
   }
   throw InputError(fmt::format("configuration key '{}' must be {}", key.name,
@@ -187,6 +206,20 @@ void Config::set_text(const std::string& name, const std::string& value)
     set(name, x);
     return;
   }
+  case 4:
+  {
+    toml::table t;
+    try
+    {
+      t = toml::parse("value = " + value);
+    }
+    catch (const toml::parse_error&)
+    {
+      throw bad();
+    }
+    set(name, from_toml(key, *t.get("value")));
+    return;
+  }
   default:
   {
     std::string s = value;
@@ -212,10 +245,21 @@ void Config::set(const std::string& name, const ConfigValue& value)
                                  "one of: {}",
                                  name, *s, fmt::join(key.choices, ", ")));
   }
-  if (value.index() == 1 or value.index() == 2)
+  std::vector<double> numbers;
+  if (value.index() == 1)
+    numbers = {double(std::get<std::int64_t>(value))};
+  else if (value.index() == 2)
+    numbers = {std::get<double>(value)};
+  else if (value.index() == 4)
   {
-    const double x = value.index() == 1 ? double(std::get<std::int64_t>(value))
-                                        : std::get<double>(value);
+    numbers = std::get<std::vector<double>>(value);
+    if (!numbers.empty() and numbers.size() != key.length)
+      throw InputError(fmt::format("configuration key '{}' has {} entries; it must "
+                                   "have {} (or none)",
+                                   name, numbers.size(), key.length));
+  }
+  for (double x : numbers)
+  {
     const bool below
         = key.min and (key.min_exclusive ? !(x > *key.min) : !(x >= *key.min));
     const bool above = key.max and !(x <= *key.max);
@@ -253,6 +297,10 @@ const std::string& Config::string(const std::string& key) const
 {
   return std::get<std::string>(get(key));
 }
+const std::vector<double>& Config::numbers(const std::string& key) const
+{
+  return std::get<std::vector<double>>(get(key));
+}
 
 std::string Config::to_toml(bool documented) const
 {
@@ -274,6 +322,8 @@ std::string Config::to_toml(bool documented) const
         range = fmt::format("one of {}", fmt::join(key.choices, ", "));
       else if (key.min or key.max)
         range = heart::range(key);
+      if (key.length)
+        range = fmt::format("{} numbers in {} (or an empty list)", key.length, range);
       out << "# " << key.meaning << "\n# unit: "
           << (key.unit.empty() ? "-" : key.unit)
           << (range.empty() ? "" : "; range: " + range)

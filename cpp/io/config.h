@@ -17,7 +17,8 @@
 namespace heart
 {
 
-using ConfigValue = std::variant<bool, std::int64_t, double, std::string>;
+using ConfigValue
+    = std::variant<bool, std::int64_t, double, std::string, std::vector<double>>;
 
 /// Declaration of one configuration key.
 struct ConfigKey
@@ -26,10 +27,11 @@ struct ConfigKey
   ConfigValue fallback; ///< default value; fixes the type
   std::string unit;    ///< "mm", "deg", "" for dimensionless
   std::string meaning;
-  std::optional<double> min = {}; ///< inclusive bounds for numbers
+  std::optional<double> min = {}; ///< bounds for numbers (and list entries)
   std::optional<double> max = {};
   bool min_exclusive = false;
   std::vector<std::string> choices = {}; ///< admissible strings, if restricted
+  std::size_t length = 0; ///< a list is empty or has exactly this length
 };
 
 /// All keys of the program, in the order they are documented.
@@ -49,6 +51,7 @@ public:
   std::int64_t integer(const std::string& key) const;
   double real(const std::string& key) const;
   const std::string& string(const std::string& key) const;
+  const std::vector<double>& numbers(const std::string& key) const;
 
   /// Set a key from its text form (as after `=` in `--set`), checked.
   void set_text(const std::string& key, const std::string& text);

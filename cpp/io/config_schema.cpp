@@ -91,6 +91,10 @@ const std::vector<ConfigKey>& config_schema()
       {"active.tension_kpa", 0.0, "kPa",
        "uniform active fibre tension T_a (second Piola-Kirchhoff T_a f0 x f0)",
        0.0, {}},
+      {"active.segment_tension_kpa", std::vector<double>{}, "kPa",
+       "active fibre tension per segment (AHA 1-17, then 18 the RV free "
+       "wall); when given, it replaces active.tension_kpa",
+       0.0, {}, false, {}, 18},
       {"load.lv_pressure_kpa", 2.0, "kPa", "LV cavity pressure (follower load)",
        {}, {}},
       {"load.rv_pressure_kpa", 0.5, "kPa", "RV cavity pressure (follower load)",

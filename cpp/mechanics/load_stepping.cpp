@@ -10,7 +10,12 @@ void apply_loads(MechanicsProblem& problem, const Loads& loads, double s)
   problem.set("lv_pressure", s * loads.lv_pressure);
   problem.set("rv_pressure", s * loads.rv_pressure);
   auto t = problem.active_tension->x()->mutable_array();
-  std::fill(t.begin(), t.end(), s * loads.active_tension);
+  const auto& dofmap = *problem.active_tension->function_space()->dofmap();
+  const auto segment = problem.model().segment->values(); // every local cell, in order
+  for (std::size_t c = 0; c < segment.size(); ++c)
+    t[dofmap.cell_dofs(c)[0]] = s * (loads.segment_tension.empty()
+                                         ? loads.active_tension
+                                         : loads.segment_tension.at(segment[c] - 1));
 }
 
 void ramp_loads(MechanicsProblem& problem, NewtonSolver& newton, const Loads& loads, int steps,

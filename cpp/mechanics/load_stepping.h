@@ -11,6 +11,8 @@ namespace heart
 struct Loads
 {
   double lv_pressure = 0, rv_pressure = 0, active_tension = 0; ///< Pa
+  /// Active tension per segment 1-18 (Pa); replaces active_tension if given.
+  std::vector<double> segment_tension = {};
 };
 
 struct ConvergedStep
