@@ -1,0 +1,62 @@
+#pragma once
+// The circulation seen by one ventricle (paper section 5.3): a prescribed
+// atrial pressure, two valves, and a three-element Windkessel artery.
+//
+// Windkessel (eqs. 4-5): C dP_ar/dt + (P_ar - P_sv)/R_p = (1 + R_c/R_p) Q
+// + R_c C dQ/dt while the ventricle ejects (Q > 0), the same with Q = 0
+// otherwise. This is R_c in series with C parallel to R_p: with the distal
+// pressure P_d, C dP_d/dt + (P_d - P_sv)/R_p = Q and P_ar = P_d + R_c Q. The
+// state is P_d; over a step with constant Q it is advanced exactly,
+//   P_d(t + dt) = P_sv + R_p Q + (P_d(t) - P_sv - R_p Q) exp(-dt / (R_p C)).
+//
+// Valves, regularised double contact (eq. 3, fig. 7b): the outflow is
+//   Q = K (P_v - P_ar)   if P_v > P_ar   (aortic/pulmonary valve open),
+//   Q = K (P_v - P_at)   if P_v < P_at   (mitral/tricuspid valve open),
+//   Q = 0                otherwise        (both closed),
+// with a large valve conductance K in place of the vertical contact branches.
+// SI units: Pa, m^3/s, Pa s/m^3, m^3/Pa.
+
+#include <utility>
+
+namespace heart
+{
+struct CirculationParameters
+{
+  double R_p, R_c, C, P_sv; ///< Windkessel
+  double P_at;              ///< atrial pressure
+  double K;                 ///< valve conductance when open
+};
+
+/// Outflow of the ventricle over a step and its derivative in P_v.
+struct Outflow
+{
+  double Q, dQ_dP;
+};
+
+class Circulation
+{
+public:
+  /// Starts with the arterial (distal) pressure P_ar0 and no flow.
+  Circulation(const CirculationParameters& p, double P_ar0);
+
+  /// Outflow over a step of length dt if the ventricular pressure is P_v at
+  /// its end, the Windkessel reacting to that flow (implicit in Q).
+  Outflow outflow(double P_v, double dt) const;
+
+  /// Arterial pressure at the end of a step of outflow Q.
+  double arterial_pressure(double Q, double dt) const;
+
+  /// Accepts a step of outflow Q: advances the Windkessel state.
+  void advance(double Q, double dt);
+
+  double distal_pressure() const { return _P_d; }
+  const CirculationParameters& parameters() const { return _p; }
+
+private:
+  /// P_ar(Q) = a + b Q at the end of a step of length dt.
+  std::pair<double, double> arterial_line(double dt) const;
+
+  CirculationParameters _p;
+  double _P_d;
+};
+} // namespace heart
