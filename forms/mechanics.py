@@ -94,6 +94,42 @@ def residual(P):
             + base_spring * inner(in_plane, v) * ds(BASE, metadata=metadata))
 
 
+# Bestel-Clement-Sorine active law in a Hill-Maxwell arrangement (paper
+# eq. 1, DESIGN 4.1), per cell. With |u|+ = max(u, 0):
+#   dk_c/dt   = -(alpha |de_c/dt| + |u|) k_c   + k_0 |u|+
+#   dtau_c/dt =  k_c de_c/dt - (alpha |de_c/dt| + |u|) tau_c + sigma_0 |u|+
+#   sigma_c   =  tau_c + mu de_c/dt,   e_1D = f0.E f0 = e_c + e_s,
+#   sigma_1D  =  E_s e_s = sigma_c.
+# Backward Euler with the absolute values frozen at the previous step leaves
+# relations linear in the new e_c, solved in closed form, so that sigma_1D is
+# an expression of the current u, the previous state and sigma_0 (whose
+# derivative UFL takes). series_compliance = 1/E_s; 0 removes the series
+# element (e_c = e_1D).
+activation = Coefficient(Q0)      # electrical input u (1/s)
+sigma0 = Coefficient(Q0)          # contractility (Pa)
+k0 = Coefficient(Q0)              # maximal active stiffness (Pa)
+kc_prev, tauc_prev = Coefficient(Q0), Coefficient(Q0)
+ec_prev, ec_rate_prev = Coefficient(Q0), Coefficient(Q0)
+alpha, mu_active = Constant(domain), Constant(domain)
+series_compliance, dt = Constant(domain), Constant(domain)
+
+
+def bcs_law():
+    """New (k_c, tau_c, e_c, sigma_1D) from the current displacement."""
+    u_plus = conditional(gt(activation, 0), activation, 0)
+    D = 1 + dt * (alpha * abs(ec_rate_prev) + abs(activation))
+    kc = (kc_prev + dt * k0 * u_plus) / D
+    # tau_c = (tauc_prev + kc (e_c - ec_prev) + dt sigma0 u+) / D, and
+    # e_1D - e_c = series_compliance (tau_c + mu (e_c - ec_prev) / dt):
+    e1D = inner(f0, E * f0)
+    rest = (tauc_prev - kc * ec_prev + dt * sigma0 * u_plus) / D - mu_active * ec_prev / dt
+    ec = (e1D - series_compliance * rest) / (1 + series_compliance * (kc / D + mu_active / dt))
+    tauc = (tauc_prev + kc * (ec - ec_prev) + dt * sigma0 * u_plus) / D
+    return kc, tauc, ec, tauc + mu_active * (ec - ec_prev) / dt
+
+
+kc_new, tauc_new, ec_new, sigma_1D = bcs_law()
+
 P_mooney_rivlin = first_piola(mooney_rivlin())
 P_guccione = first_piola(guccione())
 P_holzapfel_ogden = first_piola(holzapfel_ogden())
@@ -109,4 +145,5 @@ forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
          R_holzapfel_ogden, J_holzapfel_ogden]
 centroid = [[0.25, 0.25, 0.25]]
 expressions = [(P_mooney_rivlin, centroid), (P_guccione, centroid),
-               (P_holzapfel_ogden, centroid)]
+               (P_holzapfel_ogden, centroid), (kc_new, centroid),
+               (tauc_new, centroid), (ec_new, centroid), (sigma_1D, centroid)]

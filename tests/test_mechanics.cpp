@@ -3,6 +3,7 @@
 #include "geometry/boundary_tags.h"
 #include "geometry/cavity_volumes.h"
 #include "geometry/landmarks.h"
+#include "mechanics/active_law.h"
 #include "mechanics/load_stepping.h"
 
 #include <cmath>
@@ -317,4 +318,73 @@ TEST(LvInflation, GamgAndMumpsAgree)
     volume[k] = measure_volumes(m, problem.u).lv_cavity;
   }
   EXPECT_NEAR(volume[1] / volume[0], 1, 1e-8);
+}
+
+namespace
+{
+/// Runs the active law on the undeformed cube (e_1D = 0) for n steps of
+/// constant electrical input; returns (tau_c, k_c, e_c, sigma_1D) of a cell
+/// at step n.
+std::array<double, 4> active_law_run(double input, int n, double dt, double series_compliance,
+                                     double tau0 = 0, double k_start = 0)
+{
+  const HeartModel cube = unit_cube();
+  MechanicsProblem problem(cube, MechanicsParameters::from_config(Config()));
+  ActiveLaw law(cube, {1.0, 200.0, series_compliance});
+  law.activation->x()->set(input);
+  law.sigma0->x()->set(700 * kpa);
+  law.k0->x()->set(350 * kpa);
+  law.tauc->x()->set(tau0);
+  law.kc->x()->set(k_start);
+  for (int i = 0; i < n - 1; ++i)
+    law.advance(problem.u, dt);
+  // The fibre stress the residual of step n sees, then step n accepted.
+  const double sigma = law.fibre_stress(problem.u, dt)->x()->array()[0];
+  law.advance(problem.u, dt);
+  return {law.tauc->x()->array()[0], law.kc->x()->array()[0], law.ec->x()->array()[0], sigma};
+}
+} // namespace
+
+// Constant u > 0 and no contractile motion: the scheme's own closed form
+// tau_n = sigma_0 (1 - (1 + u dt)^-n), converging at first order to
+// sigma_0 (1 - exp(-u t)); k_c likewise with k_0.
+TEST(ActiveLaw, ConstantInputBuildsUpStressAsTheClosedForm)
+{
+  const double u = 20, t = 0.1;
+  for (int n : {20, 40})
+  {
+    const double dt = t / n;
+    const auto [tau, k, ec, sigma] = active_law_run(u, n, dt, 0);
+    const double discrete = 1 - std::pow(1 + u * dt, -n);
+    EXPECT_NEAR(tau / (700 * kpa * discrete), 1, 1e-12);
+    EXPECT_NEAR(k / (350 * kpa * discrete), 1, 1e-12);
+    EXPECT_EQ(ec, 0);
+    EXPECT_NEAR(sigma, tau, 1e-9); // no contractile motion: sigma_1D = tau_c
+  }
+  const double exact = 700 * kpa * (1 - std::exp(-u * t));
+  const double e20 = std::abs(active_law_run(u, 20, t / 20, 0)[0] - exact);
+  const double e40 = std::abs(active_law_run(u, 40, t / 40, 0)[0] - exact);
+  EXPECT_NEAR(e20 / e40, 2, 0.1); // first order in dt
+}
+
+// u < 0 relaxes: tau_n = tau_0 (1 + |u| dt)^-n, k_c likewise.
+TEST(ActiveLaw, NegativeInputRelaxesAsTheClosedForm)
+{
+  const double u = -30, dt = 2e-3;
+  const int n = 50;
+  const auto [tau, k, ec, sigma] = active_law_run(u, n, dt, 0, 500 * kpa, 300 * kpa);
+  const double decay = std::pow(1 - u * dt, -n);
+  EXPECT_NEAR(tau / (500 * kpa * decay), 1, 1e-12);
+  EXPECT_NEAR(k / (300 * kpa * decay), 1, 1e-12);
+}
+
+// With the series element the contractile element shortens against it, and
+// sigma_1D = E_s (e_1D - e_c) holds at every step.
+TEST(ActiveLaw, SeriesElementCarriesTheContractileStress)
+{
+  const double Es = 5e6; // paper table 1
+  const auto [tau, k, ec, sigma] = active_law_run(20, 30, 5e-3, 1 / Es);
+  EXPECT_LT(ec, 0);
+  EXPECT_GT(sigma, 0);
+  EXPECT_NEAR(sigma / (Es * (0 - ec)), 1, 1e-9);
 }

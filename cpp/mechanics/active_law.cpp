@@ -1,0 +1,73 @@
+#include "mechanics/active_law.h"
+
+#include <dolfinx/fem/utils.h>
+#include <mechanics_p1.h>
+#include <mechanics_p2.h>
+
+namespace heart
+{
+using namespace dolfinx;
+
+namespace
+{
+enum Output { kc_output, tauc_output, ec_output, stress_output };
+
+const ufcx_expression& generated(int degree, int which)
+{
+  const ufcx_expression* p1[] = {expression_mechanics_p1_kc_new, expression_mechanics_p1_tauc_new,
+                                 expression_mechanics_p1_ec_new, expression_mechanics_p1_sigma_1D};
+  const ufcx_expression* p2[] = {expression_mechanics_p2_kc_new, expression_mechanics_p2_tauc_new,
+                                 expression_mechanics_p2_ec_new, expression_mechanics_p2_sigma_1D};
+  return *(degree == 1 ? p1 : p2)[which];
+}
+} // namespace
+
+ActiveLaw::ActiveLaw(const HeartModel& model, const ActiveLawParameters& p) : _model(model)
+{
+  auto Q = dg0_space(model.mesh, 1);
+  for (auto* f : {&activation, &sigma0, &k0, &kc, &tauc, &ec, &ec_rate})
+    *f = std::make_shared<fem::Function<double>>(Q);
+  _constants = {{"alpha", std::make_shared<fem::Constant<double>>(p.alpha)},
+                {"mu_active", std::make_shared<fem::Constant<double>>(p.mu)},
+                {"series_compliance", std::make_shared<fem::Constant<double>>(p.series_compliance)},
+                {"dt", std::make_shared<fem::Constant<double>>(1.0)}};
+}
+
+std::shared_ptr<fem::Function<double>>
+ActiveLaw::evaluate(int which, std::shared_ptr<const fem::Function<double>> u, double dt) const
+{
+  _constants.at("dt")->value = {dt};
+  const int degree = u->function_space()->element()->space_dimension() == 30 ? 2 : 1;
+  const std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
+      = {{"u", u},           {"f0", _model.f0},        {"activation", activation},
+         {"sigma0", sigma0}, {"k0", k0},               {"kc_prev", kc},
+         {"tauc_prev", tauc}, {"ec_prev", ec},         {"ec_rate_prev", ec_rate}};
+  const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
+                                                                               _constants.end());
+  auto out = std::make_shared<fem::Function<double>>(
+      std::const_pointer_cast<fem::FunctionSpace>(kc->function_space()));
+  out->interpolate(fem::create_expression<double>(generated(degree, which), w, c, _model.mesh));
+  return out;
+}
+
+std::shared_ptr<fem::Function<double>>
+ActiveLaw::fibre_stress(std::shared_ptr<const fem::Function<double>> u, double dt) const
+{
+  return evaluate(stress_output, u, dt);
+}
+
+void ActiveLaw::advance(std::shared_ptr<const fem::Function<double>> u, double dt)
+{
+  const auto kc_new = evaluate(kc_output, u, dt), tauc_new = evaluate(tauc_output, u, dt),
+             ec_new = evaluate(ec_output, u, dt);
+  auto rate = ec_rate->x()->mutable_array();
+  const auto e0 = ec->x()->array(), e1 = ec_new->x()->array();
+  for (std::size_t i = 0; i < rate.size(); ++i)
+    rate[i] = (e1[i] - e0[i]) / dt;
+  std::copy(kc_new->x()->array().begin(), kc_new->x()->array().end(),
+            kc->x()->mutable_array().begin());
+  std::copy(tauc_new->x()->array().begin(), tauc_new->x()->array().end(),
+            tauc->x()->mutable_array().begin());
+  std::copy(e1.begin(), e1.end(), ec->x()->mutable_array().begin());
+}
+} // namespace heart

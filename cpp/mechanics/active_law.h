@@ -1,0 +1,43 @@
+#pragma once
+// State of the Bestel-Clement-Sorine active law per cell (forms/mechanics.py,
+// bcs_law): active stiffness k_c, active stress tau_c, contractile strain e_c
+// and its rate, advanced by one time step from the current displacement.
+#include "geometry/heart_model.h"
+#include <dolfinx/fem/Constant.h>
+#include <dolfinx/fem/Function.h>
+
+namespace heart
+{
+struct ActiveLawParameters
+{
+  double alpha = 1;             ///< -
+  double mu = 200;              ///< viscosity of the contractile element, Pa s
+  double series_compliance = 0; ///< 1 / E_s (1/Pa); 0: no series element
+};
+
+class ActiveLaw
+{
+public:
+  ActiveLaw(const HeartModel& model, const ActiveLawParameters& parameters);
+
+  /// Electrical input u (1/s), contractility sigma_0 and k_0 (Pa), per cell.
+  std::shared_ptr<dolfinx::fem::Function<double>> activation, sigma0, k0;
+  /// The state at the end of the last accepted step.
+  std::shared_ptr<dolfinx::fem::Function<double>> kc, tauc, ec, ec_rate;
+
+  /// Advances the state over dt for the displacement u (P1 or P2) at the end
+  /// of the step.
+  void advance(std::shared_ptr<const dolfinx::fem::Function<double>> u, double dt);
+
+  /// Fibre stress sigma_1D (Pa) per cell, had the step ended at u.
+  std::shared_ptr<dolfinx::fem::Function<double>>
+  fibre_stress(std::shared_ptr<const dolfinx::fem::Function<double>> u, double dt) const;
+
+private:
+  std::shared_ptr<dolfinx::fem::Function<double>>
+  evaluate(int which, std::shared_ptr<const dolfinx::fem::Function<double>> u, double dt) const;
+
+  const HeartModel& _model;
+  std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>> _constants;
+};
+} // namespace heart
