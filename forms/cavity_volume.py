@@ -7,8 +7,8 @@
 # (N points out of the myocardium, i.e. into the cavity). Exact for the
 # polyhedral cavity; the base must stay in its plane.
 from ufl import (Coefficient, Constant, FacetNormal, FunctionSpace, Identity,
-                 Mesh, SpatialCoordinate, VectorElement, det, ds, dx, grad,
-                 inner, inv, tetrahedron)
+                 Mesh, SpatialCoordinate, TestFunction, VectorElement,
+                 derivative, det, ds, dx, grad, inner, inv, tetrahedron)
 
 DEGREE = 1  # of the displacement; the build compiles DEGREE = 1 and 2
 
@@ -34,4 +34,8 @@ lv_cavity = flux * ds(LV_ENDOCARDIUM)
 rv_cavity = flux * ds(RV_ENDOCARDIUM)
 myocardium = J * dx
 
-forms = [lv_cavity, rv_cavity, myocardium]
+# dV/du, for the coupling of the cavity pressures with the circulation.
+lv_cavity_derivative = derivative(lv_cavity, u, TestFunction(V))
+rv_cavity_derivative = derivative(rv_cavity, u, TestFunction(V))
+
+forms = [lv_cavity, rv_cavity, myocardium, lv_cavity_derivative, rv_cavity_derivative]

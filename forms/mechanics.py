@@ -130,6 +130,35 @@ def bcs_law():
 
 kc_new, tauc_new, ec_new, sigma_1D = bcs_law()
 
+# The heart beat: the same residual plus inertia, the viscous pseudo-potential
+# W_v = eta/2 tr(Edot^2) and damped springs, with sigma_1D as the active
+# fibre stress, discretised by backward Euler in time:
+#   velocity = (u - u_prev)/dt, acceleration = (velocity - v_prev)/dt.
+u_prev, v_prev = Coefficient(V), Coefficient(V)
+rho, eta = Constant(domain), Constant(domain)
+epi_damping, base_damping = Constant(domain), Constant(domain)
+
+
+def dynamic_residual(W):
+    F_prev = I + grad(u_prev)
+    E_rate = (E - (F_prev.T * F_prev - I) / 2) / dt
+    velocity = (u - u_prev) / dt
+    P = diff(W + kappa / 2 * (J - 1)**2, F) + F * (eta * E_rate + sigma_1D * outer(f0, f0))
+    metadata = {"quadrature_degree": QUADRATURE}
+    in_plane = velocity - inner(velocity, base_normal) * base_normal
+    return (residual(P) + rho * inner((velocity - v_prev) / dt, v) * dx(metadata=metadata)
+            + epi_damping * inner(velocity, v) * ds(EPICARDIUM, metadata=metadata)
+            + base_damping * inner(in_plane, v) * ds(BASE, metadata=metadata))
+
+
+def pressure_load(tag):
+    """dR/dp of a cavity pressure: the follower load per unit pressure."""
+    return inner(J * inv(F).T * FacetNormal(domain), v) * ds(tag, metadata={"quadrature_degree": QUADRATURE})
+
+
+lv_pressure_load = pressure_load(LV_ENDOCARDIUM)
+rv_pressure_load = pressure_load(RV_ENDOCARDIUM)
+
 P_mooney_rivlin = first_piola(mooney_rivlin())
 P_guccione = first_piola(guccione())
 P_holzapfel_ogden = first_piola(holzapfel_ogden())
@@ -141,8 +170,17 @@ J_mooney_rivlin = derivative(R_mooney_rivlin, u, du)
 J_guccione = derivative(R_guccione, u, du)
 J_holzapfel_ogden = derivative(R_holzapfel_ogden, u, du)
 
+Rdyn_mooney_rivlin = dynamic_residual(mooney_rivlin())
+Rdyn_guccione = dynamic_residual(guccione())
+Rdyn_holzapfel_ogden = dynamic_residual(holzapfel_ogden())
+Jdyn_mooney_rivlin = derivative(Rdyn_mooney_rivlin, u, du)
+Jdyn_guccione = derivative(Rdyn_guccione, u, du)
+Jdyn_holzapfel_ogden = derivative(Rdyn_holzapfel_ogden, u, du)
+
 forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
-         R_holzapfel_ogden, J_holzapfel_ogden]
+         R_holzapfel_ogden, J_holzapfel_ogden,
+         Rdyn_mooney_rivlin, Jdyn_mooney_rivlin, Rdyn_guccione, Jdyn_guccione,
+         Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, lv_pressure_load, rv_pressure_load]
 centroid = [[0.25, 0.25, 0.25]]
 expressions = [(P_mooney_rivlin, centroid), (P_guccione, centroid),
                (P_holzapfel_ogden, centroid), (kc_new, centroid),

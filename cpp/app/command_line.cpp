@@ -66,6 +66,12 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
   inflate_options.add_to(*inflate, true);
   inflate->add_option("--mesh", mesh_file,
                       "mesh.xdmf written by `heart mesh` (default: build the configured heart)");
+  RunOptions simulate_options;
+  CLI::App* simulate = app.add_subcommand(
+      "simulate", "heart beats: BCS electromechanics with valves and Windkessel circulation");
+  simulate_options.add_to(*simulate, true);
+  simulate->add_option("--mesh", mesh_file,
+                       "mesh.xdmf written by `heart mesh` (default: build the configured heart)");
 
   try
   {
@@ -96,6 +102,11 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
                   mesh_file.empty() ? std::nullopt
                                     : std::optional<std::filesystem::path>(mesh_file),
                   inflate_options.out, comm);
+    else if (*simulate)
+      run_simulate(simulate_options.config(),
+                   mesh_file.empty() ? std::nullopt
+                                     : std::optional<std::filesystem::path>(mesh_file),
+                   simulate_options.out, comm);
     return 0;
   }
   catch (const InputError& e)

@@ -16,4 +16,8 @@ void run_mesh(const Config& config, const std::filesystem::path& out,
 /// configuration.
 void run_inflate(const Config& config, const std::optional<std::filesystem::path>& mesh_file,
                  const std::filesystem::path& out, MPI_Comm comm);
+/// `heart simulate`: heart beats of the electromechanical model with its
+/// circulation.
+void run_simulate(const Config& config, const std::optional<std::filesystem::path>& mesh_file,
+                  const std::filesystem::path& out, MPI_Comm comm);
 } // namespace heart

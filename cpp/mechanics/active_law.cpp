@@ -22,6 +22,12 @@ const ufcx_expression& generated(int degree, int which)
 }
 } // namespace
 
+ActiveLawParameters ActiveLawParameters::from_config(const Config& c)
+{
+  const double Es = c.real("active.series_modulus_kpa") * 1e3;
+  return {c.real("active.alpha"), c.real("active.mu_kpa_s") * 1e3, Es > 0 ? 1 / Es : 0.0};
+}
+
 ActiveLaw::ActiveLaw(const HeartModel& model, const ActiveLawParameters& p) : _model(model)
 {
   auto Q = dg0_space(model.mesh, 1);

@@ -3,8 +3,10 @@
 // bcs_law): active stiffness k_c, active stress tau_c, contractile strain e_c
 // and its rate, advanced by one time step from the current displacement.
 #include "geometry/heart_model.h"
+#include "io/config.h"
 #include <dolfinx/fem/Constant.h>
 #include <dolfinx/fem/Function.h>
+#include <map>
 
 namespace heart
 {
@@ -13,6 +15,8 @@ struct ActiveLawParameters
   double alpha = 1;             ///< -
   double mu = 200;              ///< viscosity of the contractile element, Pa s
   double series_compliance = 0; ///< 1 / E_s (1/Pa); 0: no series element
+
+  static ActiveLawParameters from_config(const Config& config);
 };
 
 class ActiveLaw
@@ -28,6 +32,13 @@ public:
   /// Advances the state over dt for the displacement u (P1 or P2) at the end
   /// of the step.
   void advance(std::shared_ptr<const dolfinx::fem::Function<double>> u, double dt);
+
+  /// The law's constants (alpha, mu_active, series_compliance, dt) by name,
+  /// shared with the forms that use sigma_1D.
+  const std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>>& constants() const
+  {
+    return _constants;
+  }
 
   /// Fibre stress sigma_1D (Pa) per cell, had the step ended at u.
   std::shared_ptr<dolfinx::fem::Function<double>>

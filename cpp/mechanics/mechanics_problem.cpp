@@ -1,5 +1,6 @@
 #include "mechanics/mechanics_problem.h"
 #include "geometry/boundary_tags.h"
+#include "mechanics/active_law.h"
 
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/petsc.h>
@@ -18,7 +19,7 @@ namespace
 /// The generated forms of one degree and law.
 struct GeneratedForms
 {
-  ufcx_form *R, *J;
+  ufcx_form *R, *J, *Rdyn, *Jdyn;
   ufcx_expression* P;
   ufcx_function_space* (*space)(const char*);
 };
@@ -27,6 +28,7 @@ struct GeneratedForms
   GeneratedForms                                                                           \
   {                                                                                        \
     form_mechanics_##p##_R_##law, form_mechanics_##p##_J_##law,                            \
+        form_mechanics_##p##_Rdyn_##law, form_mechanics_##p##_Jdyn_##law,                  \
         expression_mechanics_##p##_P_##law, functionspace_form_mechanics_##p##_R_##law     \
   }
 
@@ -65,13 +67,18 @@ MechanicsParameters MechanicsParameters::from_config(const Config& c)
   for (auto [name, key] : plain_keys)
     p.constants[name] = c.real(key);
   p.constants["epi_spring"] = c.real("boundary.epi_spring_kpa_per_mm") * kpa * per_mm;
+  p.constants["epi_damping"] = c.real("boundary.epi_damping_kpa_s_per_mm") * kpa * per_mm;
+  p.constants["base_damping"] = c.real("boundary.base_damping_kpa_s_per_mm") * kpa * per_mm;
+  p.constants["rho"] = c.real("material.density_kg_per_m3");
+  p.constants["eta"] = c.real("material.eta_kpa_s") * kpa;
   p.constants["base_spring"] = c.string("boundary.base") == "sliding"
                                    ? c.real("boundary.base_spring_kpa_per_mm") * kpa * per_mm
                                    : 0.0;
   return p;
 }
 
-MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParameters& p)
+MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParameters& p,
+                                   const DynamicTerms* dynamic)
     : _model(model), _degree(p.degree), _law(p.law)
 {
   const GeneratedForms g = generated(p.degree, p.law);
@@ -86,16 +93,26 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
   _constants["base_normal"] = std::make_shared<fem::Constant<double>>(
       std::vector<double>(model.base_normal.begin(), model.base_normal.end()));
 
-  const std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
+  std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
       = {{"u", u}, {"f0", model.f0}, {"s0", model.s0}, {"n0", model.n0},
          {"active_tension", active_tension}};
+  if (dynamic)
+  {
+    const ActiveLaw& a = *dynamic->active_law;
+    w.insert({{"u_prev", dynamic->u_prev}, {"v_prev", dynamic->v_prev},
+              {"activation", a.activation}, {"sigma0", a.sigma0}, {"k0", a.k0},
+              {"kc_prev", a.kc}, {"tauc_prev", a.tauc}, {"ec_prev", a.ec},
+              {"ec_rate_prev", a.ec_rate}});
+    _constants.insert(a.constants().begin(), a.constants().end());
+  }
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
                                                                                _constants.end());
   const std::map<fem::IntegralType, const mesh::MeshTags<int>*> subdomains
       = {{fem::IntegralType::exterior_facet, model.boundary.get()}};
-  _R = std::make_shared<fem::Form<double>>(fem::create_form<double>(*g.R, {_V}, w, c, subdomains));
+  _R = std::make_shared<fem::Form<double>>(
+      fem::create_form<double>(dynamic ? *g.Rdyn : *g.R, {_V}, w, c, subdomains));
   _J = std::make_shared<fem::Form<double>>(
-      fem::create_form<double>(*g.J, {_V, _V}, w, c, subdomains));
+      fem::create_form<double>(dynamic ? *g.Jdyn : *g.J, {_V, _V}, w, c, subdomains));
 }
 
 void MechanicsProblem::set(const std::string& name, double value)

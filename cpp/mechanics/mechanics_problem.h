@@ -25,10 +25,23 @@ struct MechanicsParameters
   static MechanicsParameters from_config(const Config& config);
 };
 
+class ActiveLaw;
+
+/// What turns the quasi-static problem into a time step of the beat: the
+/// previous displacement and velocity, and the active law whose fibre stress
+/// replaces the given active tension.
+struct DynamicTerms
+{
+  std::shared_ptr<const dolfinx::fem::Function<double>> u_prev, v_prev;
+  const ActiveLaw* active_law;
+};
+
 class MechanicsProblem
 {
 public:
-  MechanicsProblem(const HeartModel& model, const MechanicsParameters& parameters);
+  /// Quasi-static (no `dynamic`) or one backward-Euler step of the beat.
+  MechanicsProblem(const HeartModel& model, const MechanicsParameters& parameters,
+                   const DynamicTerms* dynamic = nullptr);
 
   const HeartModel& model() const { return _model; }
   std::shared_ptr<const dolfinx::fem::FunctionSpace> space() const { return _V; }

@@ -56,6 +56,18 @@ MatNullSpace rigid_body_modes(const fem::FunctionSpace& V)
 }
 } // namespace
 
+void use_direct_solver(KSP ksp, const std::string& prefix)
+{
+  PC pc;
+  KSPGetPC(ksp, &pc);
+  KSPSetType(ksp, KSPPREONLY);
+  PCSetType(pc, PCLU);
+  PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
+  // Options with this prefix (PETSC_OPTIONS) may refine the settings.
+  KSPSetOptionsPrefix(ksp, prefix.c_str());
+  KSPSetFromOptions(ksp);
+}
+
 NewtonSettings NewtonSettings::from_config(const Config& c)
 {
   return {c.string("solver.linear"), c.real("solver.rtol"), c.real("solver.atol"),
@@ -69,29 +81,24 @@ NewtonSolver::NewtonSolver(MechanicsProblem& problem, const NewtonSettings& sett
   // Configured on the KSP itself, not in PETSc's global options database, so
   // that solvers of different kinds do not see each other's settings.
   KSP ksp = _ksp.ksp();
-  PC pc;
-  KSPGetPC(ksp, &pc);
   if (settings.linear == "mumps")
-  {
-    KSPSetType(ksp, KSPPREONLY);
-    PCSetType(pc, PCLU);
-    PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
-  }
+    use_direct_solver(ksp, "mechanics_");
   else
   {
     KSPSetType(ksp, KSPGMRES);
     KSPGMRESSetRestart(ksp, 100);
     KSPSetTolerances(ksp, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 1000);
+    PC pc;
+    KSPGetPC(ksp, &pc);
     PCSetType(pc, PCGAMG);
     // Smoothed aggregation fails in its eigenvalue estimate on these
     // (non-symmetric) Jacobians; plain aggregation works.
     PCGAMGSetNSmooths(pc, 0);
     _near_null_space = rigid_body_modes(*problem.space());
     MatSetNearNullSpace(_A.mat(), _near_null_space);
+    KSPSetOptionsPrefix(ksp, "mechanics_");
+    KSPSetFromOptions(ksp);
   }
-  // Options with the prefix mechanics_ (PETSC_OPTIONS) may refine these.
-  KSPSetOptionsPrefix(ksp, "mechanics_");
-  KSPSetFromOptions(ksp);
 }
 
 NewtonSolver::~NewtonSolver()

@@ -8,6 +8,9 @@
 
 namespace heart
 {
+/// Makes `ksp` a MUMPS LU solve (options prefixed `prefix` may refine it).
+void use_direct_solver(KSP ksp, const std::string& prefix);
+
 struct NewtonSettings
 {
   std::string linear = "mumps";

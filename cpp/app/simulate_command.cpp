@@ -1,0 +1,123 @@
+#include "app/commands.h"
+#include "io/heart_model_file.h"
+#include "io/result_directory.h"
+#include "mechanics/heart_beat.h"
+
+#include <basix/finite-element.h>
+#include <chrono>
+#include <cmath>
+#include <dolfinx/fem/utils.h>
+#include <fstream>
+#include <spdlog/spdlog.h>
+
+namespace heart
+{
+using namespace dolfinx;
+
+namespace
+{
+constexpr double kpa = 1e3, ml = 1e-6;
+
+/// Figures of one ventricle over the last beat.
+nlohmann::json ventricle_summary(const std::vector<StepReport>& beat, int c, double dt)
+{
+  double edv = 0, esv = 1e300, peak = -1e300, ar_min = 1e300, ar_max = -1e300;
+  std::map<Phase, double> duration;
+  for (const StepReport& s : beat)
+  {
+    const CavityState& v = s.cavity[c];
+    edv = std::max(edv, v.volume);
+    esv = std::min(esv, v.volume);
+    peak = std::max(peak, v.pressure);
+    ar_min = std::min(ar_min, v.arterial_pressure);
+    ar_max = std::max(ar_max, v.arterial_pressure);
+    duration[v.phase] += dt;
+  }
+  nlohmann::json phases;
+  for (Phase p : {Phase::isovolumetric_contraction, Phase::ejection,
+                  Phase::isovolumetric_relaxation, Phase::filling})
+    phases[phase_name(p)] = duration[p] * 1e3;
+  return {{"edv_ml", edv / ml},
+          {"esv_ml", esv / ml},
+          {"sv_ml", (edv - esv) / ml},
+          {"ef_percent", 100 * (edv - esv) / edv},
+          {"peak_pressure_kpa", peak / kpa},
+          {"arterial_pressure_kpa", {{"min", ar_min / kpa}, {"max", ar_max / kpa}}},
+          {"phase_ms", phases}};
+}
+} // namespace
+
+void run_simulate(const Config& config, const std::optional<std::filesystem::path>& mesh_file,
+                  const std::filesystem::path& out, MPI_Comm comm)
+{
+  const auto start = std::chrono::steady_clock::now();
+  const double endo = config.real("fibres.endo_deg"), epi = config.real("fibres.epi_deg");
+  const std::optional<GenericAnatomy> anatomy
+      = mesh_file ? std::nullopt : std::optional(GenericAnatomy::from_config(config));
+  const HeartModel model = anatomy ? build_heart_model(comm, *anatomy, config.real("mesh.size_mm"),
+                                                       endo, epi)
+                                   : read_heart_model(comm, *mesh_file, endo, epi);
+  ResultDirectory results(comm, out);
+  HeartBeat beat(model, config);
+  spdlog::info("preloading to the atrial pressures");
+  beat.preload(config);
+
+  const double dt = config.real("time.dt_ms") * 1e-3, period = config.real("time.period_ms") * 1e-3;
+  const int steps_per_beat = int(std::lround(period / dt));
+  const int beats = config.integer("time.beats");
+  const int every = config.integer("output.every");
+
+  auto V1 = std::make_shared<fem::FunctionSpace>(fem::create_functionspace(
+      model.mesh,
+      basix::create_element(basix::element::family::P, basix::cell::type::tetrahedron, 1,
+                            basix::element::lagrange_variant::equispaced, false),
+      3));
+  fem::Function<double> u_out(V1);
+  u_out.name = "displacement";
+  io::XDMFFile motion(comm, results.file("motion.xdmf", {"motion.h5"}), "w");
+  write_heart_model(motion, model);
+
+  std::ostringstream csv;
+  csv << "t_s,v_lv_ml,v_rv_ml,p_lv_kpa,p_rv_kpa,p_ar_sys_kpa,p_ar_pul_kpa,q_lv_ml_per_s,"
+         "q_rv_ml_per_s,phase_lv,phase_rv\n";
+  std::vector<StepReport> last_beat;
+  std::int64_t newton = 0;
+  for (int n = 1; n <= beats * steps_per_beat; ++n)
+  {
+    const StepReport r = beat.advance(dt);
+    newton += r.newton_iterations;
+    const auto& [lv, rv] = r.cavity;
+    csv << r.t << "," << lv.volume / ml << "," << rv.volume / ml << "," << lv.pressure / kpa << ","
+        << rv.pressure / kpa << "," << lv.arterial_pressure / kpa << ","
+        << rv.arterial_pressure / kpa << "," << lv.outflow / ml << "," << rv.outflow / ml << ","
+        << phase_name(lv.phase) << "," << phase_name(rv.phase) << "\n";
+    if ((n - 1) / steps_per_beat == beats - 1)
+      last_beat.push_back(r);
+    spdlog::info("t {:.3f} s  LV {} {:.1f} ml {:.2f} kPa  RV {} {:.1f} ml {:.2f} kPa  ({} Newton)",
+                 r.t, phase_name(lv.phase), lv.volume / ml, lv.pressure / kpa, phase_name(rv.phase),
+                 rv.volume / ml, rv.pressure / kpa, r.newton_iterations);
+    if (n % every == 0)
+    {
+      u_out.interpolate(*beat.problem().u);
+      motion.write_function(u_out, r.t);
+    }
+  }
+  motion.close();
+
+  nlohmann::json summary = {{"steps", beats * steps_per_beat},
+                            {"newton_iterations", newton},
+                            {"lv", ventricle_summary(last_beat, 0, dt)}};
+  if (beat.has_cavity(1))
+    summary["rv"] = ventricle_summary(last_beat, 1, dt);
+  int rank;
+  MPI_Comm_rank(comm, &rank);
+  const auto table = results.file("hemodynamics.csv");
+  if (rank == 0)
+    std::ofstream(table) << csv.str();
+  summary["wall_time_s"]
+      = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  results.write_summary(summary);
+  results.commit();
+  spdlog::info("wrote {} in {:.1f} s", out.string(), summary["wall_time_s"].get<double>());
+}
+} // namespace heart
