@@ -9,8 +9,7 @@ namespace heart
 {
 using namespace dolfinx;
 
-Volumes measure_volumes(const HeartModel& model,
-                        std::shared_ptr<const fem::Function<double>> u)
+CavityVolumes::CavityVolumes(const HeartModel& model, std::shared_ptr<const fem::Function<double>> u)
 {
   if (!u)
   {
@@ -28,23 +27,28 @@ Volumes measure_volumes(const HeartModel& model,
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>>
       constants = {{"base_point", vector(model.base_point)},
                    {"base_normal", vector(model.base_normal)}};
-  const auto integrate = [&](const ufcx_form& form)
-  {
-    const auto M = fem::create_form<double>(
-        form, {}, {{"u", u}}, constants,
-        {{fem::IntegralType::exterior_facet, model.boundary.get()}},
-        model.mesh);
-    double value = fem::assemble_scalar(M);
-    MPI_Allreduce(MPI_IN_PLACE, &value, 1, MPI_DOUBLE, MPI_SUM,
-                  model.mesh->comm());
-    return value;
-  };
-  if (p2)
-    return {integrate(*form_cavity_volume_p2_lv_cavity),
-            integrate(*form_cavity_volume_p2_rv_cavity),
-            integrate(*form_cavity_volume_p2_myocardium)};
-  return {integrate(*form_cavity_volume_p1_lv_cavity),
-          integrate(*form_cavity_volume_p1_rv_cavity),
-          integrate(*form_cavity_volume_p1_myocardium)};
+  const ufcx_form* forms[2][3]
+      = {{form_cavity_volume_p1_lv_cavity, form_cavity_volume_p1_rv_cavity,
+          form_cavity_volume_p1_myocardium},
+         {form_cavity_volume_p2_lv_cavity, form_cavity_volume_p2_rv_cavity,
+          form_cavity_volume_p2_myocardium}};
+  for (const ufcx_form* form : forms[p2])
+    _forms.push_back(std::make_shared<fem::Form<double>>(fem::create_form<double>(
+        *form, {}, {{"u", u}}, constants,
+        {{fem::IntegralType::exterior_facet, model.boundary.get()}}, model.mesh)));
+}
+
+Volumes CavityVolumes::measure() const
+{
+  double v[3];
+  for (int i = 0; i < 3; ++i)
+    v[i] = fem::assemble_scalar(*_forms[i]);
+  MPI_Allreduce(MPI_IN_PLACE, v, 3, MPI_DOUBLE, MPI_SUM, _forms[0]->mesh()->comm());
+  return {v[0], v[1], v[2]};
+}
+
+Volumes measure_volumes(const HeartModel& model, std::shared_ptr<const fem::Function<double>> u)
+{
+  return CavityVolumes(model, u).measure();
 }
 } // namespace heart

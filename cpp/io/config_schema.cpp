@@ -98,7 +98,7 @@ const std::vector<ConfigKey>& config_schema()
       // The heart beat (heart simulate). Active law: paper table 1 (alpha,
       // mu, sigma_0, k_0 = sigma_0 / 2, E_s, h, U_lim, v, rho, the second
       // viscosity as eta, T).
-      {"active.sigma0_kpa", 700.0, "kPa", "BCS contractility sigma_0 (uniform)", 0.0, {}},
+      {"active.sigma0_kpa", 150.0, "kPa", "BCS contractility sigma_0 (uniform)", 0.0, {}},
       {"active.segment_sigma0_kpa", std::vector<double>{}, "kPa",
        "sigma_0 per segment (AHA 1-17, then 18 the RV free wall); when given, it "
        "replaces active.sigma0_kpa",
@@ -124,10 +124,10 @@ const std::vector<ConfigKey>& config_schema()
       // text, and no C.
       {"circulation.lv_rp_mmhg_s_per_ml", 1.0, "mmHg s/ml", "systemic peripheral resistance R_p", 0.0, {}, true},
       {"circulation.lv_rc_mmhg_s_per_ml", 0.05, "mmHg s/ml", "systemic characteristic resistance R_c", 0.0, {}},
-      {"circulation.lv_c_ml_per_mmhg", 1.5, "ml/mmHg", "systemic compliance C", 0.0, {}, true},
+      {"circulation.lv_c_ml_per_mmhg", 2.0, "ml/mmHg", "systemic compliance C", 0.0, {}, true},
       {"circulation.lv_psv_kpa", 1.0, "kPa", "systemic venous pressure P_sv", {}, {}},
       {"circulation.lv_pat_kpa", 1.0, "kPa", "left atrial pressure (and preload)", {}, {}},
-      {"circulation.lv_par0_kpa", 10.0, "kPa", "aortic pressure at the start", {}, {}},
+      {"circulation.lv_par0_kpa", 11.0, "kPa", "aortic pressure at the start", {}, {}},
       {"circulation.rv_rp_mmhg_s_per_ml", 0.1, "mmHg s/ml", "pulmonary R_p", 0.0, {}, true},
       {"circulation.rv_rc_mmhg_s_per_ml", 0.02, "mmHg s/ml", "pulmonary R_c", 0.0, {}},
       {"circulation.rv_c_ml_per_mmhg", 4.0, "ml/mmHg", "pulmonary C", 0.0, {}, true},

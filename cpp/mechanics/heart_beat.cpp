@@ -104,6 +104,10 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
     _volume_derivative[c] = std::make_shared<fem::Form<double>>(
         fem::create_form<double>(*dvol[c], {V}, {{"u", _problem->u}}, plane, facets));
   }
+  _volumes = std::make_unique<CavityVolumes>(model, _problem->u);
+  _K = std::make_unique<la::petsc::Matrix>(_problem->create_matrix(), false);
+  _ksp = std::make_unique<la::petsc::KrylovSolver>(model.mesh->comm());
+  use_direct_solver(_ksp->ksp(), "beat_");
   const char* side[2] = {"lv", "rv"};
   for (int c = 0; c < 2; ++c)
     _state[c].pressure = config.real(fmt::format("circulation.{}_pat_kpa", side[c])) * kpa;
@@ -123,7 +127,7 @@ int HeartBeat::preload(const Config& config)
   for (auto* f : {_problem->u.get(), _u_prev.get()})
     std::copy(quasi_static.u->x()->array().begin(), quasi_static.u->x()->array().end(),
               f->x()->mutable_array().begin());
-  const Volumes v = measure_volumes(_model, _problem->u);
+  const Volumes v = _volumes->measure();
   _state[0].volume = v.lv_cavity;
   _state[1].volume = v.rv_cavity;
   for (int c = 0; c < 2; ++c)
@@ -138,24 +142,29 @@ StepReport HeartBeat::advance(double dt)
   _problem->set("dt", dt);
   const auto& V = *_problem->space();
   const auto map = V.dofmap()->index_map;
-  la::Vector<double> R(map, 3), x0(map, 3), b[2] = {{map, 3}, {map, 3}}, g[2] = {{map, 3}, {map, 3}},
-                                            x[2] = {{map, 3}, {map, 3}};
-  la::petsc::Matrix K(_problem->create_matrix(), false);
-  la::petsc::KrylovSolver ksp(map->comm());
-  use_direct_solver(ksp.ksp(), "beat_");
+  la::Vector<double> R(map, 3), x0(map, 3);
+  std::vector<la::Vector<double>> b(2, {map, 3}), g(2, {map, 3}), x(2, {map, 3});
+  Mat K = _K->mat();
+  la::petsc::KrylovSolver& ksp = *_ksp;
   const auto wrap = [](la::Vector<double>& v) { return la::petsc::Vector(la::petsc::create_vector_wrap(v), false); };
 
   std::array<double, 2> p = {_state[0].pressure, _state[1].pressure};
   std::array<Outflow, 2> q{};
   std::array<double, 2> volume{};
-  double R0 = -1;
+  // Modified Newton: the Jacobian is factorised at the first iteration of a
+  // step and again only when the residual falls by less than half.
+  double R0 = -1, r_last = 0;
+  bool factorised = false;
+  std::vector<double> last_du(_problem->u->x()->array().size());
+  double last_dp[2] = {0, 0}, scale = 1;
+  int backtracks = 0;
   for (int it = 0; it <= _newton.max_iterations; ++it)
   {
     _problem->set("lv_pressure", _cavities[0] ? p[0] : 0);
     _problem->set("rv_pressure", _cavities[1] ? p[1] : 0);
     _problem->residual(R);
     const double r = la::norm(R);
-    const Volumes v = measure_volumes(_model, _problem->u);
+    const Volumes v = _volumes->measure();
     volume = {v.lv_cavity, v.rv_cavity};
     double G[2] = {0, 0};
     bool balanced = true;
@@ -166,12 +175,24 @@ StepReport HeartBeat::advance(double dt)
         G[c] = volume[c] - _state[c].volume + dt * q[c].Q;
         balanced = balanced and std::abs(G[c]) <= 1e-10 * _state[c].volume;
       }
-    if (R0 < 0)
-      R0 = r;
+    if (!std::isfinite(r) and backtracks < 8 and it > 0)
+    {
+      // Inverted elements: go back half of the last Newton update.
+      ++backtracks;
+      scale /= 2;
+      auto u = _problem->u->x()->mutable_array();
+      for (std::size_t i = 0; i < u.size(); ++i)
+        u[i] -= scale * last_du[i];
+      for (int c = 0; c < 2; ++c)
+        p[c] -= scale * last_dp[c];
+      continue;
+    }
     if (!std::isfinite(r))
       throw ComputationError(fmt::format("time {:.4f} s: the residual is not finite (inverted "
                                          "elements) after {} Newton iterations",
                                          t, it));
+    if (R0 < 0)
+      R0 = r;
     if (balanced and (r <= _newton.atol or r <= _newton.rtol * R0))
     {
       // Accept the step.
@@ -207,15 +228,22 @@ StepReport HeartBeat::advance(double dt)
     }
     if (it == _newton.max_iterations)
       break;
-    _problem->jacobian(K.mat());
-    ksp.set_operator(K.mat());
+    // With the factorisation, dR/dp and dV/du of that iterate.
+    const bool refactor = !factorised or r > 0.5 * r_last;
+    r_last = r;
+    if (refactor)
+    {
+      _problem->jacobian(K);
+      ksp.set_operator(K);
+      factorised = true;
+    }
     auto R_petsc = wrap(R), x0_petsc = wrap(x0);
     ksp.solve(x0_petsc.vec(), R_petsc.vec());
     x0.scatter_fwd();
     double S[2][2] = {{1, 0}, {0, 1}}, rhs[2] = {0, 0};
     for (int c = 0; c < 2; ++c)
     {
-      if (!_cavities[c])
+      if (!_cavities[c] or !refactor)
         continue;
       for (auto [vec, form] : {std::pair{&b[c], _pressure_load[c]}, std::pair{&g[c], _volume_derivative[c]}})
       {
@@ -245,15 +273,18 @@ StepReport HeartBeat::advance(double dt)
     const auto X0 = x0.array();
     for (std::size_t i = 0; i < u.size(); ++i)
     {
-      double du = -X0[i];
+      last_du[i] = -X0[i];
       for (int c = 0; c < 2; ++c)
         if (_cavities[c])
-          du -= x[c].array()[i] * dp[c];
-      u[i] += du;
+          last_du[i] -= x[c].array()[i] * dp[c];
+      u[i] += last_du[i];
     }
     for (int c = 0; c < 2; ++c)
-      if (_cavities[c])
-        p[c] += dp[c];
+    {
+      last_dp[c] = _cavities[c] ? dp[c] : 0;
+      p[c] += last_dp[c];
+    }
+    scale = 1;
   }
   throw ComputationError(fmt::format("time {:.4f} s: Newton did not converge in {} iterations "
                                      "(LV {:.3g} kPa, RV {:.3g} kPa)",

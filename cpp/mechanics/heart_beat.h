@@ -15,6 +15,7 @@
 // isovolumetric phases need no special treatment.
 #include "activation/plane_wave.h"
 #include "circulation/circulation.h"
+#include "geometry/cavity_volumes.h"
 #include "mechanics/active_law.h"
 #include "mechanics/newton_solver.h"
 
@@ -77,5 +78,8 @@ private:
   double _t = 0;
   NewtonSettings _newton;
   std::shared_ptr<dolfinx::fem::Form<double>> _pressure_load[2], _volume_derivative[2];
+  std::unique_ptr<CavityVolumes> _volumes;
+  std::unique_ptr<dolfinx::la::petsc::Matrix> _K;
+  std::unique_ptr<dolfinx::la::petsc::KrylovSolver> _ksp;
 };
 } // namespace heart
