@@ -100,6 +100,8 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
     {
       u_out.interpolate(*beat.problem().u);
       motion.write_function(u_out, r.t);
+      motion.write_function(*beat.active_law().stress, r.t);
+      motion.write_function(*beat.active_law().activation, r.t);
     }
   }
   motion.close();

@@ -98,7 +98,7 @@ const std::vector<ConfigKey>& config_schema()
       // The heart beat (heart simulate). Active law: paper table 1 (alpha,
       // mu, sigma_0, k_0 = sigma_0 / 2, E_s, h, U_lim, v, rho, the second
       // viscosity as eta, T).
-      {"active.sigma0_kpa", 150.0, "kPa", "BCS contractility sigma_0 (uniform)", 0.0, {}},
+      {"active.sigma0_kpa", 120.0, "kPa", "BCS contractility sigma_0 (uniform; meshes/healthy.toml explains the value)", 0.0, {}},
       {"active.segment_sigma0_kpa", std::vector<double>{}, "kPa",
        "sigma_0 per segment (AHA 1-17, then 18 the RV free wall); when given, it "
        "replaces active.sigma0_kpa",

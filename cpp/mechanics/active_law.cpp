@@ -31,8 +31,10 @@ ActiveLawParameters ActiveLawParameters::from_config(const Config& c)
 ActiveLaw::ActiveLaw(const HeartModel& model, const ActiveLawParameters& p) : _model(model)
 {
   auto Q = dg0_space(model.mesh, 1);
-  for (auto* f : {&activation, &sigma0, &k0, &kc, &tauc, &ec, &ec_rate})
+  for (auto* f : {&activation, &sigma0, &k0, &kc, &tauc, &ec, &ec_rate, &stress})
     *f = std::make_shared<fem::Function<double>>(Q);
+  activation->name = "electrical_input";
+  stress->name = "fibre_stress";
   _constants = {{"alpha", std::make_shared<fem::Constant<double>>(p.alpha)},
                 {"mu_active", std::make_shared<fem::Constant<double>>(p.mu)},
                 {"series_compliance", std::make_shared<fem::Constant<double>>(p.series_compliance)},
@@ -65,7 +67,9 @@ ActiveLaw::fibre_stress(std::shared_ptr<const fem::Function<double>> u, double d
 void ActiveLaw::advance(std::shared_ptr<const fem::Function<double>> u, double dt)
 {
   const auto kc_new = evaluate(kc_output, u, dt), tauc_new = evaluate(tauc_output, u, dt),
-             ec_new = evaluate(ec_output, u, dt);
+             ec_new = evaluate(ec_output, u, dt), stress_new = evaluate(stress_output, u, dt);
+  std::copy(stress_new->x()->array().begin(), stress_new->x()->array().end(),
+            stress->x()->mutable_array().begin());
   auto rate = ec_rate->x()->mutable_array();
   const auto e0 = ec->x()->array(), e1 = ec_new->x()->array();
   for (std::size_t i = 0; i < rate.size(); ++i)

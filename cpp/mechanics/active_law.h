@@ -26,8 +26,9 @@ public:
 
   /// Electrical input u (1/s), contractility sigma_0 and k_0 (Pa), per cell.
   std::shared_ptr<dolfinx::fem::Function<double>> activation, sigma0, k0;
-  /// The state at the end of the last accepted step.
-  std::shared_ptr<dolfinx::fem::Function<double>> kc, tauc, ec, ec_rate;
+  /// The state at the end of the last accepted step, and its fibre stress
+  /// sigma_1D (Pa).
+  std::shared_ptr<dolfinx::fem::Function<double>> kc, tauc, ec, ec_rate, stress;
 
   /// Advances the state over dt for the displacement u (P1 or P2) at the end
   /// of the step.
