@@ -21,7 +21,8 @@ const Beat& coarse_lv_beat()
   static Beat beat = []
   {
     const Config config = Config::load(std::nullopt, {"geometry.kind=lv"});
-    static const HeartModel model = build_heart_model(
+    // Plain data out, so that no DOLFINx object outlives MPI.
+    const HeartModel model = build_heart_model(
         MPI_COMM_WORLD, GenericAnatomy::from_config(config), 9, 70, -70);
     HeartBeat heart(model, config);
     heart.preload(config);

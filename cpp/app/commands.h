@@ -1,6 +1,7 @@
 #pragma once
 // The subcommands of `heart`. Each takes the validated configuration and
 // writes its results into a ResultDirectory.
+#include "geometry/heart_model.h"
 #include "io/config.h"
 #include <filesystem>
 #include <optional>
@@ -8,6 +9,11 @@
 
 namespace heart
 {
+/// The heart of a run: read from `mesh_file` (a file of `heart mesh`) or
+/// built from the configured anatomy.
+HeartModel load_heart(const Config& config, const std::optional<std::filesystem::path>& mesh_file,
+                      MPI_Comm comm);
+
 /// `heart mesh`: the generic anatomy, its labels and fibres.
 void run_mesh(const Config& config, const std::filesystem::path& out,
               MPI_Comm comm);

@@ -6,11 +6,9 @@
 #include "io/result_directory.h"
 #include "mechanics/load_stepping.h"
 
-#include <basix/finite-element.h>
 #include <chrono>
 #include <dolfinx/common/IndexMap.h>
 #include <dolfinx/fem/utils.h>
-#include <fstream>
 #include <spdlog/spdlog.h>
 
 namespace heart
@@ -31,12 +29,7 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
   const auto start = std::chrono::steady_clock::now();
   const MechanicsParameters parameters = MechanicsParameters::from_config(config);
   const NewtonSettings settings = NewtonSettings::from_config(config);
-  const double endo = config.real("fibres.endo_deg"), epi = config.real("fibres.epi_deg");
-  const std::optional<GenericAnatomy> anatomy
-      = mesh_file ? std::nullopt : std::optional(GenericAnatomy::from_config(config));
-  const HeartModel model = anatomy ? build_heart_model(comm, *anatomy, config.real("mesh.size_mm"),
-                                                       endo, epi)
-                                   : read_heart_model(comm, *mesh_file, endo, epi);
+  const HeartModel model = load_heart(config, mesh_file, comm);
   ResultDirectory results(comm, out);
 
   MechanicsProblem problem(model, parameters);
@@ -47,12 +40,7 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
                config.string("boundary.base"));
 
   // Output: displacement frames on P1 (XDMF needs the mesh's own degree).
-  auto V1 = std::make_shared<fem::FunctionSpace>(fem::create_functionspace(
-      model.mesh,
-      basix::create_element(basix::element::family::P, basix::cell::type::tetrahedron, 1,
-                            basix::element::lagrange_variant::equispaced, false),
-      3));
-  fem::Function<double> u_out(V1);
+  fem::Function<double> u_out(p1_vector_space(model.mesh));
   u_out.name = "displacement";
   io::XDMFFile motion(comm, results.file("displacement.xdmf", {"displacement.h5"}), "w");
   write_heart_model(motion, model);
@@ -116,13 +104,10 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
         {"epi_reference_mm", mm(epi_apex)},
         {"epi_deformed_mm", mm(moved(epi_apex))}}},
   };
-  if (anatomy) // the unloaded cavity against the closed form it meshes
-    summary["lv_volume_closed_form_ml"] = anatomy->lv_cavity_volume() * 1e-9 * ml;
-  int rank;
-  MPI_Comm_rank(comm, &rank);
-  const auto pv = results.file("pv.csv");
-  if (rank == 0)
-    std::ofstream(pv) << csv.str();
+  if (!mesh_file) // the unloaded cavity against the closed form it meshes
+    summary["lv_volume_closed_form_ml"]
+        = GenericAnatomy::from_config(config).lv_cavity_volume() * 1e-9 * ml;
+  results.write_text("pv.csv", csv.str());
   summary["wall_time_s"]
       = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   results.write_summary(summary);

@@ -3,11 +3,9 @@
 #include "io/result_directory.h"
 #include "mechanics/heart_beat.h"
 
-#include <basix/finite-element.h>
 #include <chrono>
 #include <cmath>
 #include <dolfinx/fem/utils.h>
-#include <fstream>
 #include <spdlog/spdlog.h>
 
 namespace heart
@@ -51,12 +49,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
                   const std::filesystem::path& out, MPI_Comm comm)
 {
   const auto start = std::chrono::steady_clock::now();
-  const double endo = config.real("fibres.endo_deg"), epi = config.real("fibres.epi_deg");
-  const std::optional<GenericAnatomy> anatomy
-      = mesh_file ? std::nullopt : std::optional(GenericAnatomy::from_config(config));
-  const HeartModel model = anatomy ? build_heart_model(comm, *anatomy, config.real("mesh.size_mm"),
-                                                       endo, epi)
-                                   : read_heart_model(comm, *mesh_file, endo, epi);
+  const HeartModel model = load_heart(config, mesh_file, comm);
   ResultDirectory results(comm, out);
   HeartBeat beat(model, config);
   spdlog::info("preloading to the atrial pressures");
@@ -67,12 +60,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   const int beats = config.integer("time.beats");
   const int every = config.integer("output.every");
 
-  auto V1 = std::make_shared<fem::FunctionSpace>(fem::create_functionspace(
-      model.mesh,
-      basix::create_element(basix::element::family::P, basix::cell::type::tetrahedron, 1,
-                            basix::element::lagrange_variant::equispaced, false),
-      3));
-  fem::Function<double> u_out(V1);
+  fem::Function<double> u_out(p1_vector_space(model.mesh));
   u_out.name = "displacement";
   io::XDMFFile motion(comm, results.file("motion.xdmf", {"motion.h5"}), "w");
   write_heart_model(motion, model);
@@ -111,11 +99,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
                             {"lv", ventricle_summary(last_beat, 0, dt)}};
   if (beat.has_cavity(1))
     summary["rv"] = ventricle_summary(last_beat, 1, dt);
-  int rank;
-  MPI_Comm_rank(comm, &rank);
-  const auto table = results.file("hemodynamics.csv");
-  if (rank == 0)
-    std::ofstream(table) << csv.str();
+  results.write_text("hemodynamics.csv", csv.str());
   summary["wall_time_s"]
       = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   results.write_summary(summary);

@@ -74,6 +74,14 @@ std::shared_ptr<fem::FunctionSpace> dg0_space(const std::shared_ptr<mesh::Mesh>&
       fem::create_functionspace(mesh, element, value_size));
 }
 
+std::shared_ptr<fem::FunctionSpace> p1_vector_space(const std::shared_ptr<mesh::Mesh>& mesh)
+{
+  const auto element = basix::create_element(basix::element::family::P,
+                                             basix::cell::type::tetrahedron, 1,
+                                             basix::element::lagrange_variant::equispaced, false);
+  return std::make_shared<fem::FunctionSpace>(fem::create_functionspace(mesh, element, 3));
+}
+
 HeartModel build_heart_model(MPI_Comm comm, const GenericAnatomy& anatomy,
                              double size_mm, double endo_deg, double epi_deg)
 {

@@ -38,6 +38,11 @@ struct HeartModel
 std::shared_ptr<dolfinx::fem::FunctionSpace>
 dg0_space(const std::shared_ptr<dolfinx::mesh::Mesh>& mesh, int value_size);
 
+/// The space of continuous piecewise-linear vector fields (for output: XDMF
+/// stores fields of the mesh's own degree).
+std::shared_ptr<dolfinx::fem::FunctionSpace>
+p1_vector_space(const std::shared_ptr<dolfinx::mesh::Mesh>& mesh);
+
 /// Meshes the anatomy (gmsh on rank 0), distributes it over `comm`, labels
 /// it and computes its fibres. `size_mm` is the target edge length.
 HeartModel build_heart_model(MPI_Comm comm, const GenericAnatomy& anatomy,

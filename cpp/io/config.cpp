@@ -113,6 +113,27 @@ bool parse_number(const std::string& s, X& x)
   auto [ptr, ec] = std::from_chars(s.data(), end, x);
   return ec == std::errc() and ptr == end;
 }
+/// One key of the TOML dump, with its documentation if asked.
+void write_key(std::ostringstream& out, const ConfigKey& key, const ConfigValue& value,
+               bool documented)
+{
+  if (documented)
+  {
+    std::string range;
+    if (!key.choices.empty())
+      range = fmt::format("one of {}", fmt::join(key.choices, ", "));
+    else if (key.min or key.max)
+      range = heart::range(key);
+    if (key.length)
+      range = fmt::format("{} numbers in {} (or an empty list)", key.length, range);
+    out << "# " << key.meaning << "\n# unit: "
+        << (key.unit.empty() ? "-" : key.unit)
+        << (range.empty() ? "" : "; range: " + range)
+        << "; default: " << text(key.fallback) << "\n";
+  }
+  out << key.name.substr(key.name.find('.') + 1) << " = " << text(value) << "\n";
+}
+
 } // namespace
 
 Config::Config()
@@ -304,32 +325,22 @@ const std::vector<double>& Config::numbers(const std::string& key) const
 
 std::string Config::to_toml(bool documented) const
 {
-  std::ostringstream out;
-  std::string section;
+  // Sections in the order they first appear, each written once (as TOML
+  // wants), with all of its keys.
+  std::vector<std::string> sections;
   for (const ConfigKey& key : config_schema())
   {
-    const auto dot = key.name.find('.');
-    const std::string s = key.name.substr(0, dot);
-    if (s != section)
-    {
-      out << (section.empty() ? "" : "\n") << "[" << s << "]\n";
-      section = s;
-    }
-    if (documented)
-    {
-      std::string range;
-      if (!key.choices.empty())
-        range = fmt::format("one of {}", fmt::join(key.choices, ", "));
-      else if (key.min or key.max)
-        range = heart::range(key);
-      if (key.length)
-        range = fmt::format("{} numbers in {} (or an empty list)", key.length, range);
-      out << "# " << key.meaning << "\n# unit: "
-          << (key.unit.empty() ? "-" : key.unit)
-          << (range.empty() ? "" : "; range: " + range)
-          << "; default: " << text(key.fallback) << "\n";
-    }
-    out << key.name.substr(dot + 1) << " = " << text(get(key.name)) << "\n";
+    const std::string s = key.name.substr(0, key.name.find('.'));
+    if (std::find(sections.begin(), sections.end(), s) == sections.end())
+      sections.push_back(s);
+  }
+  std::ostringstream out;
+  for (const std::string& section : sections)
+  {
+    out << (section == sections.front() ? "" : "\n") << "[" << section << "]\n";
+    for (const ConfigKey& key : config_schema())
+      if (key.name.substr(0, key.name.find('.')) == section)
+        write_key(out, key, get(key.name), documented);
   }
   return out.str();
 }

@@ -53,16 +53,21 @@ fs::path ResultDirectory::file(const std::string& name,
   return _staging / name;
 }
 
-void ResultDirectory::write_summary(const nlohmann::json& summary)
+void ResultDirectory::write_text(const std::string& name, const std::string& text)
 {
+  const fs::path path = file(name);
   if (_rank == 0)
   {
-    std::ofstream out(file("summary.json"));
-    out << summary.dump(2) << "\n";
+    std::ofstream out(path);
+    out << text;
     if (!out)
-      throw std::runtime_error("cannot write summary.json in "
-                               + _staging.string());
+      throw std::runtime_error("cannot write " + path.string());
   }
+}
+
+void ResultDirectory::write_summary(const nlohmann::json& summary)
+{
+  write_text("summary.json", summary.dump(2) + "\n");
 }
 
 void ResultDirectory::commit()

@@ -25,6 +25,9 @@ public:
   std::filesystem::path file(const std::string& name,
                              const std::vector<std::string>& companions = {});
 
+  /// Writes a text file (rank 0) into the staging folder.
+  void write_text(const std::string& name, const std::string& text);
+
   /// Writes `summary.json` (rank 0) into the staging folder.
   void write_summary(const nlohmann::json& summary);
 
