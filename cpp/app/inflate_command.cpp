@@ -108,10 +108,6 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
     summary["lv_volume_closed_form_ml"]
         = GenericAnatomy::from_config(config).lv_cavity_volume() * 1e-9 * ml;
   results.write_text("pv.csv", csv.str());
-  summary["wall_time_s"]
-      = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  results.write_summary(summary);
-  results.commit();
-  spdlog::info("wrote {} in {:.1f} s", out.string(), summary["wall_time_s"].get<double>());
+  results.commit(summary, start);
 }
 } // namespace heart

@@ -81,12 +81,6 @@ void run_mesh(const Config& config, const std::filesystem::path& out,
     dolfinx::io::XDMFFile file(comm, results.file("mesh.xdmf", {"mesh.h5"}), "w");
     write_heart_model(file, model);
   }
-  summary["wall_time_s"]
-      = std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-            .count();
-  results.write_summary(summary);
-  results.commit();
-  spdlog::info("wrote {}/mesh.xdmf and summary.json in {:.1f} s", out.string(),
-               summary["wall_time_s"].get<double>());
+  results.commit(summary, start);
 }
 } // namespace heart

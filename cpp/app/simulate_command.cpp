@@ -100,10 +100,6 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   if (beat.has_cavity(1))
     summary["rv"] = ventricle_summary(last_beat, 1, dt);
   results.write_text("hemodynamics.csv", csv.str());
-  summary["wall_time_s"]
-      = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  results.write_summary(summary);
-  results.commit();
-  spdlog::info("wrote {} in {:.1f} s", out.string(), summary["wall_time_s"].get<double>());
+  results.commit(summary, start);
 }
 } // namespace heart

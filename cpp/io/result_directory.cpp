@@ -2,6 +2,7 @@
 #include "io/config.h"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <fstream>
 #include <unistd.h>
 
@@ -65,13 +66,11 @@ void ResultDirectory::write_text(const std::string& name, const std::string& tex
   }
 }
 
-void ResultDirectory::write_summary(const nlohmann::json& summary)
+void ResultDirectory::commit(nlohmann::json summary, std::chrono::steady_clock::time_point start)
 {
+  summary["wall_time_s"]
+      = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_text("summary.json", summary.dump(2) + "\n");
-}
-
-void ResultDirectory::commit()
-{
   MPI_Barrier(_comm);
   if (_rank == 0)
   {
@@ -85,5 +84,6 @@ void ResultDirectory::commit()
   }
   _committed = true;
   MPI_Barrier(_comm);
+  spdlog::info("wrote {} in {:.1f} s", _path.string(), summary["wall_time_s"].get<double>());
 }
 } // namespace heart

@@ -3,6 +3,7 @@
 // folder inside it and moved into place only by commit(), after the run has
 // succeeded: a run that fails leaves no file that looks like a result, and the
 // files of an earlier run stay untouched until the new ones replace them.
+#include <chrono>
 #include <filesystem>
 #include <mpi.h>
 #include <nlohmann/json.hpp>
@@ -28,11 +29,10 @@ public:
   /// Writes a text file (rank 0) into the staging folder.
   void write_text(const std::string& name, const std::string& text);
 
-  /// Writes `summary.json` (rank 0) into the staging folder.
-  void write_summary(const nlohmann::json& summary);
-
-  /// Collective. Moves every staged file into place, summary.json last.
-  void commit();
+  /// Collective. Adds `wall_time_s` (since `start`) to the summary, writes
+  /// it as summary.json and moves every staged file into place, summary.json
+  /// last.
+  void commit(nlohmann::json summary, std::chrono::steady_clock::time_point start);
 
 private:
   MPI_Comm _comm;
