@@ -51,6 +51,9 @@ TEST(HeartBeat, PhasesFollowEachOtherInOrderWithTheRightFlows)
     else
       EXPECT_EQ(lv.outflow, 0);
   }
+  // The beat starts at the end of filling, which may last a step or two.
+  if (!sequence.empty() and sequence.front() == Phase::filling)
+    sequence.erase(sequence.begin());
   const std::vector<Phase> expected = {Phase::isovolumetric_contraction, Phase::ejection,
                                        Phase::isovolumetric_relaxation, Phase::filling};
   EXPECT_EQ(sequence, expected);

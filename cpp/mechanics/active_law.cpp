@@ -64,6 +64,16 @@ ActiveLaw::fibre_stress(std::shared_ptr<const fem::Function<double>> u, double d
   return evaluate(stress_output, u, dt);
 }
 
+void ActiveLaw::relax(std::shared_ptr<const fem::Function<double>> u)
+{
+  for (auto* f : {&kc, &tauc, &ec_rate})
+    (*f)->x()->set(0);
+  // With no active stress, e_c = e_1D is the law's steady state; the e_c
+  // expression with mu / dt -> 0 (a step of 1e6 s) evaluates it.
+  const auto e = evaluate(ec_output, u, 1e6);
+  std::copy(e->x()->array().begin(), e->x()->array().end(), ec->x()->mutable_array().begin());
+}
+
 void ActiveLaw::advance(std::shared_ptr<const fem::Function<double>> u, double dt)
 {
   const auto kc_new = evaluate(kc_output, u, dt), tauc_new = evaluate(tauc_output, u, dt),

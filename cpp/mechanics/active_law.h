@@ -30,6 +30,11 @@ public:
   /// sigma_1D (Pa).
   std::shared_ptr<dolfinx::fem::Function<double>> kc, tauc, ec, ec_rate, stress;
 
+  /// The relaxed state at the displacement u: no active stiffness or stress,
+  /// the contractile element at the fibre strain, at rest. (The state of
+  /// the muscle before the beat, after a passive preload.)
+  void relax(std::shared_ptr<const dolfinx::fem::Function<double>> u);
+
   /// Advances the state over dt for the displacement u (P1 or P2) at the end
   /// of the step.
   void advance(std::shared_ptr<const dolfinx::fem::Function<double>> u, double dt);

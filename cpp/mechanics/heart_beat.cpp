@@ -127,6 +127,7 @@ int HeartBeat::preload(const Config& config)
   for (auto* f : {_problem->u.get(), _u_prev.get()})
     std::copy(quasi_static.u->x()->array().begin(), quasi_static.u->x()->array().end(),
               f->x()->mutable_array().begin());
+  _law->relax(_problem->u);
   const Volumes v = _volumes->measure();
   _state[0].volume = v.lv_cavity;
   _state[1].volume = v.rv_cavity;
