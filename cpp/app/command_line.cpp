@@ -44,8 +44,8 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
   if (rank != 0)
     spdlog::set_level(spdlog::level::off);
 
-  CLI::App app{"heart: generic heart models, electromechanics and estimation "
-               "of contractility (Sermesant et al. 2006)"};
+  CLI::App app{"heart: a generic heart model and its electromechanics, after "
+               "Sermesant et al. 2006 (the estimation of contractility is to come)"};
   app.require_subcommand(1);
 
   RunOptions mesh_options, config_options;
