@@ -48,7 +48,8 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
   motion.write_function(u_out, 0.0);
 
   constexpr double ml = 1e6, kpa = 1e-3;
-  const Volumes v0 = measure_volumes(model, problem.u);
+  const CavityVolumes volumes(model, problem.u);
+  const Volumes v0 = volumes.measure();
   nlohmann::json steps = nlohmann::json::array();
   std::ostringstream csv;
   csv << "step,load_factor,lv_pressure_kpa,rv_pressure_kpa,lv_volume_ml,rv_volume_ml,"
@@ -75,7 +76,7 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
              config.real("solver.min_step_fraction"),
              [&](const ConvergedStep& s)
              {
-               const Volumes v = measure_volumes(model, problem.u);
+               const Volumes v = volumes.measure();
                record(++step, s.load_factor, s.loads, v, s.newton_iterations);
                spdlog::info("step {}: LV {:.3f} kPa, RV {:.3f} kPa -> LV {:.2f} ml, RV {:.2f} ml "
                             "({} Newton iterations)",

@@ -70,8 +70,7 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
   }
 
   // The dynamic problem reads u_prev and v_prev, which live on its own space.
-  MechanicsProblem probe(model, _parameters);
-  auto V = std::const_pointer_cast<fem::FunctionSpace>(probe.space());
+  auto V = displacement_space(model, _parameters.degree);
   _u_prev = std::make_shared<fem::Function<double>>(V);
   _v_prev = std::make_shared<fem::Function<double>>(V);
   const DynamicTerms dynamic = {_u_prev, _v_prev, _law.get()};

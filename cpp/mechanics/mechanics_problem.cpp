@@ -82,7 +82,7 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
     : _model(model), _degree(p.degree), _law(p.law)
 {
   const GeneratedForms g = generated(p.degree, p.law);
-  _V = std::make_shared<fem::FunctionSpace>(fem::create_functionspace(g.space, "u", model.mesh));
+  _V = displacement_space(model, p.degree);
   u = std::make_shared<fem::Function<double>>(_V);
   u->name = "displacement";
   active_tension = std::make_shared<fem::Function<double>>(dg0_space(model.mesh, 1));
@@ -166,6 +166,13 @@ std::shared_ptr<fem::Function<double>> MechanicsProblem::first_piola_stress() co
   auto P = std::make_shared<fem::Function<double>>(dg0_space(_model.mesh, 9));
   P->interpolate(fem::create_expression<double>(*g.P, w, c, _model.mesh));
   return P;
+}
+
+std::shared_ptr<fem::FunctionSpace> displacement_space(const HeartModel& model, int degree)
+{
+  // Every law of a degree has the same space.
+  return std::make_shared<fem::FunctionSpace>(
+      fem::create_functionspace(generated(degree, "mooney-rivlin").space, "u", model.mesh));
 }
 
 std::vector<std::shared_ptr<const fem::DirichletBC<double>>>

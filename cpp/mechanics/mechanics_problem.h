@@ -81,6 +81,10 @@ private:
   std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<double>>> _bcs;
 };
 
+/// The displacement space of the mechanics forms of this degree (1 or 2).
+std::shared_ptr<dolfinx::fem::FunctionSpace> displacement_space(const HeartModel& model,
+                                                                int degree);
+
 /// The base condition of [boundary] base: "fixed" (all components) or
 /// "sliding" (the component along the base normal, which must be z).
 std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<double>>>
