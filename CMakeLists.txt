@@ -49,6 +49,9 @@ foreach(file ${FORM_FILES})
     COMMENT "FFCx: ${name}" VERBATIM)
   list(APPEND FORM_SOURCES ${FORM_DIR}/${name}.c)
 endforeach()
+# The kernels repeat pow(J, -2/3) and its kin many times; without errno the
+# compiler may evaluate each once.
+set_source_files_properties(${FORM_SOURCES} PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 
 file(GLOB_RECURSE LIBRARY_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/cpp/*.cpp)

@@ -18,7 +18,12 @@ from ufl import (Coefficient, Constant, FacetNormal, FiniteElement,
                  exp, grad, gt, inner, inv, outer, tetrahedron, tr, variable)
 
 DEGREE = 1
-QUADRATURE = 2 * DEGREE  # exact for the P1 linear terms; P2 quadratic terms
+# Quadrature degrees. With P1 displacements and DG0 fibres and active state,
+# the stress is constant in a cell, so one point integrates the stress terms
+# exactly; mass, spring and facet terms are products of two fields of the
+# displacement's degree.
+STRESS_QUADRATURE = 1 if DEGREE == 1 else 2 * DEGREE
+QUADRATURE = 2 * DEGREE
 
 domain = Mesh(VectorElement("Lagrange", tetrahedron, 1))
 V = FunctionSpace(domain, VectorElement("Lagrange", tetrahedron, DEGREE))
@@ -87,7 +92,7 @@ def residual(P):
     metadata = {"quadrature_degree": QUADRATURE}
     follower = J * inv(F).T * N
     in_plane = u - inner(u, base_normal) * base_normal
-    return (inner(P, grad(v)) * dx(metadata=metadata)
+    return (inner(P, grad(v)) * dx(metadata={"quadrature_degree": STRESS_QUADRATURE})
             + lv_pressure * inner(follower, v) * ds(LV_ENDOCARDIUM, metadata=metadata)
             + rv_pressure * inner(follower, v) * ds(RV_ENDOCARDIUM, metadata=metadata)
             + epi_spring * inner(u, v) * ds(EPICARDIUM, metadata=metadata)
@@ -98,7 +103,7 @@ def residual(P):
 # eq. 1, DESIGN 4.1), per cell. With |u|+ = max(u, 0):
 #   dk_c/dt   = -(alpha |de_c/dt| + |u|) k_c   + k_0 |u|+
 #   dtau_c/dt =  k_c de_c/dt - (alpha |de_c/dt| + |u|) tau_c + sigma_0 |u|+
-#   sigma_c   =  tau_c + mu de_c/dt,   e_1D = f0.E f0 = e_c + e_s,
+#   sigma_c   =  tau_c + mu de_c/dt + k_c xi_0,   e_1D = f0.E f0 = e_c + e_s,
 #   sigma_1D  =  E_s e_s = sigma_c.
 # Backward Euler with the absolute values frozen at the previous step leaves
 # relations linear in the new e_c, solved in closed form, so that sigma_1D is
@@ -110,7 +115,7 @@ sigma0 = Coefficient(Q0)          # contractility (Pa)
 k0 = Coefficient(Q0)              # maximal active stiffness (Pa)
 kc_prev, tauc_prev = Coefficient(Q0), Coefficient(Q0)
 ec_prev, ec_rate_prev = Coefficient(Q0), Coefficient(Q0)
-alpha, mu_active = Constant(domain), Constant(domain)
+alpha, mu_active, xi0 = Constant(domain), Constant(domain), Constant(domain)
 series_compliance, dt = Constant(domain), Constant(domain)
 
 
@@ -120,15 +125,17 @@ def bcs_law():
     D = 1 + dt * (alpha * abs(ec_rate_prev) + abs(activation))
     kc = (kc_prev + dt * k0 * u_plus) / D
     # tau_c = (tauc_prev + kc (e_c - ec_prev) + dt sigma0 u+) / D, and
-    # e_1D - e_c = series_compliance (tau_c + mu (e_c - ec_prev) / dt):
+    # e_1D - e_c = series_compliance (tau_c + mu (e_c - ec_prev) / dt + kc xi0):
     e1D = inner(f0, E * f0)
-    rest = (tauc_prev - kc * ec_prev + dt * sigma0 * u_plus) / D - mu_active * ec_prev / dt
+    rest = ((tauc_prev - kc * ec_prev + dt * sigma0 * u_plus) / D - mu_active * ec_prev / dt
+            + kc * xi0)
     ec = (e1D - series_compliance * rest) / (1 + series_compliance * (kc / D + mu_active / dt))
     tauc = (tauc_prev + kc * (ec - ec_prev) + dt * sigma0 * u_plus) / D
-    return kc, tauc, ec, tauc + mu_active * (ec - ec_prev) / dt
+    return kc, tauc, ec, tauc + mu_active * (ec - ec_prev) / dt + kc * xi0
 
 
 kc_new, tauc_new, ec_new, sigma_1D = bcs_law()
+fibre_strain = inner(f0, E * f0)
 
 # The heart beat: the same residual plus inertia, the viscous pseudo-potential
 # W_v = eta/2 tr(Edot^2) and damped springs, with sigma_1D as the active
@@ -156,6 +163,18 @@ def pressure_load(tag):
     return inner(J * inv(F).T * FacetNormal(domain), v) * ds(tag, metadata={"quadrature_degree": QUADRATURE})
 
 
+def mechanical_energy(W):
+    """Elastic (passive law, penalty, springs) plus kinetic energy of the
+    displacement u moving with velocity v_state (J)."""
+    in_plane = u - inner(u, base_normal) * base_normal
+    metadata = {"quadrature_degree": QUADRATURE}
+    return ((W + kappa / 2 * (J - 1)**2) * dx(metadata={"quadrature_degree": STRESS_QUADRATURE})
+            + rho / 2 * inner(v_state, v_state) * dx(metadata=metadata)
+            + epi_spring / 2 * inner(u, u) * ds(EPICARDIUM, metadata=metadata)
+            + base_spring / 2 * inner(in_plane, in_plane) * ds(BASE, metadata=metadata))
+
+
+v_state = Coefficient(V)
 lv_pressure_load = pressure_load(LV_ENDOCARDIUM)
 rv_pressure_load = pressure_load(RV_ENDOCARDIUM)
 
@@ -177,11 +196,17 @@ Jdyn_mooney_rivlin = derivative(Rdyn_mooney_rivlin, u, du)
 Jdyn_guccione = derivative(Rdyn_guccione, u, du)
 Jdyn_holzapfel_ogden = derivative(Rdyn_holzapfel_ogden, u, du)
 
+energy_mooney_rivlin = mechanical_energy(mooney_rivlin())
+energy_guccione = mechanical_energy(guccione())
+energy_holzapfel_ogden = mechanical_energy(holzapfel_ogden())
+
 forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
          R_holzapfel_ogden, J_holzapfel_ogden,
          Rdyn_mooney_rivlin, Jdyn_mooney_rivlin, Rdyn_guccione, Jdyn_guccione,
-         Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, lv_pressure_load, rv_pressure_load]
+         Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, lv_pressure_load, rv_pressure_load,
+         energy_mooney_rivlin, energy_guccione, energy_holzapfel_ogden]
 centroid = [[0.25, 0.25, 0.25]]
 expressions = [(P_mooney_rivlin, centroid), (P_guccione, centroid),
                (P_holzapfel_ogden, centroid), (kc_new, centroid),
-               (tauc_new, centroid), (ec_new, centroid), (sigma_1D, centroid)]
+               (tauc_new, centroid), (ec_new, centroid), (sigma_1D, centroid),
+               (fibre_strain, centroid)]

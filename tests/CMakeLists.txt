@@ -19,11 +19,12 @@ target_link_libraries(mechanics_tests PRIVATE heartlib GTest::gtest)
 add_test(NAME mechanics COMMAND mechanics_tests)
 add_test(NAME mechanics_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:mechanics_tests>)
 
-# A heart beat, serial and on two ranks.
+# Heart beats, serial and on two ranks (the time convergence study serially).
 add_executable(heart_beat_tests test_main.cpp test_heart_beat.cpp)
 target_link_libraries(heart_beat_tests PRIVATE heartlib GTest::gtest)
 add_test(NAME heart_beat COMMAND heart_beat_tests)
-add_test(NAME heart_beat_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_beat_tests>)
+add_test(NAME heart_beat_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_beat_tests>
+                                      --gtest_filter=-TimeConvergence.*)
 
 # The command line: bad input, and the same figures serial and on two ranks.
 add_test(NAME cli_bad_input
@@ -37,7 +38,7 @@ add_test(NAME inflate_serial_vs_mpi2
 add_test(NAME simulate_serial_vs_mpi2
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serial_vs_mpi.py
                  $<TARGET_FILE:heart> simulate --set geometry.kind=lv --set mesh.size_mm=9
-                 --set time.period_ms=400)
+                 --set time.period_ms=400 --set time.beats=2)
 set_tests_properties(heart_model_mpi2 mechanics_mpi2 heart_beat_mpi2 mesh_serial_vs_mpi2
                      inflate_serial_vs_mpi2 simulate_serial_vs_mpi2 PROPERTIES
                      PROCESSORS 2 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")

@@ -48,6 +48,20 @@ expect_error missing_mesh 2 "absent.xdmf" inflate --mesh "$work/absent.xdmf"
 expect_error corrupt_mesh 2 "corrupt.toml" inflate --mesh "$work/corrupt.toml"
 expect_error unreachable_pressure 1 "did not converge" inflate --set geometry.kind=lv \
   --set mesh.size_mm=9 --set load.lv_pressure_kpa=80 --set load.steps=2 --set solver.min_step_fraction=0.1
+coarse=(--set geometry.kind=lv --set mesh.size_mm=9)
+printf 'x_mm,y_mm,z_mm,t_ms\n1,2,abc,4\n' >"$work/times.csv"
+printf 't,u\n0,1\n0.8,1\n' >"$work/input.csv"
+printf 't_s,p_lv_kpa\n0,1\n0.5,1\n' >"$work/short.csv"
+expect_error missing_pressure_file 2 "circulation.pressure_file" simulate "${coarse[@]}" \
+  --set circulation.mode=prescribed --set circulation.pressure_file="$work/absent.csv"
+expect_error pressures_short_of_the_beat 2 "cover the beat" simulate "${coarse[@]}" \
+  --set circulation.mode=prescribed --set circulation.pressure_file="$work/short.csv"
+expect_error activation_time_not_a_number 2 "'abc' in column 'z_mm' is not a number" simulate \
+  "${coarse[@]}" --set activation.kind=times_file --set activation.times_file="$work/times.csv"
+expect_error input_without_its_columns 2 "no column 't_s'" simulate "${coarse[@]}" \
+  --set activation.kind=input_file --set activation.input_file="$work/input.csv"
+expect_error beat_newton_fails 1 "did not converge" simulate "${coarse[@]}" \
+  --set solver.max_iterations=1 --set time.max_halvings=0
 if [[ $(id -u) -ne 0 ]]; then # root reads any file
   expect_error unreadable_config 2 "unreadable.toml" mesh --config "$work/unreadable.toml"
 fi

@@ -8,7 +8,7 @@ import subprocess
 import sys
 import tempfile
 
-IGNORED = {"wall_time_s"}
+IGNORED = {"wall_time_s", "time_split_s"}  # timings
 RTOL = 1e-8
 
 

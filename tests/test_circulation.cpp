@@ -14,46 +14,48 @@ const CirculationParameters systemic = {1.15e6 * 1e3, 0.05e6 * 1e3, 1.1e-9, 1e3,
 
 TEST(Circulation, WithoutFlowTheArteryDecaysWithTimeConstantRpC)
 {
-  Circulation c(systemic, 10e3);
+  const Circulation c(systemic);
   const double tau = systemic.R_p * systemic.C, dt = 5e-3;
+  double P_d = 10e3;
   for (int n = 1; n <= 160; ++n)
   {
-    c.advance(0, dt);
+    P_d = c.distal_pressure(0, P_d, dt);
     const double exact = systemic.P_sv + (10e3 - systemic.P_sv) * std::exp(-n * dt / tau);
-    ASSERT_NEAR(c.distal_pressure() / exact, 1, 1e-12) << n;
+    ASSERT_NEAR(P_d / exact, 1, 1e-12) << n;
   }
 }
 
 TEST(Circulation, SteadyOutflowGivesPsvPlusRpPlusRcTimesQ)
 {
-  Circulation c(systemic, 10e3);
+  const Circulation c(systemic);
   const double Q = 300e-6, dt = 5e-3; // 300 ml/s
+  double P_d = 10e3;
   for (int n = 0; n < 20000; ++n)
-    c.advance(Q, dt);
-  EXPECT_NEAR(c.arterial_pressure(Q, dt) / (systemic.P_sv + (systemic.R_p + systemic.R_c) * Q), 1,
+    P_d = c.distal_pressure(Q, P_d, dt);
+  EXPECT_NEAR(c.arterial_pressure(Q, P_d, dt) / (systemic.P_sv + (systemic.R_p + systemic.R_c) * Q), 1,
               1e-10);
 }
 
 TEST(Circulation, ValvesOpenOnlyPastTheirPressuresWithTheRightFlowSigns)
 {
-  const Circulation c(systemic, 10e3);
-  const double dt = 5e-3;
-  const double a = c.arterial_pressure(0, dt); // arterial pressure at zero flow
+  const Circulation c(systemic);
+  const double dt = 5e-3, P_d = 10e3;
+  const double a = c.arterial_pressure(0, P_d, dt); // arterial pressure at zero flow
   // Both valves closed between the atrial and the arterial pressure.
   for (double P : {systemic.P_at, 0.5 * (systemic.P_at + a), a})
-    EXPECT_EQ(c.outflow(P, dt).Q, 0) << P;
+    EXPECT_EQ(c.outflow(P, P_d, dt).Q, 0) << P;
   // Ejection: positive outflow, consistent with the artery it raises.
-  const Outflow e = c.outflow(a + 2e3, dt);
+  const Outflow e = c.outflow(a + 2e3, P_d, dt);
   EXPECT_GT(e.Q, 0);
-  EXPECT_NEAR(e.Q, systemic.K * (a + 2e3 - c.arterial_pressure(e.Q, dt)), 1e-12 * e.Q);
+  EXPECT_NEAR(e.Q, systemic.K * (a + 2e3 - c.arterial_pressure(e.Q, P_d, dt)), 1e-12 * e.Q);
   // Filling: negative outflow, from the atrium.
-  const Outflow f = c.outflow(systemic.P_at - 500, dt);
+  const Outflow f = c.outflow(systemic.P_at - 500, P_d, dt);
   EXPECT_NEAR(f.Q, -systemic.K * 500, 1e-15);
   // dQ/dP against a central difference, in each regime.
   for (double P : {a + 2e3, systemic.P_at - 500, 0.5 * (systemic.P_at + a)})
   {
     const double h = 1e-3;
-    const double fd = (c.outflow(P + h, dt).Q - c.outflow(P - h, dt).Q) / (2 * h);
-    EXPECT_NEAR(c.outflow(P, dt).dQ_dP, fd, 1e-9 * std::max(1.0, std::abs(fd)) + 1e-15);
+    const double fd = (c.outflow(P + h, P_d, dt).Q - c.outflow(P - h, P_d, dt).Q) / (2 * h);
+    EXPECT_NEAR(c.outflow(P, P_d, dt).dQ_dP, fd, 1e-9 * std::max(1.0, std::abs(fd)) + 1e-15);
   }
 }

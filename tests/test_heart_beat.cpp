@@ -1,37 +1,113 @@
-// A heart beat of a coarse LV: the phases come out of the coupling in the
-// right order, flows have the right signs, and the cavity volume balances
-// the outflow. Collective: runs serially and on two ranks.
+// Heart beats of a coarse LV: the phases come out of the coupling in the
+// right order, flows have the right signs, the cavity volume balances the
+// outflow, prescribed pressures reproduce a coupled beat, a released heart
+// never gains energy, and the scheme converges at first order in time.
+// Collective: runs serially and on two ranks.
+#include "activation/activation.h"
+#include "geometry/boundary_tags.h"
+#include "geometry/landmarks.h"
 #include "mechanics/heart_beat.h"
 
 #include <cmath>
+#include <dolfinx/common/IndexMap.h>
+#include <dolfinx/mesh/utils.h>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
 #include <gtest/gtest.h>
+#include <numeric>
+#include <unistd.h>
 
 using namespace heart;
 
 namespace
 {
+constexpr double kpa = 1e3;
+
+HeartModel coarse_lv(const Config& config, MPI_Comm comm = MPI_COMM_WORLD)
+{
+  return build_heart_model(comm, GenericAnatomy::from_config(config), 9, 70, -70);
+}
+
+/// A file with this text that every rank of `comm` sees, removed at the end.
+class SharedFile
+{
+public:
+  SharedFile(MPI_Comm comm, const std::string& text) : _comm(comm)
+  {
+    int rank;
+    MPI_Comm_rank(comm, &rank);
+    static int count = 0;
+    long id = rank == 0 ? long(getpid()) * 1000 + count++ : 0;
+    MPI_Bcast(&id, 1, MPI_LONG, 0, comm);
+    path = (std::filesystem::temp_directory_path() / fmt::format("heart-test-{}.csv", id)).string();
+    if (rank == 0)
+      std::ofstream(path) << text;
+    MPI_Barrier(comm);
+  }
+  ~SharedFile()
+  {
+    MPI_Barrier(_comm);
+    int rank;
+    MPI_Comm_rank(_comm, &rank);
+    if (rank == 0)
+      std::filesystem::remove(path);
+  }
+  std::string path;
+
+private:
+  MPI_Comm _comm;
+};
+
+/// The states of `steps` steps of dt after the preload (cavity figures
+/// only), and the preloaded state's.
 struct Beat
 {
-  std::vector<StepReport> steps;
-  double start_volume, dt;
+  std::vector<BeatState> steps;
+  BeatState start;
+  double dt;
 };
+
+Beat run(const Config& config, int steps, double dt)
+{
+  // Plain data out, so that no DOLFINx object outlives MPI.
+  const HeartModel model = coarse_lv(config);
+  HeartBeat heart(model, config);
+  Beat b{{}, heart.preload(config), dt};
+  BeatState state = b.start;
+  for (int n = 0; n < steps; ++n)
+  {
+    state = heart.advance(state, dt);
+    b.steps.push_back(state);
+    b.steps.back().u.clear();
+    b.steps.back().v.clear();
+  }
+  return b;
+}
 
 const Beat& coarse_lv_beat()
 {
-  static Beat beat = []
-  {
-    const Config config = Config::load(std::nullopt, {"geometry.kind=lv"});
-    // Plain data out, so that no DOLFINx object outlives MPI.
-    const HeartModel model = build_heart_model(
-        MPI_COMM_WORLD, GenericAnatomy::from_config(config), 9, 70, -70);
-    HeartBeat heart(model, config);
-    heart.preload(config);
-    Beat b{{}, heart.state()[0].volume, 0.005};
-    for (int n = 0; n < 160; ++n)
-      b.steps.push_back(heart.advance(b.dt));
-    return b;
-  }();
+  static const Beat beat = run(Config::load(std::nullopt, {"geometry.kind=lv"}), 160, 0.005);
   return beat;
+}
+
+double ejection_fraction(const Beat& beat)
+{
+  double edv = 0, esv = 1e300;
+  for (const BeatState& s : beat.steps)
+  {
+    edv = std::max(edv, s.cavity[0].volume);
+    esv = std::min(esv, s.cavity[0].volume);
+  }
+  return (edv - esv) / edv;
+}
+
+double peak_pressure(const Beat& beat)
+{
+  double peak = 0;
+  for (const BeatState& s : beat.steps)
+    peak = std::max(peak, s.cavity[0].pressure);
+  return peak;
 }
 } // namespace
 
@@ -39,7 +115,7 @@ TEST(HeartBeat, PhasesFollowEachOtherInOrderWithTheRightFlows)
 {
   const Beat& beat = coarse_lv_beat();
   std::vector<Phase> sequence;
-  for (const StepReport& s : beat.steps)
+  for (const BeatState& s : beat.steps)
   {
     const CavityState& lv = s.cavity[0];
     if (sequence.empty() or sequence.back() != lv.phase)
@@ -62,10 +138,10 @@ TEST(HeartBeat, PhasesFollowEachOtherInOrderWithTheRightFlows)
 TEST(HeartBeat, VolumeBalancesTheOutflowAndIsHeldWhileTheValvesAreClosed)
 {
   const Beat& beat = coarse_lv_beat();
-  double volume = beat.start_volume, edv = 0;
-  for (const StepReport& s : beat.steps)
+  double volume = beat.start.cavity[0].volume, edv = 0;
+  for (const BeatState& s : beat.steps)
     edv = std::max(edv, s.cavity[0].volume);
-  for (const StepReport& s : beat.steps)
+  for (const BeatState& s : beat.steps)
   {
     const CavityState& lv = s.cavity[0];
     // V_(n+1) = V_n - dt Q: the balance Newton solves, to its tolerance.
@@ -81,7 +157,7 @@ TEST(HeartBeat, EjectionPressureSitsOnTheArteryAndContractionEjectsBlood)
   const Beat& beat = coarse_lv_beat();
   double edv = 0, esv = 1e300, peak = 0;
   const double K = Config().real("circulation.valve_conductance_ml_per_s_per_kpa") * 1e-6 / 1e3;
-  for (const StepReport& s : beat.steps)
+  for (const BeatState& s : beat.steps)
   {
     const CavityState& lv = s.cavity[0];
     edv = std::max(edv, lv.volume);
@@ -92,4 +168,132 @@ TEST(HeartBeat, EjectionPressureSitsOnTheArteryAndContractionEjectsBlood)
   }
   EXPECT_GT((edv - esv) / edv, 0.3);
   EXPECT_GT(peak, 11e3); // above the aortic pressure it starts from
+}
+
+// The coupled beat's own pressures, prescribed at its step times, give back
+// its volumes: the prescribed mode solves the same mechanics, and the
+// coupling adds nothing but the pressure.
+TEST(HeartBeat, PrescribedPressuresOfACoupledBeatGiveItsVolumes)
+{
+  const Beat& coupled = coarse_lv_beat();
+  std::string csv = fmt::format("t_s,p_lv_kpa\n0,{:.17g}\n", coupled.start.cavity[0].pressure / kpa);
+  for (std::size_t n = 0; n < coupled.steps.size(); ++n)
+    csv += fmt::format("{:.17g},{:.17g}\n", (n + 1) * coupled.dt, coupled.steps[n].cavity[0].pressure / kpa);
+  const SharedFile file(MPI_COMM_WORLD, csv);
+  const Beat prescribed
+      = run(Config::load(std::nullopt, {"geometry.kind=lv", "circulation.mode=prescribed",
+                                        "circulation.pressure_file=" + file.path}),
+            coupled.steps.size(), coupled.dt);
+  const double edv = coupled.start.cavity[0].volume;
+  for (std::size_t n = 0; n < coupled.steps.size(); ++n)
+  {
+    EXPECT_NEAR(prescribed.steps[n].cavity[0].pressure / coupled.steps[n].cavity[0].pressure, 1, 1e-12);
+    EXPECT_NEAR(prescribed.steps[n].cavity[0].volume, coupled.steps[n].cavity[0].volume, 1e-8 * edv)
+        << n;
+  }
+}
+
+// With no activation and no pressure, the heart preloaded to 2 kPa and then
+// released oscillates. Its elastic plus kinetic energy never grows. Without
+// viscosity it still falls, by the dissipation of backward Euler, which
+// shrinks with the step; with the viscosity eta it decays.
+TEST(HeartBeat, ReleasedPrestretchedHeartNeverGainsEnergy)
+{
+  const SharedFile pressure(MPI_COMM_WORLD, "t_s,p_lv_kpa\n0,2\n0.0001,0\n0.2,0\n");
+  const SharedFile input(MPI_COMM_WORLD, "t_s,u_per_s\n0,-20\n0.2,-20\n");
+  // Energy every 1 ms over 50 ms: without viscosity at dt = 1 and 0.5 ms,
+  // and with it at dt = 1 ms.
+  const auto released = [&](const char* eta, int substeps)
+  {
+    const Config config = Config::load(
+        std::nullopt, {"geometry.kind=lv", "time.period_ms=200", "circulation.mode=prescribed",
+                       "circulation.pressure_file=" + pressure.path, "activation.kind=input_file",
+                       "activation.input_file=" + input.path, "active.series_modulus_kpa=0",
+                       "active.mu_kpa_s=0", std::string("material.eta_kpa_s=") + eta});
+    const HeartModel model = coarse_lv(config);
+    HeartBeat heart(model, config);
+    BeatState state = heart.preload(config);
+    std::vector<double> energy = {heart.mechanical_energy(state)};
+    double kinetic = 0;
+    for (int n = 0; n < 50 * substeps; ++n)
+    {
+      state = heart.advance(state, 0.001 / substeps);
+      const double e = heart.mechanical_energy(state);
+      EXPECT_LE(e, energy.back() * (1 + 1e-9)) << eta << " " << substeps << " " << n;
+      BeatState at_rest = state;
+      std::fill(at_rest.v.begin(), at_rest.v.end(), 0.0);
+      kinetic = std::max(kinetic, e - heart.mechanical_energy(at_rest));
+      if ((n + 1) % substeps == 0)
+        energy.push_back(e);
+    }
+    EXPECT_GT(kinetic, 0.01 * energy.front()) << "the released heart moves";
+    return energy;
+  };
+  const std::vector<double> coarse = released("0", 1), fine = released("0", 2),
+                            damped = released("0.6", 1);
+  for (int ms : {5, 10, 20})
+    EXPECT_GT(fine[ms], coarse[ms]) << ms << " ms";
+  EXPECT_LT(damped.back(), 0.05 * damped.front());
+}
+
+// Backward Euler is first order: each halving of dt halves the change in the
+// ejection fraction and the peak pressure, and from 5 ms to 2.5 ms they
+// change by less than 1 %.
+TEST(TimeConvergence, HalvingTheStepChangesEjectionFractionAndPeakPressureAtFirstOrder)
+{
+  const Config config = Config::load(std::nullopt, {"geometry.kind=lv"});
+  double ef[3], peak[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    const double dt = 0.005 / (1 << k);
+    const Beat beat = run(config, 160 << k, dt);
+    ef[k] = ejection_fraction(beat);
+    peak[k] = peak_pressure(beat);
+  }
+  EXPECT_LT(std::abs(ef[1] / ef[0] - 1), 0.01);
+  EXPECT_LT(std::abs(peak[1] / peak[0] - 1), 0.01);
+  EXPECT_NEAR((ef[1] - ef[0]) / (ef[2] - ef[1]), 2, 0.3);
+  EXPECT_NEAR((peak[1] - peak[0]) / (peak[2] - peak[1]), 2, 0.3);
+}
+
+// The electrical input from activation times in a file, at the cells' own
+// centroids, is the plane wave's; a uniform input is the file's curve,
+// linear between rows and repeated every beat. Per rank, on its own mesh.
+TEST(Activation, TimesFileAndUniformInputAreTheirClosedForms)
+{
+  const Config wave = Config::load(std::nullopt, {"geometry.kind=lv"});
+  const HeartModel model = coarse_lv(wave, MPI_COMM_SELF);
+  const auto map = model.mesh->topology().index_map(3);
+  std::vector<std::int32_t> cells(map->size_local());
+  std::iota(cells.begin(), cells.end(), 0);
+  const std::vector<double> x = dolfinx::mesh::compute_midpoints(*model.mesh, 3, cells);
+  const double apex = lowest_point(model, tags::epicardium)[2];
+  std::string csv = "x_mm,y_mm,z_mm,t_ms\n";
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    csv += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g}\n", x[3 * c] * 1e3, x[3 * c + 1] * 1e3,
+                       x[3 * c + 2] * 1e3, (x[3 * c + 2] - apex) / 3.0 * 1e3);
+  const SharedFile times(MPI_COMM_SELF, csv);
+  const SharedFile input(MPI_COMM_SELF, "t_s,u_per_s\n0,-10\n0.4,30\n0.8,-10\n");
+  const Activation plane(wave, model);
+  const Activation from_file(Config::load(std::nullopt, {"geometry.kind=lv", "activation.kind=times_file",
+                                                         "activation.times_file=" + times.path}),
+                             model);
+  const Activation uniform(Config::load(std::nullopt, {"geometry.kind=lv", "activation.kind=input_file",
+                                                       "activation.input_file=" + input.path}),
+                           model);
+  dolfinx::fem::Function<double> a(dg0_space(model.mesh, 1)), b(dg0_space(model.mesh, 1));
+  for (double t : {0.0, 0.01, 0.02, 0.05, 0.31, 0.9})
+  {
+    plane.fill(a, t);
+    from_file.fill(b, t);
+    for (std::size_t i = 0; i < a.x()->array().size(); ++i)
+      ASSERT_NEAR(b.x()->array()[i], a.x()->array()[i], 1e-9 * (1 + std::abs(a.x()->array()[i])))
+          << t;
+  }
+  for (auto [t, u] : {std::pair{0.1, 0.0}, {0.4, 30.0}, {0.7, 0.0}, {0.9, 0.0}, {1.2, 30.0}})
+  {
+    uniform.fill(a, t);
+    for (double value : a.x()->array())
+      ASSERT_NEAR(value, u, 1e-12) << t;
+  }
 }

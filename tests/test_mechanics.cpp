@@ -175,20 +175,21 @@ TEST_P(HomogeneousCube, StressMatchesTheClosedForm)
 INSTANTIATE_TEST_SUITE_P(EveryLaw, HomogeneousCube,
                          ::testing::Values("mooney-rivlin", "guccione", "holzapfel-ogden"));
 
-class JacobianTaylorTest : public ::testing::TestWithParam<std::string>
+class JacobianTaylorTest : public ::testing::TestWithParam<std::tuple<std::string, bool>>
 {
 };
 
 // |R(u + e du) - R(u) - e J(u) du| must fall as e^2: the Newton matrix is the
-// exact derivative of the residual, follower pressure and springs included.
+// exact derivative of the residual, follower pressure, springs and (in a
+// time step) the active fibre stress included.
 TEST_P(JacobianTaylorTest, RemainderIsSecondOrder)
 {
+  const auto [law, dynamic] = GetParam();
   const HeartModel m = coarse_lv(9);
   MechanicsParameters parameters = MechanicsParameters::from_config(Config());
-  parameters.law = GetParam();
+  parameters.law = law;
   parameters.constants["epi_spring"] = 1e5;
-  MechanicsProblem problem(m, parameters);
-  apply_loads(problem, {1.5 * kpa, 0, 10 * kpa}, 1);
+  parameters.constants["epi_damping"] = 1e3;
   const auto smooth = [](double a, double b, double c)
   {
     return [=](auto&& x) -> xt::xarray<double>
@@ -203,6 +204,23 @@ TEST_P(JacobianTaylorTest, RemainderIsSecondOrder)
       return v;
     };
   };
+  // The time step of a beat: the previous displacement and velocity, and an
+  // active law mid-contraction with the series element.
+  auto W = displacement_space(m, parameters.degree);
+  auto u_prev = std::make_shared<fem::Function<double>>(W),
+       v_prev = std::make_shared<fem::Function<double>>(W);
+  u_prev->interpolate(smooth(0.0005, 0.0001, 0.08));
+  v_prev->interpolate(smooth(0.01, -0.02, 0.3));
+  ActiveLaw active(m, {1.0, 200.0, 1 / 5e6, 0.02});
+  for (auto [f, value] : {std::pair{active.activation, 20.0}, {active.sigma0, 120 * kpa},
+                          {active.k0, 60 * kpa}, {active.kc, 30 * kpa}, {active.tauc, 40 * kpa},
+                          {active.ec, -0.01}, {active.ec_rate, 0.5}})
+    f->x()->set(value);
+  const DynamicTerms terms = {u_prev, v_prev, &active};
+  MechanicsProblem problem(m, parameters, dynamic ? &terms : nullptr);
+  if (dynamic)
+    problem.set("dt", 5e-3);
+  apply_loads(problem, {1.5 * kpa, 0, 10 * kpa}, 1);
   // A 10 % dilatation with a ripple of a few percent: large strains, and
   // every fibre and sheet in tension, away from the tension-only switch of
   // Holzapfel-Ogden where the residual is only once differentiable.
@@ -214,7 +232,7 @@ TEST_P(JacobianTaylorTest, RemainderIsSecondOrder)
   la::Vector<double> r0(V.dofmap()->index_map, 3), r(V.dofmap()->index_map, 3),
       jd(V.dofmap()->index_map, 3);
   problem.residual(r0);
-  la::petsc::Matrix A(problem.create_matrix(), false);
+  la::petsc::Matrix A(problem.create_matrix("aij"), false);
   problem.jacobian(A.mat());
   la::petsc::Vector d_petsc(la::petsc::create_vector_wrap(*direction.x()), false);
   la::petsc::Vector jd_petsc(la::petsc::create_vector_wrap(jd), false);
@@ -235,11 +253,15 @@ TEST_P(JacobianTaylorTest, RemainderIsSecondOrder)
     remainder.push_back(la::norm(r));
   }
   for (std::size_t k = 1; k < remainder.size(); ++k)
-    EXPECT_NEAR(std::log2(remainder[k - 1] / remainder[k]), 2.0, 0.1) << GetParam();
+    EXPECT_NEAR(std::log2(remainder[k - 1] / remainder[k]), 2.0, 0.1) << law << " " << dynamic;
 }
 
+// Quasi-static, and a time step of the beat (inertia, viscosity, damping and
+// the BCS fibre stress).
 INSTANTIATE_TEST_SUITE_P(EveryLaw, JacobianTaylorTest,
-                         ::testing::Values("mooney-rivlin", "guccione", "holzapfel-ogden"));
+                         ::testing::Combine(::testing::Values("mooney-rivlin", "guccione",
+                                                              "holzapfel-ogden"),
+                                            ::testing::Bool()));
 
 TEST(LvInflation, PressureVolumeCurveIsMonotoneSmoothAndStartsAtTheAnalyticVolume)
 {
@@ -326,11 +348,11 @@ namespace
 /// constant electrical input; returns (tau_c, k_c, e_c, sigma_1D) of a cell
 /// at step n.
 std::array<double, 4> active_law_run(double input, int n, double dt, double series_compliance,
-                                     double tau0 = 0, double k_start = 0)
+                                     double tau0 = 0, double k_start = 0, double xi0 = 0)
 {
   const HeartModel cube = unit_cube();
   MechanicsProblem problem(cube, MechanicsParameters::from_config(Config()));
-  ActiveLaw law(cube, {1.0, 200.0, series_compliance});
+  ActiveLaw law(cube, {1.0, 200.0, series_compliance, xi0});
   law.activation->x()->set(input);
   law.sigma0->x()->set(700 * kpa);
   law.k0->x()->set(350 * kpa);
@@ -361,6 +383,9 @@ TEST(ActiveLaw, ConstantInputBuildsUpStressAsTheClosedForm)
     EXPECT_EQ(ec, 0);
     EXPECT_NEAR(sigma, tau, 1e-9); // no contractile motion: sigma_1D = tau_c
   }
+  // xi_0 adds k_c xi_0 to the fibre stress.
+  const auto [tau, k, ec, sigma] = active_law_run(u, 20, t / 20, 0, 0, 0, 0.05);
+  EXPECT_NEAR(sigma / (tau + 0.05 * k), 1, 1e-12);
   const double exact = 700 * kpa * (1 - std::exp(-u * t));
   const double e20 = std::abs(active_law_run(u, 20, t / 20, 0)[0] - exact);
   const double e40 = std::abs(active_law_run(u, 40, t / 40, 0)[0] - exact);

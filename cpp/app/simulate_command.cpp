@@ -17,11 +17,12 @@ namespace
 constexpr double kpa = 1e3, ml = 1e-6;
 
 /// Figures of one ventricle over the last beat.
-nlohmann::json ventricle_summary(const std::vector<StepReport>& beat, int c, double dt)
+nlohmann::json ventricle_summary(const std::vector<BeatState>& beat, int c, double dt,
+                                 bool has_artery)
 {
   double edv = 0, esv = 1e300, peak = -1e300, ar_min = 1e300, ar_max = -1e300;
   std::map<Phase, double> duration;
-  for (const StepReport& s : beat)
+  for (const BeatState& s : beat)
   {
     const CavityState& v = s.cavity[c];
     edv = std::max(edv, v.volume);
@@ -35,14 +36,19 @@ nlohmann::json ventricle_summary(const std::vector<StepReport>& beat, int c, dou
   for (Phase p : {Phase::isovolumetric_contraction, Phase::ejection,
                   Phase::isovolumetric_relaxation, Phase::filling})
     phases[phase_name(p)] = duration[p] * 1e3;
-  return {{"edv_ml", edv / ml},
-          {"esv_ml", esv / ml},
-          {"sv_ml", (edv - esv) / ml},
-          {"ef_percent", 100 * (edv - esv) / edv},
-          {"peak_pressure_kpa", peak / kpa},
-          {"arterial_pressure_kpa", {{"min", ar_min / kpa}, {"max", ar_max / kpa}}},
-          {"phase_ms", phases}};
+  nlohmann::json summary = {{"edv_ml", edv / ml},
+                            {"esv_ml", esv / ml},
+                            {"sv_ml", (edv - esv) / ml},
+                            {"ef_percent", 100 * (edv - esv) / edv},
+                            {"peak_pressure_kpa", peak / kpa},
+                            {"phase_ms", phases}};
+  if (has_artery)
+    summary["arterial_pressure_kpa"] = {{"min", ar_min / kpa}, {"max", ar_max / kpa}};
+  return summary;
 }
+
+/// A pressure for the CSV: empty where there is no artery.
+std::string kpa_field(double p) { return std::isfinite(p) ? fmt::format("{}", p / kpa) : ""; }
 } // namespace
 
 void run_simulate(const Config& config, const std::optional<std::filesystem::path>& mesh_file,
@@ -52,13 +58,13 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   const HeartModel model = load_heart(config, mesh_file, comm);
   ResultDirectory results(comm, out);
   HeartBeat beat(model, config);
-  spdlog::info("preloading to the atrial pressures");
-  beat.preload(config);
+  spdlog::info("preloading to the end-diastolic pressures");
+  BeatState state = beat.preload(config);
 
   const double dt = config.real("time.dt_ms") * 1e-3, period = config.real("time.period_ms") * 1e-3;
   const int steps_per_beat = int(std::lround(period / dt));
-  const int beats = config.integer("time.beats");
-  const int every = config.integer("output.every");
+  const int beats = config.integer("time.beats"), every = config.integer("output.every");
+  const int halvings = config.integer("time.max_halvings");
 
   fem::Function<double> u_out(p1_vector_space(model.mesh));
   u_out.name = "displacement";
@@ -68,37 +74,60 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   std::ostringstream csv;
   csv << "t_s,v_lv_ml,v_rv_ml,p_lv_kpa,p_rv_kpa,p_ar_sys_kpa,p_ar_pul_kpa,q_lv_ml_per_s,"
          "q_rv_ml_per_s,phase_lv,phase_rv\n";
-  std::vector<StepReport> last_beat;
+  std::vector<BeatState> last_beat;
   std::int64_t newton = 0;
+  double output_time = 0;
+  const auto steps_start = std::chrono::steady_clock::now();
   for (int n = 1; n <= beats * steps_per_beat; ++n)
   {
-    const StepReport r = beat.advance(dt);
-    newton += r.newton_iterations;
-    const auto& [lv, rv] = r.cavity;
-    csv << r.t << "," << lv.volume / ml << "," << rv.volume / ml << "," << lv.pressure / kpa << ","
-        << rv.pressure / kpa << "," << lv.arterial_pressure / kpa << ","
-        << rv.arterial_pressure / kpa << "," << lv.outflow / ml << "," << rv.outflow / ml << ","
-        << phase_name(lv.phase) << "," << phase_name(rv.phase) << "\n";
+    state = beat.advance_adaptively(state, dt, halvings);
+    newton += state.newton_iterations;
+    const auto& [lv, rv] = state.cavity;
+    csv << state.t << "," << lv.volume / ml << "," << rv.volume / ml << "," << lv.pressure / kpa
+        << "," << rv.pressure / kpa << "," << kpa_field(lv.arterial_pressure) << ","
+        << kpa_field(rv.arterial_pressure) << "," << lv.outflow / ml << "," << rv.outflow / ml
+        << "," << phase_name(lv.phase) << "," << phase_name(rv.phase) << "\n";
     if ((n - 1) / steps_per_beat == beats - 1)
-      last_beat.push_back(r);
+    {
+      last_beat.push_back(state);
+      // Only the cavity figures are needed of the last beat.
+      last_beat.back().u.clear();
+      last_beat.back().v.clear();
+      last_beat.back().active = {};
+    }
     spdlog::info("t {:.3f} s  LV {} {:.1f} ml {:.2f} kPa  RV {} {:.1f} ml {:.2f} kPa  ({} Newton)",
-                 r.t, phase_name(lv.phase), lv.volume / ml, lv.pressure / kpa, phase_name(rv.phase),
-                 rv.volume / ml, rv.pressure / kpa, r.newton_iterations);
+                 state.t, phase_name(lv.phase), lv.volume / ml, lv.pressure / kpa,
+                 phase_name(rv.phase), rv.volume / ml, rv.pressure / kpa, state.newton_iterations);
     if (n % every == 0)
     {
+      const auto t0 = std::chrono::steady_clock::now();
+      beat.show(state);
       u_out.interpolate(*beat.problem().u);
-      motion.write_function(u_out, r.t);
-      motion.write_function(*beat.active_law().stress, r.t);
-      motion.write_function(*beat.active_law().activation, r.t);
+      motion.write_function(u_out, state.t);
+      motion.write_function(*beat.active_law().stress, state.t);
+      motion.write_function(*beat.active_law().activation, state.t);
+      output_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
   }
   motion.close();
+  const double steps_time
+      = std::chrono::duration<double>(std::chrono::steady_clock::now() - steps_start).count();
 
-  nlohmann::json summary = {{"steps", beats * steps_per_beat},
-                            {"newton_iterations", newton},
-                            {"lv", ventricle_summary(last_beat, 0, dt)}};
+  const bool artery = !beat.prescribed_pressures();
+  const BeatTimings& split = beat.timings();
+  nlohmann::json summary = {
+      {"steps", beats * steps_per_beat},
+      {"newton_iterations", newton},
+      {"lv", ventricle_summary(last_beat, 0, dt, artery)},
+      {"time_split_s",
+       {{"time_steps", steps_time},
+        {"assembly", split.assembly},
+        {"linear_solve", split.linear_solve},
+        {"coupling_0d", split.coupling},
+        {"active_law", split.active_law},
+        {"output", output_time}}}};
   if (beat.has_cavity(1))
-    summary["rv"] = ventricle_summary(last_beat, 1, dt);
+    summary["rv"] = ventricle_summary(last_beat, 1, dt, artery);
   results.write_text("hemodynamics.csv", csv.str());
   results.commit(summary, start);
 }

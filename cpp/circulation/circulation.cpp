@@ -1,26 +1,25 @@
 #include "circulation/circulation.h"
+#include <algorithm>
 #include <cmath>
 
 namespace heart
 {
-Circulation::Circulation(const CirculationParameters& p, double P_ar0) : _p(p), _P_d(P_ar0) {}
-
-std::pair<double, double> Circulation::arterial_line(double dt) const
+std::pair<double, double> Circulation::arterial_line(double P_d, double dt) const
 {
   const double e = std::exp(-dt / (_p.R_p * _p.C));
   // P_d(t + dt) = P_sv + (P_d - P_sv) e + R_p (1 - e) Q, and P_ar = P_d + R_c Q.
-  return {_p.P_sv + (_P_d - _p.P_sv) * e, _p.R_p * (1 - e) + _p.R_c};
+  return {_p.P_sv + (P_d - _p.P_sv) * e, _p.R_p * (1 - e) + _p.R_c};
 }
 
-double Circulation::arterial_pressure(double Q, double dt) const
+double Circulation::arterial_pressure(double Q, double P_d, double dt) const
 {
-  const auto [a, b] = arterial_line(dt);
+  const auto [a, b] = arterial_line(P_d, dt);
   return Q > 0 ? a + b * Q : a;
 }
 
-Outflow Circulation::outflow(double P_v, double dt) const
+Outflow Circulation::outflow(double P_v, double P_d, double dt) const
 {
-  const auto [a, b] = arterial_line(dt);
+  const auto [a, b] = arterial_line(P_d, dt);
   if (P_v > a) // ejection: Q = K (P_v - a - b Q)
   {
     const double g = _p.K / (1 + _p.K * b);
@@ -31,10 +30,10 @@ Outflow Circulation::outflow(double P_v, double dt) const
   return {0, 0};
 }
 
-void Circulation::advance(double Q, double dt)
+double Circulation::distal_pressure(double Q, double P_d, double dt) const
 {
   const double q = std::max(Q, 0.0); // no arterial flow back into the ventricle
   const double e = std::exp(-dt / (_p.R_p * _p.C));
-  _P_d = _p.P_sv + _p.R_p * q + (_P_d - _p.P_sv - _p.R_p * q) * e;
+  return _p.P_sv + _p.R_p * q + (P_d - _p.P_sv - _p.R_p * q) * e;
 }
 } // namespace heart

@@ -6,7 +6,8 @@
 // + R_c C dQ/dt while the ventricle ejects (Q > 0), the same with Q = 0
 // otherwise. This is R_c in series with C parallel to R_p: with the distal
 // pressure P_d, C dP_d/dt + (P_d - P_sv)/R_p = Q and P_ar = P_d + R_c Q. The
-// state is P_d; over a step with constant Q it is advanced exactly,
+// state is P_d (held by the caller); over a step with constant Q it advances
+// exactly,
 //   P_d(t + dt) = P_sv + R_p Q + (P_d(t) - P_sv - R_p Q) exp(-dt / (R_p C)).
 //
 // Valves, regularised double contact (eq. 3, fig. 7b): the outflow is
@@ -36,27 +37,25 @@ struct Outflow
 class Circulation
 {
 public:
-  /// Starts with the arterial (distal) pressure P_ar0 and no flow.
-  Circulation(const CirculationParameters& p, double P_ar0);
+  explicit Circulation(const CirculationParameters& p) : _p(p) {}
 
-  /// Outflow over a step of length dt if the ventricular pressure is P_v at
-  /// its end, the Windkessel reacting to that flow (implicit in Q).
-  Outflow outflow(double P_v, double dt) const;
+  /// Outflow over a step of length dt from the distal pressure P_d if the
+  /// ventricular pressure is P_v at its end, the Windkessel reacting to that
+  /// flow (implicit in Q).
+  Outflow outflow(double P_v, double P_d, double dt) const;
 
-  /// Arterial pressure at the end of a step of outflow Q.
-  double arterial_pressure(double Q, double dt) const;
+  /// Arterial pressure at the end of a step of outflow Q from P_d.
+  double arterial_pressure(double Q, double P_d, double dt) const;
 
-  /// Accepts a step of outflow Q: advances the Windkessel state.
-  void advance(double Q, double dt);
+  /// Distal pressure at the end of a step of outflow Q from P_d.
+  double distal_pressure(double Q, double P_d, double dt) const;
 
-  double distal_pressure() const { return _P_d; }
   const CirculationParameters& parameters() const { return _p; }
 
 private:
-  /// P_ar(Q) = a + b Q at the end of a step of length dt.
-  std::pair<double, double> arterial_line(double dt) const;
+  /// P_ar(Q) = a + b Q at the end of a step of length dt from P_d.
+  std::pair<double, double> arterial_line(double P_d, double dt) const;
 
   CirculationParameters _p;
-  double _P_d;
 };
 } // namespace heart

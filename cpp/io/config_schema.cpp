@@ -110,18 +110,42 @@ const std::vector<ConfigKey>& config_schema()
        "Hill-Maxwell series element E_s; 0 removes it (e_c = fibre strain)", 0.0, {}},
       {"material.eta_kpa_s", 0.6, "kPa s", "viscosity eta of W_v = eta/2 tr(Edot^2)", 0.0, {}},
       {"material.density_kg_per_m3", 1000.0, "kg/m^3", "density rho", 0.0, {}},
+      {"active.xi0", 0.0, "", "BCS xi_0: sigma_c = tau_c + mu de_c/dt + k_c xi_0", {}, {}},
+      {"activation.kind", std::string("plane_wave"), "",
+       "electrical input: 'plane_wave' (apex to base at activation.speed_m_per_s), "
+       "'times_file' (activation times from activation.times_file) or 'input_file' "
+       "(one u(t) for the whole heart from activation.input_file)",
+       {}, {}, false, {"plane_wave", "times_file", "input_file"}},
+      {"activation.times_file", std::string(""), "",
+       "CSV with header x_mm,y_mm,z_mm,t_ms: activation times at points; each cell "
+       "takes that of the nearest point"},
+      {"activation.input_file", std::string(""), "",
+       "CSV with header t_s,u_per_s: the electrical input u over one beat (from 0 to "
+       "time.period_ms), linear between rows, the same in every cell and beat"},
       {"activation.h_per_mv_s", 0.25, "1/(mV s)", "gain h of u = h (U - U_lim)", 0.0, {}, true},
       {"activation.threshold_mv", -30.0, "mV", "U_lim", {}, {}},
       {"activation.speed_m_per_s", 3.0, "m/s", "speed v of the apex-to-base wave", 0.0, {}, true},
       {"activation.ap_duration_ms", 300.0, "ms", "action potential duration", 0.0, {}, true},
       {"time.dt_ms", 5.0, "ms", "time step", 0.0, 100.0, true},
-      {"time.beats", std::int64_t(1), "", "heart beats to simulate", 1.0, 100.0},
+      {"time.beats", std::int64_t(1), "", "heart beats to simulate (each starts from the end of the last)", 1.0, 100.0},
+      {"time.preload_steps", std::int64_t(2), "",
+       "quasi-static load steps of the inflation to the end-diastolic pressures before "
+       "the first beat", 1.0, 10000.0},
+      {"time.max_halvings", std::int64_t(4), "",
+       "a step whose Newton fails is redone in two halves, at most this deep", 0.0, 20.0},
       {"output.every", std::int64_t(4), "", "time steps between frames of motion.xdmf", 1.0, {}},
       {"time.period_ms", 800.0, "ms", "length of a beat", 0.0, {}, true},
       // Circulation: typical adult lumped values (systemic R_p about 1 mmHg
       // s/ml, R_c 0.05, C 1.5 ml/mmHg; pulmonary a tenth of the resistance);
       // the paper's table gives R_p, R_c in a unit that does not survive the
       // text, and no C.
+      {"circulation.mode", std::string("windkessel"), "",
+       "'windkessel' (valves, Windkessel arteries, atrial pressures) or 'prescribed' "
+       "(cavity pressures over one beat from circulation.pressure_file)",
+       {}, {}, false, {"windkessel", "prescribed"}},
+      {"circulation.pressure_file", std::string(""), "",
+       "CSV with header t_s,p_lv_kpa[,p_rv_kpa]: cavity pressures over one beat (from 0 "
+       "to time.period_ms), linear between rows, repeated every beat"},
       {"circulation.lv_rp_mmhg_s_per_ml", 1.0, "mmHg s/ml", "systemic peripheral resistance R_p", 0.0, {}, true},
       {"circulation.lv_rc_mmhg_s_per_ml", 0.05, "mmHg s/ml", "systemic characteristic resistance R_c", 0.0, {}},
       {"circulation.lv_c_ml_per_mmhg", 2.0, "ml/mmHg", "systemic compliance C", 0.0, {}, true},
@@ -160,7 +184,7 @@ const std::vector<ConfigKey>& config_schema()
        {}, {}, false, {"mumps", "gamg"}},
       {"solver.rtol", 1e-10, "", "Newton: residual norm relative to the first",
        0.0, 1.0, true},
-      {"solver.atol", 1e-9, "N", "Newton: absolute residual norm", 0.0, {},
+      {"solver.atol", 1e-8, "N", "Newton: absolute residual norm (a millionth of the nodal forces)", 0.0, {},
        true},
       {"solver.max_iterations", std::int64_t(25), "",
        "Newton iterations before a load step is halved", 1.0, 1000.0},

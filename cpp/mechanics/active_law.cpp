@@ -10,14 +10,16 @@ using namespace dolfinx;
 
 namespace
 {
-enum Output { kc_output, tauc_output, ec_output, stress_output };
+enum Output { kc_output, tauc_output, ec_output, stress_output, fibre_strain_output };
 
 const ufcx_expression& generated(int degree, int which)
 {
   const ufcx_expression* p1[] = {expression_mechanics_p1_kc_new, expression_mechanics_p1_tauc_new,
-                                 expression_mechanics_p1_ec_new, expression_mechanics_p1_sigma_1D};
+                                 expression_mechanics_p1_ec_new, expression_mechanics_p1_sigma_1D,
+                                 expression_mechanics_p1_fibre_strain};
   const ufcx_expression* p2[] = {expression_mechanics_p2_kc_new, expression_mechanics_p2_tauc_new,
-                                 expression_mechanics_p2_ec_new, expression_mechanics_p2_sigma_1D};
+                                 expression_mechanics_p2_ec_new, expression_mechanics_p2_sigma_1D,
+                                 expression_mechanics_p2_fibre_strain};
   return *(degree == 1 ? p1 : p2)[which];
 }
 } // namespace
@@ -25,7 +27,8 @@ const ufcx_expression& generated(int degree, int which)
 ActiveLawParameters ActiveLawParameters::from_config(const Config& c)
 {
   const double Es = c.real("active.series_modulus_kpa") * 1e3;
-  return {c.real("active.alpha"), c.real("active.mu_kpa_s") * 1e3, Es > 0 ? 1 / Es : 0.0};
+  return {c.real("active.alpha"), c.real("active.mu_kpa_s") * 1e3, Es > 0 ? 1 / Es : 0.0,
+          c.real("active.xi0")};
 }
 
 ActiveLaw::ActiveLaw(const HeartModel& model, const ActiveLawParameters& p) : _model(model)
@@ -38,6 +41,7 @@ ActiveLaw::ActiveLaw(const HeartModel& model, const ActiveLawParameters& p) : _m
   _constants = {{"alpha", std::make_shared<fem::Constant<double>>(p.alpha)},
                 {"mu_active", std::make_shared<fem::Constant<double>>(p.mu)},
                 {"series_compliance", std::make_shared<fem::Constant<double>>(p.series_compliance)},
+                {"xi0", std::make_shared<fem::Constant<double>>(p.xi0)},
                 {"dt", std::make_shared<fem::Constant<double>>(1.0)}};
 }
 
@@ -64,30 +68,42 @@ ActiveLaw::fibre_stress(std::shared_ptr<const fem::Function<double>> u, double d
   return evaluate(stress_output, u, dt);
 }
 
-void ActiveLaw::relax(std::shared_ptr<const fem::Function<double>> u)
+namespace
 {
-  for (auto* f : {&kc, &tauc, &ec_rate})
-    (*f)->x()->set(0);
-  // With no active stress, e_c = e_1D is the law's steady state; the e_c
-  // expression with mu / dt -> 0 (a step of 1e6 s) evaluates it.
-  const auto e = evaluate(ec_output, u, 1e6);
-  std::copy(e->x()->array().begin(), e->x()->array().end(), ec->x()->mutable_array().begin());
+std::vector<double> values(const fem::Function<double>& f)
+{
+  return {f.x()->array().begin(), f.x()->array().end()};
+}
+} // namespace
+
+ActiveState ActiveLaw::relaxed(std::shared_ptr<const fem::Function<double>> u) const
+{
+  const std::vector<double> zero(kc->x()->array().size(), 0.0);
+  // With no active stress, e_c = e_1D is the law's steady state.
+  return {zero, zero, values(*evaluate(fibre_strain_output, u, 1)), zero, zero};
+}
+
+ActiveState ActiveLaw::next(std::shared_ptr<const fem::Function<double>> u, double dt) const
+{
+  ActiveState s = {values(*evaluate(kc_output, u, dt)), values(*evaluate(tauc_output, u, dt)),
+                   values(*evaluate(ec_output, u, dt)), {}, values(*evaluate(stress_output, u, dt))};
+  const auto e0 = ec->x()->array();
+  s.ec_rate.resize(e0.size());
+  for (std::size_t i = 0; i < e0.size(); ++i)
+    s.ec_rate[i] = (s.ec[i] - e0[i]) / dt;
+  return s;
+}
+
+void ActiveLaw::load(const ActiveState& s)
+{
+  for (auto [f, v] : {std::pair{kc.get(), &s.kc}, std::pair{tauc.get(), &s.tauc},
+                      std::pair{ec.get(), &s.ec}, std::pair{ec_rate.get(), &s.ec_rate},
+                      std::pair{stress.get(), &s.stress}})
+    std::copy(v->begin(), v->end(), f->x()->mutable_array().begin());
 }
 
 void ActiveLaw::advance(std::shared_ptr<const fem::Function<double>> u, double dt)
 {
-  const auto kc_new = evaluate(kc_output, u, dt), tauc_new = evaluate(tauc_output, u, dt),
-             ec_new = evaluate(ec_output, u, dt), stress_new = evaluate(stress_output, u, dt);
-  std::copy(stress_new->x()->array().begin(), stress_new->x()->array().end(),
-            stress->x()->mutable_array().begin());
-  auto rate = ec_rate->x()->mutable_array();
-  const auto e0 = ec->x()->array(), e1 = ec_new->x()->array();
-  for (std::size_t i = 0; i < rate.size(); ++i)
-    rate[i] = (e1[i] - e0[i]) / dt;
-  std::copy(kc_new->x()->array().begin(), kc_new->x()->array().end(),
-            kc->x()->mutable_array().begin());
-  std::copy(tauc_new->x()->array().begin(), tauc_new->x()->array().end(),
-            tauc->x()->mutable_array().begin());
-  std::copy(e1.begin(), e1.end(), ec->x()->mutable_array().begin());
+  load(next(u, dt));
 }
 } // namespace heart

@@ -1,12 +1,14 @@
 #pragma once
-// State of the Bestel-Clement-Sorine active law per cell (forms/mechanics.py,
-// bcs_law): active stiffness k_c, active stress tau_c, contractile strain e_c
-// and its rate, advanced by one time step from the current displacement.
+// The Bestel-Clement-Sorine active law per cell (forms/mechanics.py,
+// bcs_law): its state (active stiffness k_c, active stress tau_c,
+// contractile strain e_c and its rate), advanced by one time step from the
+// displacement at the end of the step.
 #include "geometry/heart_model.h"
 #include "io/config.h"
 #include <dolfinx/fem/Constant.h>
 #include <dolfinx/fem/Function.h>
 #include <map>
+#include <vector>
 
 namespace heart
 {
@@ -15,8 +17,16 @@ struct ActiveLawParameters
   double alpha = 1;             ///< -
   double mu = 200;              ///< viscosity of the contractile element, Pa s
   double series_compliance = 0; ///< 1 / E_s (1/Pa); 0: no series element
+  double xi0 = 0;               ///< sigma_c = tau_c + mu de_c/dt + k_c xi_0
 
   static ActiveLawParameters from_config(const Config& config);
+};
+
+/// The law's state per cell (DG0 dof arrays, ghosts included), and the
+/// fibre stress sigma_1D (Pa) it carries.
+struct ActiveState
+{
+  std::vector<double> kc, tauc, ec, ec_rate, stress;
 };
 
 class ActiveLaw
@@ -26,20 +36,26 @@ public:
 
   /// Electrical input u (1/s), contractility sigma_0 and k_0 (Pa), per cell.
   std::shared_ptr<dolfinx::fem::Function<double>> activation, sigma0, k0;
-  /// The state at the end of the last accepted step, and its fibre stress
-  /// sigma_1D (Pa).
+  /// The state at the start of the step (what the forms read), and its
+  /// fibre stress sigma_1D (Pa).
   std::shared_ptr<dolfinx::fem::Function<double>> kc, tauc, ec, ec_rate, stress;
 
   /// The relaxed state at the displacement u: no active stiffness or stress,
   /// the contractile element at the fibre strain, at rest. (The state of
   /// the muscle before the beat, after a passive preload.)
-  void relax(std::shared_ptr<const dolfinx::fem::Function<double>> u);
+  ActiveState relaxed(std::shared_ptr<const dolfinx::fem::Function<double>> u) const;
 
-  /// Advances the state over dt for the displacement u (P1 or P2) at the end
-  /// of the step.
+  /// The state after dt from the current one, for the displacement u (P1 or
+  /// P2) at the end of the step.
+  ActiveState next(std::shared_ptr<const dolfinx::fem::Function<double>> u, double dt) const;
+
+  /// Makes `state` the current one.
+  void load(const ActiveState& state);
+
+  /// load(next(u, dt)).
   void advance(std::shared_ptr<const dolfinx::fem::Function<double>> u, double dt);
 
-  /// The law's constants (alpha, mu_active, series_compliance, dt) by name,
+  /// The law's constants (alpha, mu_active, series_compliance, xi0, dt) by name,
   /// shared with the forms that use sigma_1D.
   const std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>>& constants() const
   {

@@ -1,11 +1,11 @@
 #include "mechanics/heart_beat.h"
 #include "geometry/boundary_tags.h"
-#include "geometry/cavity_volumes.h"
-#include "geometry/landmarks.h"
+#include "io/csv_table.h"
 #include "mechanics/load_stepping.h"
 
 #include <cavity_volume_p1.h>
 #include <cavity_volume_p2.h>
+#include <chrono>
 #include <cmath>
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/petsc.h>
@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <mechanics_p1.h>
 #include <mechanics_p2.h>
+#include <spdlog/spdlog.h>
 
 namespace heart
 {
@@ -30,6 +31,31 @@ CirculationParameters circulation(const Config& c, const std::string& side)
           get("pat_kpa") * kpa,                c.real("circulation.valve_conductance_ml_per_s_per_kpa") * ml / kpa};
 }
 
+/// The cavity pressures of circulation.pressure_file (Pa), LV then RV; none
+/// unless circulation.mode = "prescribed".
+std::vector<TimeSeries> read_prescribed_pressures(const Config& c, bool has_rv)
+{
+  if (c.string("circulation.mode") != "prescribed")
+    return {};
+  const std::string key = "circulation.pressure_file";
+  std::vector<std::string> columns = {"t_s", "p_lv_kpa"};
+  if (has_rv)
+    columns.push_back("p_rv_kpa");
+  const CsvTable table = CsvTable::read(c.string(key), columns, key);
+  const double period = c.real("time.period_ms") * 1e-3;
+  const char* names[2] = {"p_lv_kpa", "p_rv_kpa"};
+  std::vector<TimeSeries> p;
+  for (int c = 0; c < 2; ++c)
+  {
+    std::vector<double> values(table.rows(), 0.0); // an absent RV: none
+    if (c == 0 or has_rv)
+      for (std::size_t k = 0; k < values.size(); ++k)
+        values[k] = table.column(names[c])[k] * kpa;
+    p.emplace_back(table.column("t_s"), values, period, key);
+  }
+  return p;
+}
+
 double global_count(const HeartModel& m, int tag)
 {
   double n = m.boundary->find(tag).size();
@@ -37,9 +63,44 @@ double global_count(const HeartModel& m, int tag)
   return n;
 }
 
-double dot(const la::Vector<double>& a, const la::Vector<double>& b)
+/// Adds the wall time of its scope to a total.
+class Stopwatch
 {
-  return la::inner_product(a, b);
+public:
+  explicit Stopwatch(double& total) : _total(total), _start(std::chrono::steady_clock::now()) {}
+  ~Stopwatch()
+  {
+    _total += std::chrono::duration<double>(std::chrono::steady_clock::now() - _start).count();
+  }
+
+private:
+  double& _total;
+  std::chrono::steady_clock::time_point _start;
+};
+
+la::petsc::Vector wrap(la::Vector<double>& v)
+{
+  return la::petsc::Vector(la::petsc::create_vector_wrap(v), false);
+}
+
+void copy(const std::vector<double>& from, fem::Function<double>& to)
+{
+  std::copy(from.begin(), from.end(), to.x()->mutable_array().begin());
+}
+
+/// The phase after a step whose outflow has this sign (valves open), or
+/// none (both closed).
+Phase next_phase(Phase before, int outflow_sign)
+{
+  if (outflow_sign > 0)
+    return Phase::ejection;
+  if (outflow_sign < 0)
+    return Phase::filling;
+  if (before == Phase::filling)
+    return Phase::isovolumetric_contraction;
+  if (before == Phase::ejection)
+    return Phase::isovolumetric_relaxation;
+  return before;
 }
 } // namespace
 
@@ -52,7 +113,7 @@ const char* phase_name(Phase p)
 
 HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
     : _model(model), _parameters(MechanicsParameters::from_config(config)),
-      _newton(NewtonSettings::from_config(config))
+      _activation(config, model), _newton(NewtonSettings::from_config(config))
 {
   _law = std::make_unique<ActiveLaw>(model, ActiveLawParameters::from_config(config));
   // sigma_0 and k_0 per cell, from the segment values.
@@ -79,9 +140,10 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
 
   _cavities = {global_count(model, tags::lv_endocardium) > 0,
                global_count(model, tags::rv_endocardium) > 0};
-  _circulation = {Circulation(circulation(config, "lv"), config.real("circulation.lv_par0_kpa") * kpa),
-                  Circulation(circulation(config, "rv"), config.real("circulation.rv_par0_kpa") * kpa)};
-  _wave = PlaneWave::from_config(config, lowest_point(model, tags::epicardium)[2]);
+  _circulation = {Circulation(circulation(config, "lv")), Circulation(circulation(config, "rv"))};
+  _initial_arterial_pressure = {config.real("circulation.lv_par0_kpa") * kpa,
+                                config.real("circulation.rv_par0_kpa") * kpa};
+  _prescribed = read_prescribed_pressures(config, _cavities[1]);
 
   // dR/dp and dV/du of each cavity.
   const bool p2 = _parameters.degree == 2;
@@ -104,80 +166,162 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
         fem::create_form<double>(*dvol[c], {V}, {{"u", _problem->u}}, plane, facets));
   }
   _volumes = std::make_unique<CavityVolumes>(model, _problem->u);
-  _K = std::make_unique<la::petsc::Matrix>(_problem->create_matrix(), false);
+  _K = std::make_unique<la::petsc::Matrix>(_problem->create_matrix("baij"), false);
   _ksp = std::make_unique<la::petsc::KrylovSolver>(model.mesh->comm());
   use_direct_solver(_ksp->ksp(), "beat_");
-  const char* side[2] = {"lv", "rv"};
+  const auto map = V->dofmap()->index_map;
   for (int c = 0; c < 2; ++c)
-    _state[c].pressure = config.real(fmt::format("circulation.{}_pat_kpa", side[c])) * kpa;
+  {
+    _g.emplace_back(map, 3);
+    _x.emplace_back(map, 3);
+  }
 }
 
-int HeartBeat::preload(const Config& config)
+double HeartBeat::pressure_guess(int c, const CavityState& before, double t) const
 {
-  // Quasi-static, passive (relaxed muscle), to the atrial pressures.
+  return _prescribed.empty() ? before.pressure : _prescribed[c](t);
+}
+
+BeatState HeartBeat::preload(const Config& config)
+{
+  BeatState s;
+  const char* side[2] = {"lv", "rv"};
+  for (int c = 0; c < 2; ++c)
+  {
+    CavityState& cavity = s.cavity[c];
+    cavity.pressure = _prescribed.empty()
+                          ? config.real(fmt::format("circulation.{}_pat_kpa", side[c])) * kpa
+                          : _prescribed[c](0);
+    cavity.distal_pressure = _initial_arterial_pressure[c];
+    cavity.arterial_pressure = _prescribed.empty() ? cavity.distal_pressure : NAN;
+  }
+  // Quasi-static, passive (relaxed muscle).
   MechanicsProblem quasi_static(_model, _parameters);
   quasi_static.set_bcs(base_condition(quasi_static, config.string("boundary.base")));
   NewtonSolver newton(quasi_static, _newton);
-  int steps = 0;
   ramp_loads(quasi_static, newton,
-             {_cavities[0] ? _state[0].pressure : 0, _cavities[1] ? _state[1].pressure : 0, 0},
-             config.integer("load.steps"), config.real("solver.min_step_fraction"),
-             [&](const ConvergedStep&) { ++steps; });
-  for (auto* f : {_problem->u.get(), _u_prev.get()})
-    std::copy(quasi_static.u->x()->array().begin(), quasi_static.u->x()->array().end(),
-              f->x()->mutable_array().begin());
-  _law->relax(_problem->u);
+             {_cavities[0] ? s.cavity[0].pressure : 0, _cavities[1] ? s.cavity[1].pressure : 0, 0},
+             config.integer("time.preload_steps"), config.real("solver.min_step_fraction"),
+             [](const ConvergedStep&) {});
+  const auto u = quasi_static.u->x()->array();
+  s.u.assign(u.begin(), u.end());
+  s.v.assign(u.size(), 0.0);
+  copy(s.u, *_problem->u);
+  s.active = _law->relaxed(_problem->u);
   const Volumes v = _volumes->measure();
-  _state[0].volume = v.lv_cavity;
-  _state[1].volume = v.rv_cavity;
-  for (int c = 0; c < 2; ++c)
-    _state[c].arterial_pressure = _circulation[c].distal_pressure();
-  return steps;
+  s.cavity[0].volume = v.lv_cavity;
+  s.cavity[1].volume = v.rv_cavity;
+  return s;
 }
 
-StepReport HeartBeat::advance(double dt)
+void HeartBeat::factorise(double dt)
 {
-  const double t = _t + dt;
-  _wave.fill(*_law->activation, t);
-  _problem->set("dt", dt);
-  const auto& V = *_problem->space();
-  const auto map = V.dofmap()->index_map;
-  la::Vector<double> R(map, 3), x0(map, 3);
-  std::vector<la::Vector<double>> b(2, {map, 3}), g(2, {map, 3}), x(2, {map, 3});
   Mat K = _K->mat();
-  la::petsc::KrylovSolver& ksp = *_ksp;
-  const auto wrap = [](la::Vector<double>& v) { return la::petsc::Vector(la::petsc::create_vector_wrap(v), false); };
+  std::vector<la::Vector<double>> b(2, la::Vector<double>(_x[0].map(), 3));
+  {
+    Stopwatch watch(_timings.assembly);
+    _problem->jacobian(K);
+    for (int c = 0; c < 2; ++c)
+      for (auto [vec, form] : {std::pair{&b[c], _pressure_load[c]}, std::pair{&_g[c], _volume_derivative[c]}})
+      {
+        if (!_cavities[c])
+          continue;
+        vec->set(0);
+        fem::assemble_vector(vec->mutable_array(), *form);
+        vec->scatter_rev(std::plus<double>());
+        fem::set_bc<double>(vec->mutable_array(), _problem->bcs(), 0.0);
+      }
+  }
+  Stopwatch watch(_timings.linear_solve);
+  _ksp->set_operator(K);
+  for (int c = 0; c < 2; ++c)
+    if (_cavities[c])
+    {
+      auto b_petsc = wrap(b[c]), x_petsc = wrap(_x[c]);
+      _ksp->solve(x_petsc.vec(), b_petsc.vec());
+      _x[c].scatter_fwd();
+    }
+  _factorised_dt = dt;
+}
 
-  std::array<double, 2> p = {_state[0].pressure, _state[1].pressure};
+CavityState HeartBeat::cavity_after(int c, const CavityState& before, double volume,
+                                    double pressure, const Outflow& q, double dt) const
+{
+  CavityState after = before;
+  after.volume = volume;
+  after.pressure = pressure;
+  if (_prescribed.empty())
+  {
+    after.outflow = q.Q;
+    after.arterial_pressure = _circulation[c].arterial_pressure(q.Q, before.distal_pressure, dt);
+    after.distal_pressure = _circulation[c].distal_pressure(q.Q, before.distal_pressure, dt);
+    after.phase = next_phase(before.phase, (q.Q > 0) - (q.Q < 0));
+  }
+  else
+  {
+    // No valves: the flow is the volume change; a change under 0.01 % of
+    // the volume in a step counts as isovolumetric.
+    after.outflow = (before.volume - volume) / dt;
+    const bool moving = std::abs(before.volume - volume) > 1e-4 * before.volume;
+    after.phase = next_phase(before.phase, moving ? (after.outflow > 0) - (after.outflow < 0) : 0);
+  }
+  return after;
+}
+
+BeatState HeartBeat::advance(const BeatState& s, double dt)
+{
+  const double t = s.t + dt;
+  {
+    Stopwatch watch(_timings.active_law);
+    _law->load(s.active);
+    _activation.fill(*_law->activation, t);
+  }
+  copy(s.u, *_u_prev);
+  copy(s.v, *_v_prev);
+  // Newton starts from the motion continued at constant velocity.
+  auto u0 = _problem->u->x()->mutable_array();
+  for (std::size_t i = 0; i < u0.size(); ++i)
+    u0[i] = s.u[i] + dt * s.v[i];
+  _problem->set("dt", dt);
+  if (_factorised_dt != dt)
+    _factorised_dt.reset();
+  const auto map = _x[0].map();
+  la::Vector<double> R(map, 3), x0(map, 3);
+
+  std::array<double, 2> p = {pressure_guess(0, s.cavity[0], t), pressure_guess(1, s.cavity[1], t)};
   std::array<Outflow, 2> q{};
   std::array<double, 2> volume{};
-  // Modified Newton: the Jacobian is factorised at the first iteration of a
-  // step and again only when the residual falls by less than half.
-  double R0 = -1, r_last = 0;
-  bool factorised = false;
-  std::vector<double> last_du(_problem->u->x()->array().size());
-  double last_dp[2] = {0, 0}, scale = 1;
+  double R0 = -1, r_last = INFINITY, scale = 1;
+  std::vector<double> last_du(s.u.size());
+  double last_dp[2] = {0, 0};
   int backtracks = 0;
   for (int it = 0; it <= _newton.max_iterations; ++it)
   {
     _problem->set("lv_pressure", _cavities[0] ? p[0] : 0);
     _problem->set("rv_pressure", _cavities[1] ? p[1] : 0);
-    _problem->residual(R);
+    {
+      Stopwatch watch(_timings.assembly);
+      _problem->residual(R);
+    }
     const double r = la::norm(R);
-    const Volumes v = _volumes->measure();
-    volume = {v.lv_cavity, v.rv_cavity};
     double G[2] = {0, 0};
     bool balanced = true;
-    for (int c = 0; c < 2; ++c)
-      if (_cavities[c])
-      {
-        q[c] = _circulation[c].outflow(p[c], dt);
-        G[c] = volume[c] - _state[c].volume + dt * q[c].Q;
-        balanced = balanced and std::abs(G[c]) <= 1e-10 * _state[c].volume;
-      }
+    {
+      Stopwatch watch(_timings.coupling);
+      const Volumes v = _volumes->measure();
+      volume = {v.lv_cavity, v.rv_cavity};
+      for (int c = 0; c < 2; ++c)
+        if (_cavities[c] and _prescribed.empty())
+        {
+          q[c] = _circulation[c].outflow(p[c], s.cavity[c].distal_pressure, dt);
+          G[c] = volume[c] - s.cavity[c].volume + dt * q[c].Q;
+          balanced = balanced and std::abs(G[c]) <= 1e-10 * s.cavity[c].volume;
+        }
+    }
     if (!std::isfinite(r) and backtracks < 8 and it > 0)
     {
-      // Inverted elements: go back half of the last Newton update.
+      // Inverted elements: go back half of the last Newton update, and
+      // rebuild the Jacobian there.
       ++backtracks;
       scale /= 2;
       auto u = _problem->u->x()->mutable_array();
@@ -185,6 +329,7 @@ StepReport HeartBeat::advance(double dt)
         u[i] -= scale * last_du[i];
       for (int c = 0; c < 2; ++c)
         p[c] -= scale * last_dp[c];
+      _factorised_dt.reset();
       continue;
     }
     if (!std::isfinite(r))
@@ -195,77 +340,50 @@ StepReport HeartBeat::advance(double dt)
       R0 = r;
     if (balanced and (r <= _newton.atol or r <= _newton.rtol * R0))
     {
-      // Accept the step.
-      _law->advance(_problem->u, dt);
-      auto up = _u_prev->x()->mutable_array(), vp = _v_prev->x()->mutable_array();
+      BeatState next;
+      next.t = t;
       const auto u = _problem->u->x()->array();
+      next.u.assign(u.begin(), u.end());
+      next.v.resize(u.size());
       for (std::size_t i = 0; i < u.size(); ++i)
+        next.v[i] = (u[i] - s.u[i]) / dt;
       {
-        vp[i] = (u[i] - up[i]) / dt;
-        up[i] = u[i];
+        Stopwatch watch(_timings.active_law);
+        next.active = _law->next(_problem->u, dt);
       }
       for (int c = 0; c < 2; ++c)
-      {
-        CavityState& s = _state[c];
-        if (!_cavities[c])
-          continue;
-        s.arterial_pressure = _circulation[c].arterial_pressure(q[c].Q, dt);
-        _circulation[c].advance(q[c].Q, dt);
-        s.volume = volume[c];
-        s.pressure = p[c];
-        s.outflow = q[c].Q;
-        if (q[c].Q > 0)
-          s.phase = Phase::ejection;
-        else if (q[c].Q < 0)
-          s.phase = Phase::filling;
-        else if (s.phase == Phase::filling)
-          s.phase = Phase::isovolumetric_contraction;
-        else if (s.phase == Phase::ejection)
-          s.phase = Phase::isovolumetric_relaxation;
-      }
-      _t = t;
-      return {t, _state, it};
+        next.cavity[c] = _cavities[c] ? cavity_after(c, s.cavity[c], volume[c], p[c], q[c], dt)
+                                      : s.cavity[c];
+      next.newton_iterations = it;
+      return next;
     }
     if (it == _newton.max_iterations)
       break;
-    // With the factorisation, dR/dp and dV/du of that iterate.
-    const bool refactor = !factorised or r > 0.5 * r_last;
+    // A refactorisation costs about eight iterations: worth it only when
+    // the stale Jacobian contracts slowly.
+    if (!_factorised_dt or r > 0.25 * r_last)
+      factorise(dt);
     r_last = r;
-    if (refactor)
     {
-      _problem->jacobian(K);
-      ksp.set_operator(K);
-      factorised = true;
+      Stopwatch watch(_timings.linear_solve);
+      auto R_petsc = wrap(R), x0_petsc = wrap(x0);
+      _ksp->solve(x0_petsc.vec(), R_petsc.vec());
+      x0.scatter_fwd();
     }
-    auto R_petsc = wrap(R), x0_petsc = wrap(x0);
-    ksp.solve(x0_petsc.vec(), R_petsc.vec());
-    x0.scatter_fwd();
+    Stopwatch watch(_timings.coupling);
+    // The 2 x 2 Schur system; an absent cavity is an identity row, and so
+    // is a prescribed one (p is already P(t)).
     double S[2][2] = {{1, 0}, {0, 1}}, rhs[2] = {0, 0};
     for (int c = 0; c < 2; ++c)
-    {
-      if (!_cavities[c] or !refactor)
-        continue;
-      for (auto [vec, form] : {std::pair{&b[c], _pressure_load[c]}, std::pair{&g[c], _volume_derivative[c]}})
-      {
-        vec->set(0);
-        fem::assemble_vector(vec->mutable_array(), *form);
-        vec->scatter_rev(std::plus<double>());
-        fem::set_bc<double>(vec->mutable_array(), _problem->bcs(), 0.0);
-      }
-      auto b_petsc = wrap(b[c]), x_petsc = wrap(x[c]);
-      ksp.solve(x_petsc.vec(), b_petsc.vec());
-      x[c].scatter_fwd();
-    }
-    for (int c = 0; c < 2; ++c)
-      if (_cavities[c])
+      if (_cavities[c] and _prescribed.empty())
       {
         for (int d = 0; d < 2; ++d)
-          S[c][d] = (c == d ? dt * q[c].dQ_dP : 0) - (_cavities[d] ? dot(g[c], x[d]) : 0);
+          S[c][d] = (c == d ? dt * q[c].dQ_dP : 0)
+                    - (_cavities[d] ? la::inner_product(_g[c], _x[d]) : 0);
         if (!_cavities[1 - c])
           S[c][1 - c] = 0;
-        rhs[c] = -G[c] + dot(g[c], x0);
+        rhs[c] = -G[c] + la::inner_product(_g[c], x0);
       }
-    // The 2 x 2 Schur system (an absent cavity is an identity row).
     const double det = S[0][0] * S[1][1] - S[0][1] * S[1][0];
     const double dp[2] = {(rhs[0] * S[1][1] - S[0][1] * rhs[1]) / det,
                           (S[0][0] * rhs[1] - S[1][0] * rhs[0]) / det};
@@ -276,7 +394,7 @@ StepReport HeartBeat::advance(double dt)
       last_du[i] = -X0[i];
       for (int c = 0; c < 2; ++c)
         if (_cavities[c])
-          last_du[i] -= x[c].array()[i] * dp[c];
+          last_du[i] -= _x[c].array()[i] * dp[c];
       u[i] += last_du[i];
     }
     for (int c = 0; c < 2; ++c)
@@ -289,5 +407,38 @@ StepReport HeartBeat::advance(double dt)
   throw ComputationError(fmt::format("time {:.4f} s: Newton did not converge in {} iterations "
                                      "(LV {:.3g} kPa, RV {:.3g} kPa)",
                                      t, _newton.max_iterations, p[0] / kpa, p[1] / kpa));
+}
+
+BeatState HeartBeat::advance_adaptively(const BeatState& s, double dt, int halvings)
+{
+  try
+  {
+    return advance(s, dt);
+  }
+  catch (const ComputationError& e)
+  {
+    if (halvings == 0)
+      throw;
+    spdlog::warn("{}; halving the time step to {:.3g} ms", e.what(), dt / 2 * 1e3);
+  }
+  const BeatState half = advance_adaptively(s, dt / 2, halvings - 1);
+  BeatState end = advance_adaptively(half, dt / 2, halvings - 1);
+  end.newton_iterations += half.newton_iterations;
+  return end;
+}
+
+void HeartBeat::show(const BeatState& s)
+{
+  copy(s.u, *_problem->u);
+  _law->load(s.active);
+  _activation.fill(*_law->activation, s.t);
+}
+
+double HeartBeat::mechanical_energy(const BeatState& s)
+{
+  copy(s.u, *_problem->u);
+  auto velocity = std::make_shared<fem::Function<double>>(_problem->space());
+  copy(s.v, *velocity);
+  return _problem->mechanical_energy(velocity);
 }
 } // namespace heart

@@ -1,7 +1,10 @@
 #pragma once
 // The electromechanics of a heart beat (paper section 5): the dynamic
 // mechanics of forms/mechanics.py (backward Euler), the BCS active law driven
-// by a plane wave, and for each cavity its circulation.
+// by the electrical input, and for each cavity its circulation.
+//
+// The state of a step is one BeatState; HeartBeat::advance maps it to the
+// state one step later and changes nothing else that the future depends on.
 //
 // Coupling: each cavity pressure p_c is an unknown beside u, with the
 // discrete volume balance G_c = V_c(u) - V_c^n + dt Q_c(p_c) = 0 (Q the
@@ -12,14 +15,22 @@
 // one factorisation and 1 + (number of cavities) solves per iteration. While
 // both valves are closed, Q_c' = 0 and the balance holds the volume: the
 // pressure is then the Lagrange multiplier of that constraint, so the
-// isovolumetric phases need no special treatment.
-#include "activation/plane_wave.h"
+// isovolumetric phases need no special treatment. With prescribed pressures
+// (circulation.mode = "prescribed") the row of a cavity is p_c = P_c(t).
+//
+// Newton is modified: K, its factorisation and the x_c are kept from one
+// iteration and one step to the next, and rebuilt when an iteration reduces
+// the residual by less than a factor 4 or the time step changes. The residual and
+// the balance are always exact, so the converged step is the same.
+#include "activation/activation.h"
 #include "circulation/circulation.h"
 #include "geometry/cavity_volumes.h"
+#include "io/time_series.h"
 #include "mechanics/active_law.h"
 #include "mechanics/newton_solver.h"
 
 #include <array>
+#include <optional>
 #include <vector>
 
 namespace heart
@@ -33,53 +44,94 @@ enum class Phase : int
 };
 const char* phase_name(Phase p);
 
-/// Figures of one cavity at the end of a step. SI.
+/// One cavity at the end of a step. SI.
 struct CavityState
 {
-  double volume = 0, pressure = 0, outflow = 0, arterial_pressure = 0;
+  double volume = 0, pressure = 0;
+  double outflow = 0;           ///< Q over the step, positive when ejecting
+  double arterial_pressure = 0; ///< P_ar (NaN with prescribed pressures)
+  double distal_pressure = 0;   ///< the Windkessel's state P_d
   Phase phase = Phase::filling;
 };
 
-struct StepReport
+/// Everything the rest of the beat depends on, at time t.
+struct BeatState
 {
-  double t;
+  double t = 0;
+  /// Displacement (m) and velocity (m/s): dofs of the displacement space,
+  /// ghosts included.
+  std::vector<double> u, v;
+  ActiveState active;
   std::array<CavityState, 2> cavity; ///< LV, RV
-  int newton_iterations;
+  /// Newton iterations of the step that reached this state (a report).
+  int newton_iterations = 0;
+};
+
+/// Wall time (s) spent in each part of the steps.
+struct BeatTimings
+{
+  double assembly = 0;     ///< residual, Jacobian, dR/dp and dV/du
+  double linear_solve = 0; ///< factorisations and solves
+  double coupling = 0;     ///< cavity volumes, circulation, Schur system
+  double active_law = 0;   ///< electrical input and the law's new state
 };
 
 class HeartBeat
 {
 public:
+  /// An InputError if an input file is missing or malformed.
   HeartBeat(const HeartModel& model, const Config& config);
 
-  /// Quasi-static inflation to the atrial pressures: the state before the
-  /// first beat. Returns the converged load steps.
-  int preload(const Config& config);
+  /// Quasi-static inflation of the relaxed heart to the atrial pressures:
+  /// the state before the first beat, at rest, t = 0.
+  BeatState preload(const Config& config);
 
-  /// Advances by one time step; a ComputationError if Newton fails.
-  StepReport advance(double dt);
+  /// The state dt after `state`; a ComputationError if Newton fails.
+  BeatState advance(const BeatState& state, double dt);
+
+  /// advance over dt, in halves (recursively, at most `halvings` deep) where
+  /// Newton fails.
+  BeatState advance_adaptively(const BeatState& state, double dt, int halvings);
+
+  /// Sets the displacement, electrical input and fibre stress fields to
+  /// those of `state` (for output).
+  void show(const BeatState& state);
+
+  /// Elastic plus kinetic energy of a state (J). Collective.
+  double mechanical_energy(const BeatState& state);
 
   const MechanicsProblem& problem() const { return *_problem; }
   const ActiveLaw& active_law() const { return *_law; }
   bool has_cavity(int c) const { return _cavities[c]; }
-  double time() const { return _t; }
-  const std::array<CavityState, 2>& state() const { return _state; }
+  bool prescribed_pressures() const { return !_prescribed.empty(); }
+  const BeatTimings& timings() const { return _timings; }
 
 private:
+  /// The cavity pressure of a step ending at t that Newton starts from.
+  double pressure_guess(int c, const CavityState& before, double t) const;
+  void factorise(double dt);
+  CavityState cavity_after(int c, const CavityState& before, double volume, double pressure,
+                           const Outflow& q, double dt) const;
+
   const HeartModel& _model;
   MechanicsParameters _parameters;
   std::unique_ptr<ActiveLaw> _law;
   std::shared_ptr<dolfinx::fem::Function<double>> _u_prev, _v_prev;
   std::unique_ptr<MechanicsProblem> _problem;
   std::vector<Circulation> _circulation;
-  PlaneWave _wave;
+  std::vector<TimeSeries> _prescribed; ///< cavity pressures, if prescribed
+  Activation _activation;
   std::array<bool, 2> _cavities;
-  std::array<CavityState, 2> _state;
-  double _t = 0;
+  std::array<double, 2> _initial_arterial_pressure;
   NewtonSettings _newton;
   std::shared_ptr<dolfinx::fem::Form<double>> _pressure_load[2], _volume_derivative[2];
   std::unique_ptr<CavityVolumes> _volumes;
   std::unique_ptr<dolfinx::la::petsc::Matrix> _K;
   std::unique_ptr<dolfinx::la::petsc::KrylovSolver> _ksp;
+  /// With the factorisation: the time step it was made for, dV_c/du and
+  /// x_c = K^-1 dR/dp_c.
+  std::optional<double> _factorised_dt;
+  std::vector<dolfinx::la::Vector<double>> _g, _x;
+  BeatTimings _timings;
 };
 } // namespace heart

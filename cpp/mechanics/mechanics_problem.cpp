@@ -19,7 +19,7 @@ namespace
 /// The generated forms of one degree and law.
 struct GeneratedForms
 {
-  ufcx_form *R, *J, *Rdyn, *Jdyn;
+  ufcx_form *R, *J, *Rdyn, *Jdyn, *energy;
   ufcx_expression* P;
   ufcx_function_space* (*space)(const char*);
 };
@@ -29,7 +29,8 @@ struct GeneratedForms
   {                                                                                        \
     form_mechanics_##p##_R_##law, form_mechanics_##p##_J_##law,                            \
         form_mechanics_##p##_Rdyn_##law, form_mechanics_##p##_Jdyn_##law,                  \
-        expression_mechanics_##p##_P_##law, functionspace_form_mechanics_##p##_R_##law     \
+        form_mechanics_##p##_energy_##law, expression_mechanics_##p##_P_##law,             \
+        functionspace_form_mechanics_##p##_R_##law                                         \
   }
 
 GeneratedForms generated(int degree, const std::string& law)
@@ -141,8 +142,10 @@ void MechanicsProblem::residual(la::Vector<double>& b) const
   fem::set_bc<double>(b.mutable_array(), _bcs, u->x()->array(), -1.0);
 }
 
-// AIJ: GAMG in PETSc 3.18 cannot coarsen a BAIJ matrix.
-Mat MechanicsProblem::create_matrix() const { return fem::petsc::create_matrix(*_J, "aij"); }
+Mat MechanicsProblem::create_matrix(const std::string& type) const
+{
+  return fem::petsc::create_matrix(*_J, type);
+}
 
 void MechanicsProblem::jacobian(Mat A) const
 {
@@ -166,6 +169,22 @@ std::shared_ptr<fem::Function<double>> MechanicsProblem::first_piola_stress() co
   auto P = std::make_shared<fem::Function<double>>(dg0_space(_model.mesh, 9));
   P->interpolate(fem::create_expression<double>(*g.P, w, c, _model.mesh));
   return P;
+}
+
+double MechanicsProblem::mechanical_energy(std::shared_ptr<const fem::Function<double>> velocity) const
+{
+  const GeneratedForms g = generated(_degree, _law);
+  const std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
+      = {{"u", u}, {"v_state", velocity}, {"f0", _model.f0}, {"s0", _model.s0}, {"n0", _model.n0}};
+  const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
+                                                                               _constants.end());
+  const std::map<fem::IntegralType, const mesh::MeshTags<int>*> subdomains
+      = {{fem::IntegralType::exterior_facet, _model.boundary.get()}};
+  const fem::Form<double> energy
+      = fem::create_form<double>(*g.energy, {}, w, c, subdomains, _model.mesh);
+  double E = fem::assemble_scalar(energy);
+  MPI_Allreduce(MPI_IN_PLACE, &E, 1, MPI_DOUBLE, MPI_SUM, _model.mesh->comm());
+  return E;
 }
 
 std::shared_ptr<fem::FunctionSpace> displacement_space(const HeartModel& model, int degree)

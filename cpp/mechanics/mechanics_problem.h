@@ -66,7 +66,13 @@ public:
   void residual(dolfinx::la::Vector<double>& b) const;
   /// dR/du, with identity rows and columns at the Dirichlet dofs.
   void jacobian(Mat A) const;
-  Mat create_matrix() const;
+  /// A matrix for the Jacobian: "baij" (3 x 3 blocks, the fastest to
+  /// assemble and factorise) or "aij" (what GAMG in PETSc 3.18 needs).
+  Mat create_matrix(const std::string& type) const;
+
+  /// Stored elastic energy (passive law, penalty, springs) plus the kinetic
+  /// energy of `velocity` (J). Collective.
+  double mechanical_energy(std::shared_ptr<const dolfinx::fem::Function<double>> velocity) const;
 
   /// First Piola-Kirchhoff stress per cell (for verification).
   std::shared_ptr<dolfinx::fem::Function<double>> first_piola_stress() const;

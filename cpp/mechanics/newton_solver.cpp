@@ -75,7 +75,7 @@ NewtonSettings NewtonSettings::from_config(const Config& c)
 }
 
 NewtonSolver::NewtonSolver(MechanicsProblem& problem, const NewtonSettings& settings)
-    : _problem(problem), _settings(settings), _A(problem.create_matrix(), false),
+    : _problem(problem), _settings(settings), _A(problem.create_matrix(settings.linear == "mumps" ? "baij" : "aij"), false),
       _ksp(problem.space()->mesh()->comm())
 {
   // Configured on the KSP itself, not in PETSc's global options database, so
