@@ -359,10 +359,10 @@ std::array<double, 4> active_law_run(double input, int n, double dt, double seri
   law.tauc->x()->set(tau0);
   law.kc->x()->set(k_start);
   for (int i = 0; i < n - 1; ++i)
-    law.advance(problem.u, dt);
+    law.load(law.next(problem.u, dt));
   // The fibre stress the residual of step n sees, then step n accepted.
   const double sigma = law.fibre_stress(problem.u, dt)->x()->array()[0];
-  law.advance(problem.u, dt);
+  law.load(law.next(problem.u, dt));
   return {law.tauc->x()->array()[0], law.kc->x()->array()[0], law.ec->x()->array()[0], sigma};
 }
 } // namespace

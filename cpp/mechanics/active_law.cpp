@@ -101,9 +101,4 @@ void ActiveLaw::load(const ActiveState& s)
                       std::pair{stress.get(), &s.stress}})
     std::copy(v->begin(), v->end(), f->x()->mutable_array().begin());
 }
-
-void ActiveLaw::advance(std::shared_ptr<const fem::Function<double>> u, double dt)
-{
-  load(next(u, dt));
-}
 } // namespace heart

@@ -52,9 +52,6 @@ public:
   /// Makes `state` the current one.
   void load(const ActiveState& state);
 
-  /// load(next(u, dt)).
-  void advance(std::shared_ptr<const dolfinx::fem::Function<double>> u, double dt);
-
   /// The law's constants (alpha, mu_active, series_compliance, xi0, dt) by name,
   /// shared with the forms that use sigma_1D.
   const std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>>& constants() const
