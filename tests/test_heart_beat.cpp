@@ -59,11 +59,11 @@ private:
   MPI_Comm _comm;
 };
 
-/// The states of `steps` steps of dt after the preload (cavity figures
-/// only), and the preloaded state's.
+/// The cavities after each of `steps` steps of dt from the preload, and the
+/// preloaded state.
 struct Beat
 {
-  std::vector<BeatState> steps;
+  std::vector<std::array<CavityState, 2>> steps;
   BeatState start;
   double dt;
 };
@@ -78,9 +78,7 @@ Beat run(const Config& config, int steps, double dt)
   for (int n = 0; n < steps; ++n)
   {
     state = heart.advance(state, dt);
-    b.steps.push_back(state);
-    b.steps.back().u.clear();
-    b.steps.back().v.clear();
+    b.steps.push_back(state.cavity);
   }
   return b;
 }
@@ -94,10 +92,10 @@ const Beat& coarse_lv_beat()
 double ejection_fraction(const Beat& beat)
 {
   double edv = 0, esv = 1e300;
-  for (const BeatState& s : beat.steps)
+  for (const auto& s : beat.steps)
   {
-    edv = std::max(edv, s.cavity[0].volume);
-    esv = std::min(esv, s.cavity[0].volume);
+    edv = std::max(edv, s[0].volume);
+    esv = std::min(esv, s[0].volume);
   }
   return (edv - esv) / edv;
 }
@@ -105,8 +103,8 @@ double ejection_fraction(const Beat& beat)
 double peak_pressure(const Beat& beat)
 {
   double peak = 0;
-  for (const BeatState& s : beat.steps)
-    peak = std::max(peak, s.cavity[0].pressure);
+  for (const auto& s : beat.steps)
+    peak = std::max(peak, s[0].pressure);
   return peak;
 }
 } // namespace
@@ -115,9 +113,9 @@ TEST(HeartBeat, PhasesFollowEachOtherInOrderWithTheRightFlows)
 {
   const Beat& beat = coarse_lv_beat();
   std::vector<Phase> sequence;
-  for (const BeatState& s : beat.steps)
+  for (const auto& s : beat.steps)
   {
-    const CavityState& lv = s.cavity[0];
+    const CavityState& lv = s[0];
     if (sequence.empty() or sequence.back() != lv.phase)
       sequence.push_back(lv.phase);
     if (lv.phase == Phase::ejection)
@@ -139,11 +137,11 @@ TEST(HeartBeat, VolumeBalancesTheOutflowAndIsHeldWhileTheValvesAreClosed)
 {
   const Beat& beat = coarse_lv_beat();
   double volume = beat.start.cavity[0].volume, edv = 0;
-  for (const BeatState& s : beat.steps)
-    edv = std::max(edv, s.cavity[0].volume);
-  for (const BeatState& s : beat.steps)
+  for (const auto& s : beat.steps)
+    edv = std::max(edv, s[0].volume);
+  for (const auto& s : beat.steps)
   {
-    const CavityState& lv = s.cavity[0];
+    const CavityState& lv = s[0];
     // V_(n+1) = V_n - dt Q: the balance Newton solves, to its tolerance.
     EXPECT_NEAR(lv.volume, volume - beat.dt * lv.outflow, 1e-9 * edv);
     if (lv.phase == Phase::isovolumetric_contraction or lv.phase == Phase::isovolumetric_relaxation)
@@ -157,9 +155,9 @@ TEST(HeartBeat, EjectionPressureSitsOnTheArteryAndContractionEjectsBlood)
   const Beat& beat = coarse_lv_beat();
   double edv = 0, esv = 1e300, peak = 0;
   const double K = Config().real("circulation.valve_conductance_ml_per_s_per_kpa") * 1e-6 / 1e3;
-  for (const BeatState& s : beat.steps)
+  for (const auto& s : beat.steps)
   {
-    const CavityState& lv = s.cavity[0];
+    const CavityState& lv = s[0];
     edv = std::max(edv, lv.volume);
     esv = std::min(esv, lv.volume);
     peak = std::max(peak, lv.pressure);
@@ -178,7 +176,7 @@ TEST(HeartBeat, PrescribedPressuresOfACoupledBeatGiveItsVolumes)
   const Beat& coupled = coarse_lv_beat();
   std::string csv = fmt::format("t_s,p_lv_kpa\n0,{:.17g}\n", coupled.start.cavity[0].pressure / kpa);
   for (std::size_t n = 0; n < coupled.steps.size(); ++n)
-    csv += fmt::format("{:.17g},{:.17g}\n", (n + 1) * coupled.dt, coupled.steps[n].cavity[0].pressure / kpa);
+    csv += fmt::format("{:.17g},{:.17g}\n", (n + 1) * coupled.dt, coupled.steps[n][0].pressure / kpa);
   const SharedFile file(MPI_COMM_WORLD, csv);
   const Beat prescribed
       = run(Config::load(std::nullopt, {"geometry.kind=lv", "circulation.mode=prescribed",
@@ -187,8 +185,8 @@ TEST(HeartBeat, PrescribedPressuresOfACoupledBeatGiveItsVolumes)
   const double edv = coupled.start.cavity[0].volume;
   for (std::size_t n = 0; n < coupled.steps.size(); ++n)
   {
-    EXPECT_NEAR(prescribed.steps[n].cavity[0].pressure / coupled.steps[n].cavity[0].pressure, 1, 1e-12);
-    EXPECT_NEAR(prescribed.steps[n].cavity[0].volume, coupled.steps[n].cavity[0].volume, 1e-8 * edv)
+    EXPECT_NEAR(prescribed.steps[n][0].pressure / coupled.steps[n][0].pressure, 1, 1e-12);
+    EXPECT_NEAR(prescribed.steps[n][0].volume, coupled.steps[n][0].volume, 1e-8 * edv)
         << n;
   }
 }

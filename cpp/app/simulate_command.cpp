@@ -17,14 +17,14 @@ namespace
 constexpr double kpa = 1e3, ml = 1e-6;
 
 /// Figures of one ventricle over the last beat.
-nlohmann::json ventricle_summary(const std::vector<BeatState>& beat, int c, double dt,
-                                 bool has_artery)
+nlohmann::json ventricle_summary(const std::vector<std::array<CavityState, 2>>& beat, int c,
+                                 double dt, bool has_artery)
 {
   double edv = 0, esv = 1e300, peak = -1e300, ar_min = 1e300, ar_max = -1e300;
   std::map<Phase, double> duration;
-  for (const BeatState& s : beat)
+  for (const auto& cavities : beat)
   {
-    const CavityState& v = s.cavity[c];
+    const CavityState& v = cavities[c];
     edv = std::max(edv, v.volume);
     esv = std::min(esv, v.volume);
     peak = std::max(peak, v.pressure);
@@ -74,7 +74,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   std::ostringstream csv;
   csv << "t_s,v_lv_ml,v_rv_ml,p_lv_kpa,p_rv_kpa,p_ar_sys_kpa,p_ar_pul_kpa,q_lv_ml_per_s,"
          "q_rv_ml_per_s,phase_lv,phase_rv\n";
-  std::vector<BeatState> last_beat;
+  std::vector<std::array<CavityState, 2>> last_beat;
   std::int64_t newton = 0;
   double output_time = 0;
   const auto steps_start = std::chrono::steady_clock::now();
@@ -88,13 +88,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
         << kpa_field(rv.arterial_pressure) << "," << lv.outflow / ml << "," << rv.outflow / ml
         << "," << phase_name(lv.phase) << "," << phase_name(rv.phase) << "\n";
     if ((n - 1) / steps_per_beat == beats - 1)
-    {
-      last_beat.push_back(state);
-      // Only the cavity figures are needed of the last beat.
-      last_beat.back().u.clear();
-      last_beat.back().v.clear();
-      last_beat.back().active = {};
-    }
+      last_beat.push_back(state.cavity);
     spdlog::info("t {:.3f} s  LV {} {:.1f} ml {:.2f} kPa  RV {} {:.1f} ml {:.2f} kPa  ({} Newton)",
                  state.t, phase_name(lv.phase), lv.volume / ml, lv.pressure / kpa,
                  phase_name(rv.phase), rv.volume / ml, rv.pressure / kpa, state.newton_iterations);

@@ -50,8 +50,6 @@ public:
   /// Distal pressure at the end of a step of outflow Q from P_d.
   double distal_pressure(double Q, double P_d, double dt) const;
 
-  const CirculationParameters& parameters() const { return _p; }
-
 private:
   /// P_ar(Q) = a + b Q at the end of a step of length dt from P_d.
   std::pair<double, double> arterial_line(double P_d, double dt) const;

@@ -141,8 +141,6 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
   _cavities = {global_count(model, tags::lv_endocardium) > 0,
                global_count(model, tags::rv_endocardium) > 0};
   _circulation = {Circulation(circulation(config, "lv")), Circulation(circulation(config, "rv"))};
-  _initial_arterial_pressure = {config.real("circulation.lv_par0_kpa") * kpa,
-                                config.real("circulation.rv_par0_kpa") * kpa};
   _prescribed = read_prescribed_pressures(config, _cavities[1]);
 
   // dR/dp and dV/du of each cavity.
@@ -192,7 +190,7 @@ BeatState HeartBeat::preload(const Config& config)
     cavity.pressure = _prescribed.empty()
                           ? config.real(fmt::format("circulation.{}_pat_kpa", side[c])) * kpa
                           : _prescribed[c](0);
-    cavity.distal_pressure = _initial_arterial_pressure[c];
+    cavity.distal_pressure = config.real(fmt::format("circulation.{}_par0_kpa", side[c])) * kpa;
     cavity.arterial_pressure = _prescribed.empty() ? cavity.distal_pressure : NAN;
   }
   // Quasi-static, passive (relaxed muscle).

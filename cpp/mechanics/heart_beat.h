@@ -122,7 +122,6 @@ private:
   std::vector<TimeSeries> _prescribed; ///< cavity pressures, if prescribed
   Activation _activation;
   std::array<bool, 2> _cavities;
-  std::array<double, 2> _initial_arterial_pressure;
   NewtonSettings _newton;
   std::shared_ptr<dolfinx::fem::Form<double>> _pressure_load[2], _volume_derivative[2];
   std::unique_ptr<CavityVolumes> _volumes;
