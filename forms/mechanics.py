@@ -175,6 +175,34 @@ def mechanical_energy(W):
 
 
 v_state = Coefficient(V)
+
+
+# The tangent of a time step (direct differentiation, paper eq. 11-12). The
+# inputs of a step are the previous state and the contractility; a parameter
+# theta moves them in the directions *_dot (d input / d theta). The Gateaux
+# derivative of the residual in those directions is the right-hand side of
+# the tangent system K du/dtheta = -(that + dR/dp dp/dtheta); that of the
+# active law's new state adds the direction u_dot of the step's solution.
+u_prev_dot, v_prev_dot, u_dot = Coefficient(V), Coefficient(V), Coefficient(V)
+kc_prev_dot, tauc_prev_dot = Coefficient(Q0), Coefficient(Q0)
+ec_prev_dot, ec_rate_prev_dot = Coefficient(Q0), Coefficient(Q0)
+sigma0_dot, k0_dot = Coefficient(Q0), Coefficient(Q0)
+step_inputs = [(u_prev, u_prev_dot), (v_prev, v_prev_dot), (kc_prev, kc_prev_dot),
+               (tauc_prev, tauc_prev_dot), (ec_prev, ec_prev_dot),
+               (ec_rate_prev, ec_rate_prev_dot), (sigma0, sigma0_dot), (k0, k0_dot)]
+
+
+def input_derivative(f):
+    """The Gateaux derivative of f in the directions of the step inputs."""
+    return sum(derivative(f, c, d) for c, d in step_inputs)
+
+
+def law_tangent(f):
+    """The total derivative of a new active state variable."""
+    return input_derivative(f) + derivative(f, u, u_dot)
+
+
+kc_tangent, tauc_tangent, ec_tangent = (law_tangent(f) for f in (kc_new, tauc_new, ec_new))
 lv_pressure_load = pressure_load(LV_ENDOCARDIUM)
 rv_pressure_load = pressure_load(RV_ENDOCARDIUM)
 
@@ -195,6 +223,9 @@ Rdyn_holzapfel_ogden = dynamic_residual(holzapfel_ogden())
 Jdyn_mooney_rivlin = derivative(Rdyn_mooney_rivlin, u, du)
 Jdyn_guccione = derivative(Rdyn_guccione, u, du)
 Jdyn_holzapfel_ogden = derivative(Rdyn_holzapfel_ogden, u, du)
+Rdyn_tangent_mooney_rivlin = input_derivative(Rdyn_mooney_rivlin)
+Rdyn_tangent_guccione = input_derivative(Rdyn_guccione)
+Rdyn_tangent_holzapfel_ogden = input_derivative(Rdyn_holzapfel_ogden)
 
 energy_mooney_rivlin = mechanical_energy(mooney_rivlin())
 energy_guccione = mechanical_energy(guccione())
@@ -203,10 +234,12 @@ energy_holzapfel_ogden = mechanical_energy(holzapfel_ogden())
 forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
          R_holzapfel_ogden, J_holzapfel_ogden,
          Rdyn_mooney_rivlin, Jdyn_mooney_rivlin, Rdyn_guccione, Jdyn_guccione,
-         Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, lv_pressure_load, rv_pressure_load,
+         Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, Rdyn_tangent_mooney_rivlin,
+         Rdyn_tangent_guccione, Rdyn_tangent_holzapfel_ogden, lv_pressure_load, rv_pressure_load,
          energy_mooney_rivlin, energy_guccione, energy_holzapfel_ogden]
 centroid = [[0.25, 0.25, 0.25]]
 expressions = [(P_mooney_rivlin, centroid), (P_guccione, centroid),
                (P_holzapfel_ogden, centroid), (kc_new, centroid),
                (tauc_new, centroid), (ec_new, centroid), (sigma_1D, centroid),
-               (fibre_strain, centroid)]
+               (fibre_strain, centroid), (kc_tangent, centroid), (tauc_tangent, centroid),
+               (ec_tangent, centroid)]

@@ -26,6 +26,12 @@ add_test(NAME heart_beat COMMAND heart_beat_tests)
 add_test(NAME heart_beat_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_beat_tests>
                                       --gtest_filter=-TimeConvergence.*)
 
+# The tangent of a beat against finite differences, serial and on two ranks.
+add_executable(beat_tangent_tests test_main.cpp test_beat_tangent.cpp)
+target_link_libraries(beat_tangent_tests PRIVATE heartlib GTest::gtest)
+add_test(NAME beat_tangent COMMAND beat_tangent_tests)
+add_test(NAME beat_tangent_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:beat_tangent_tests>)
+
 # The command line: bad input, and the same figures serial and on two ranks.
 add_test(NAME cli_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:heart>)
@@ -39,7 +45,8 @@ add_test(NAME simulate_serial_vs_mpi2
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serial_vs_mpi.py
                  $<TARGET_FILE:heart> simulate --set geometry.kind=lv --set mesh.size_mm=9
                  --set time.period_ms=400 --set time.beats=2)
-set_tests_properties(heart_model_mpi2 mechanics_mpi2 heart_beat_mpi2 mesh_serial_vs_mpi2
+set_tests_properties(heart_model_mpi2 mechanics_mpi2 heart_beat_mpi2 beat_tangent_mpi2
+                     mesh_serial_vs_mpi2
                      inflate_serial_vs_mpi2 simulate_serial_vs_mpi2 PROPERTIES
                      PROCESSORS 2 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 

@@ -59,3 +59,32 @@ TEST(Circulation, ValvesOpenOnlyPastTheirPressuresWithTheRightFlowSigns)
     EXPECT_NEAR(c.outflow(P, P_d, dt).dQ_dP, fd, 1e-9 * std::max(1.0, std::abs(fd)) + 1e-15);
   }
 }
+
+TEST(Circulation, DerivativesInTheDistalPressureAndFlowMatchCentralDifferences)
+{
+  const Circulation c(systemic);
+  const double dt = 5e-3, P_d = 10e3, a = c.arterial_pressure(0, P_d, dt), h = 1e-2;
+  const auto central = [&](auto f, double x) { return (f(x + h) - f(x - h)) / (2 * h); };
+  // dQ/dP_d in each regime of the valves.
+  for (double P : {a + 2e3, systemic.P_at - 500, 0.5 * (systemic.P_at + a)})
+  {
+    const double fd = central([&](double x) { return c.outflow(P, x, dt).Q; }, P_d);
+    EXPECT_NEAR(c.outflow(P, P_d, dt).dQ_dPd, fd, 1e-9 * std::max(1.0, std::abs(fd)) + 1e-15) << P;
+  }
+  // The Windkessel's pressures in Q (scaled to ml/s) and P_d, with and without flow.
+  for (double Q : {300e-6, 0.0})
+  {
+    const double q = 1e-6; // a step of 1 ml/s in Q
+    const auto dQ = [&](auto f) { return (f(Q + q * h) - f(Q - q * h)) / (2 * q * h); };
+    const auto ar = c.arterial_pressure_partials(Q, dt), dist = c.distal_pressure_partials(Q, dt);
+    if (Q > 0)
+    {
+      EXPECT_NEAR(ar.dQ, dQ([&](double x) { return c.arterial_pressure(x, P_d, dt); }), 1e-6 * ar.dQ);
+      EXPECT_NEAR(dist.dQ, dQ([&](double x) { return c.distal_pressure(x, P_d, dt); }), 1e-6 * dist.dQ);
+    }
+    else
+      EXPECT_EQ(ar.dQ, 0); // the valve is closed: no flow reaches the artery
+    EXPECT_NEAR(ar.dPd, central([&](double x) { return c.arterial_pressure(Q, x, dt); }, P_d), 1e-9);
+    EXPECT_NEAR(dist.dPd, central([&](double x) { return c.distal_pressure(Q, x, dt); }, P_d), 1e-9);
+  }
+}

@@ -23,11 +23,23 @@ Outflow Circulation::outflow(double P_v, double P_d, double dt) const
   if (P_v > a) // ejection: Q = K (P_v - a - b Q)
   {
     const double g = _p.K / (1 + _p.K * b);
-    return {g * (P_v - a), g};
+    return {g * (P_v - a), g, -g * std::exp(-dt / (_p.R_p * _p.C))};
   }
   if (P_v < _p.P_at) // filling
-    return {_p.K * (P_v - _p.P_at), _p.K};
-  return {0, 0};
+    return {_p.K * (P_v - _p.P_at), _p.K, 0};
+  return {0, 0, 0};
+}
+
+PressurePartials Circulation::arterial_pressure_partials(double Q, double dt) const
+{
+  const double e = std::exp(-dt / (_p.R_p * _p.C));
+  return {Q > 0 ? _p.R_p * (1 - e) + _p.R_c : 0, e};
+}
+
+PressurePartials Circulation::distal_pressure_partials(double Q, double dt) const
+{
+  const double e = std::exp(-dt / (_p.R_p * _p.C));
+  return {Q > 0 ? _p.R_p * (1 - e) : 0, e};
 }
 
 double Circulation::distal_pressure(double Q, double P_d, double dt) const

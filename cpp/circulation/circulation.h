@@ -28,10 +28,18 @@ struct CirculationParameters
   double K;                 ///< valve conductance when open
 };
 
-/// Outflow of the ventricle over a step and its derivative in P_v.
+/// Outflow of the ventricle over a step and its derivatives in P_v and in
+/// the distal pressure P_d at the start of the step.
 struct Outflow
 {
-  double Q, dQ_dP;
+  double Q, dQ_dP, dQ_dPd;
+};
+
+/// The derivatives of a pressure at the end of a step in the step's outflow
+/// Q and in the distal pressure P_d at its start (for the tangent of a beat).
+struct PressurePartials
+{
+  double dQ, dPd;
 };
 
 class Circulation
@@ -49,6 +57,9 @@ public:
 
   /// Distal pressure at the end of a step of outflow Q from P_d.
   double distal_pressure(double Q, double P_d, double dt) const;
+
+  PressurePartials arterial_pressure_partials(double Q, double dt) const;
+  PressurePartials distal_pressure_partials(double Q, double dt) const;
 
 private:
   /// P_ar(Q) = a + b Q at the end of a step of length dt from P_d.

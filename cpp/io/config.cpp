@@ -22,7 +22,7 @@ const ConfigKey& declaration(const std::string& name)
 std::string type_name(const ConfigValue& v)
 {
   constexpr const char* names[] = {"a boolean", "an integer", "a number",
-                                   "a string", "a list of numbers"};
+                                   "a string", "a list of numbers", "a list of lists of numbers"};
   return names[v.index()];
 }
 
@@ -33,6 +33,14 @@ std::string real_text(double x)
   if (s.find_first_of(".eE") == std::string::npos and s.find_first_of("ni") == std::string::npos)
     s += ".0";
   return s;
+}
+
+std::string list_text(const std::vector<double>& x)
+{
+  std::vector<std::string> items;
+  for (double e : x)
+    items.push_back(real_text(e));
+  return fmt::format("[{}]", fmt::join(items, ", "));
 }
 
 std::string text(const ConfigValue& v)
@@ -48,10 +56,12 @@ std::string text(const ConfigValue& v)
         else if constexpr (std::is_same_v<X, double>)
           return real_text(x);
         else if constexpr (std::is_same_v<X, std::vector<double>>)
+          return list_text(x);
+        else if constexpr (std::is_same_v<X, std::vector<std::vector<double>>>)
         {
           std::vector<std::string> items;
-          for (double e : x)
-            items.push_back(real_text(e));
+          for (const auto& e : x)
+            items.push_back(list_text(e));
           return fmt::format("[{}]", fmt::join(items, ", "));
         }
         else
@@ -71,6 +81,17 @@ std::string range(const ConfigKey& key)
 
 /// Converts a parsed TOML node to the key's type (an integer is accepted
 /// where a number is expected).
+std::optional<std::vector<double>> numbers_of(const toml::node& node)
+{
+  const toml::array* a = node.as_array();
+  if (!a or !std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_number(); }))
+    return std::nullopt;
+  std::vector<double> x;
+  for (const toml::node& e : *a)
+    x.push_back(*e.value<double>());
+  return x;
+}
+
 ConfigValue from_toml(const ConfigKey& key, const toml::node& node)
 {
   switch (key.fallback.index())
@@ -92,13 +113,22 @@ ConfigValue from_toml(const ConfigKey& key, const toml::node& node)
       return *s;
     break;
   case 4:
-    if (const toml::array* a = node.as_array();
-        a and std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_number(); }))
+    if (auto x = numbers_of(node))
+      return *x;
+    break;
+  case 5:
+    if (const toml::array* a = node.as_array())
     {
-      std::vector<double> x;
+      std::vector<std::vector<double>> lists;
       for (const toml::node& e : *a)
-        x.push_back(*e.value<double>());
-      return x;
+      {
+        auto x = numbers_of(e);
+        if (!x)
+          break;
+        lists.push_back(*x);
+      }
+      if (lists.size() == a->size())
+        return lists;
     }
     break;
   }
@@ -228,6 +258,7 @@ void Config::set_text(const std::string& name, const std::string& value)
     return;
   }
   case 4:
+  case 5:
   {
     toml::table t;
     try
@@ -274,11 +305,14 @@ void Config::set(const std::string& name, const ConfigValue& value)
   else if (value.index() == 4)
   {
     numbers = std::get<std::vector<double>>(value);
-    if (!numbers.empty() and numbers.size() != key.length)
+    if (key.length and !numbers.empty() and numbers.size() != key.length)
       throw InputError(fmt::format("configuration key '{}' has {} entries; it must "
                                    "have {} (or none)",
                                    name, numbers.size(), key.length));
   }
+  else if (value.index() == 5)
+    for (const auto& list : std::get<std::vector<std::vector<double>>>(value))
+      numbers.insert(numbers.end(), list.begin(), list.end());
   for (double x : numbers)
   {
     const bool below
@@ -321,6 +355,11 @@ const std::string& Config::string(const std::string& key) const
 const std::vector<double>& Config::numbers(const std::string& key) const
 {
   return std::get<std::vector<double>>(get(key));
+}
+
+const std::vector<std::vector<double>>& Config::lists(const std::string& key) const
+{
+  return std::get<std::vector<std::vector<double>>>(get(key));
 }
 
 std::string Config::to_toml(bool documented) const

@@ -17,8 +17,8 @@
 namespace heart
 {
 
-using ConfigValue
-    = std::variant<bool, std::int64_t, double, std::string, std::vector<double>>;
+using ConfigValue = std::variant<bool, std::int64_t, double, std::string, std::vector<double>,
+                                 std::vector<std::vector<double>>>;
 
 /// Declaration of one configuration key.
 struct ConfigKey
@@ -31,7 +31,7 @@ struct ConfigKey
   std::optional<double> max = {};
   bool min_exclusive = false;
   std::vector<std::string> choices = {}; ///< admissible strings, if restricted
-  std::size_t length = 0; ///< a list is empty or has exactly this length
+  std::size_t length = 0; ///< if not 0, a list is empty or has exactly this length
 };
 
 /// All keys of the program, in the order they are documented.
@@ -52,6 +52,7 @@ public:
   double real(const std::string& key) const;
   const std::string& string(const std::string& key) const;
   const std::vector<double>& numbers(const std::string& key) const;
+  const std::vector<std::vector<double>>& lists(const std::string& key) const;
 
   /// Set a key from its text form (as after `=` in `--set`), checked.
   void set_text(const std::string& key, const std::string& text);

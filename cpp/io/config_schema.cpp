@@ -192,6 +192,44 @@ const std::vector<ConfigKey>& config_schema()
        "smallest load increment, as a fraction of one load step, before the "
        "run stops with an error",
        0.0, 1.0, true},
+      // Observations of a beat (heart observe) and the estimation of sigma_0
+      // per group of segments (heart estimate), paper section 6.
+      {"observation.nodes", std::int64_t(18), "",
+       "observed mesh nodes drawn at random (seeded) over the whole heart", 0.0, {}},
+      {"observation.per_group", std::int64_t(1), "",
+       "extra observed nodes drawn inside each group of estimation.groups", 0.0, {}},
+      {"observation.surfaces", false, "",
+       "observe every node of the LV endocardium and the epicardium instead of random nodes"},
+      {"observation.every_ms", 10.0, "ms",
+       "time between observations (a multiple of time.dt_ms)", 0.0, {}, true},
+      {"observation.noise", 0.0, "",
+       "Gaussian noise of standard deviation noise x RMS of the clean observations", 0.0, {}},
+      {"observation.seed", std::int64_t(1), "", "seed of the observed nodes and of the noise", 0.0, {}},
+      {"observation.volumes", false, "",
+       "also observe the cavity volume curves (volumes.csv)"},
+      {"observation.displacements", true, "",
+       "observe the displacement of points (observations.csv)"},
+      {"estimation.groups", std::vector<std::vector<double>>{}, "",
+       "one estimated sigma_0 per group: a list of lists of segment labels (AHA 1-17, 18 "
+       "the RV free wall), e.g. [[1, 2, 3], [7]]; segments in no group keep their "
+       "configured sigma_0",
+       1.0, 18.0},
+      {"estimation.initial_kpa", std::vector<double>{51.0}, "kPa",
+       "sigma_0 the estimation starts from: one value, or one per group", 0.0, {}, true},
+      {"estimation.lower_kpa", 5.0, "kPa", "lower bound of sigma_0", 0.0, {}},
+      {"estimation.upper_kpa", 500.0, "kPa", "upper bound of sigma_0", 0.0, {}, true},
+      {"estimation.tolerance", 1e-4, "",
+       "stop when |theta_n+1 - theta_n| / |theta_n| falls below it", 0.0, 1.0, true},
+      {"estimation.max_iterations", std::int64_t(15), "", "Gauss-Newton iterations at most",
+       1.0, 1000.0},
+      {"estimation.k0_follows_sigma0", true, "",
+       "k_0 = active.k0_ratio sigma_0 of the estimated value (else k_0 keeps the configured "
+       "sigma_0's)"},
+      {"estimation.tangent_solver", std::string("krylov"), "",
+       "the tangent's solves with the exact Jacobian of each converged step: 'krylov' (GMRES "
+       "preconditioned by Newton's kept factorisation) or 'lu' (a fresh factorisation, "
+       "which Newton then keeps)",
+       {}, {}, false, {"krylov", "lu"}},
   };
   return schema;
 }

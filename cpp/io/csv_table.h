@@ -18,6 +18,7 @@ public:
                        const std::string& what);
 
   const std::vector<double>& column(const std::string& name) const { return _columns.at(name); }
+  bool has(const std::string& name) const { return _columns.count(name) > 0; }
   std::size_t rows() const { return _rows; }
 
 private:

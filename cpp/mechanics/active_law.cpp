@@ -10,19 +10,53 @@ using namespace dolfinx;
 
 namespace
 {
-enum Output { kc_output, tauc_output, ec_output, stress_output, fibre_strain_output };
+enum Output
+{
+  kc_output,
+  tauc_output,
+  ec_output,
+  stress_output,
+  fibre_strain_output,
+  kc_tangent_output,
+  tauc_tangent_output,
+  ec_tangent_output
+};
 
 const ufcx_expression& generated(int degree, int which)
 {
-  const ufcx_expression* p1[] = {expression_mechanics_p1_kc_new, expression_mechanics_p1_tauc_new,
-                                 expression_mechanics_p1_ec_new, expression_mechanics_p1_sigma_1D,
-                                 expression_mechanics_p1_fibre_strain};
-  const ufcx_expression* p2[] = {expression_mechanics_p2_kc_new, expression_mechanics_p2_tauc_new,
-                                 expression_mechanics_p2_ec_new, expression_mechanics_p2_sigma_1D,
-                                 expression_mechanics_p2_fibre_strain};
+  const ufcx_expression* p1[]
+      = {expression_mechanics_p1_kc_new,       expression_mechanics_p1_tauc_new,
+         expression_mechanics_p1_ec_new,       expression_mechanics_p1_sigma_1D,
+         expression_mechanics_p1_fibre_strain, expression_mechanics_p1_kc_tangent,
+         expression_mechanics_p1_tauc_tangent, expression_mechanics_p1_ec_tangent};
+  const ufcx_expression* p2[]
+      = {expression_mechanics_p2_kc_new,       expression_mechanics_p2_tauc_new,
+         expression_mechanics_p2_ec_new,       expression_mechanics_p2_sigma_1D,
+         expression_mechanics_p2_fibre_strain, expression_mechanics_p2_kc_tangent,
+         expression_mechanics_p2_tauc_tangent, expression_mechanics_p2_ec_tangent};
   return *(degree == 1 ? p1 : p2)[which];
 }
+
+std::vector<double> values(const fem::Function<double>& f)
+{
+  return {f.x()->array().begin(), f.x()->array().end()};
+}
+
+void assign(fem::Function<double>& f, const std::vector<double>& v)
+{
+  std::copy(v.begin(), v.end(), f.x()->mutable_array().begin());
+}
 } // namespace
+
+std::vector<double> configured_segment_sigma0(const Config& config)
+{
+  std::vector<double> s = config.numbers("active.segment_sigma0_kpa");
+  if (s.empty())
+    s.assign(18, config.real("active.sigma0_kpa"));
+  for (double& x : s)
+    x *= 1e3;
+  return s;
+}
 
 ActiveLawParameters ActiveLawParameters::from_config(const Config& c)
 {
@@ -34,7 +68,8 @@ ActiveLawParameters ActiveLawParameters::from_config(const Config& c)
 ActiveLaw::ActiveLaw(const HeartModel& model, const ActiveLawParameters& p) : _model(model)
 {
   auto Q = dg0_space(model.mesh, 1);
-  for (auto* f : {&activation, &sigma0, &k0, &kc, &tauc, &ec, &ec_rate, &stress})
+  for (auto* f : {&activation, &sigma0, &k0, &kc, &tauc, &ec, &ec_rate, &stress, &kc_dot,
+                  &tauc_dot, &ec_dot, &ec_rate_dot, &sigma0_dot, &k0_dot})
     *f = std::make_shared<fem::Function<double>>(Q);
   activation->name = "electrical_input";
   stress->name = "fibre_stress";
@@ -46,14 +81,20 @@ ActiveLaw::ActiveLaw(const HeartModel& model, const ActiveLawParameters& p) : _m
 }
 
 std::shared_ptr<fem::Function<double>>
-ActiveLaw::evaluate(int which, std::shared_ptr<const fem::Function<double>> u, double dt) const
+ActiveLaw::evaluate(int which, std::shared_ptr<const fem::Function<double>> u, double dt,
+                    std::shared_ptr<const fem::Function<double>> u_dot) const
 {
   _constants.at("dt")->value = {dt};
   const int degree = u->function_space()->element()->space_dimension() == 30 ? 2 : 1;
-  const std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
+  std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
       = {{"u", u},           {"f0", _model.f0},        {"activation", activation},
          {"sigma0", sigma0}, {"k0", k0},               {"kc_prev", kc},
          {"tauc_prev", tauc}, {"ec_prev", ec},         {"ec_rate_prev", ec_rate}};
+  if (u_dot)
+    w.insert({{"u_dot", u_dot},          {"kc_prev_dot", kc_dot},
+              {"tauc_prev_dot", tauc_dot}, {"ec_prev_dot", ec_dot},
+              {"ec_rate_prev_dot", ec_rate_dot}, {"sigma0_dot", sigma0_dot},
+              {"k0_dot", k0_dot}});
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
                                                                                _constants.end());
   auto out = std::make_shared<fem::Function<double>>(
@@ -67,14 +108,6 @@ ActiveLaw::fibre_stress(std::shared_ptr<const fem::Function<double>> u, double d
 {
   return evaluate(stress_output, u, dt);
 }
-
-namespace
-{
-std::vector<double> values(const fem::Function<double>& f)
-{
-  return {f.x()->array().begin(), f.x()->array().end()};
-}
-} // namespace
 
 ActiveState ActiveLaw::relaxed(std::shared_ptr<const fem::Function<double>> u) const
 {
@@ -99,6 +132,31 @@ void ActiveLaw::load(const ActiveState& s)
   for (auto [f, v] : {std::pair{kc.get(), &s.kc}, std::pair{tauc.get(), &s.tauc},
                       std::pair{ec.get(), &s.ec}, std::pair{ec_rate.get(), &s.ec_rate},
                       std::pair{stress.get(), &s.stress}})
-    std::copy(v->begin(), v->end(), f->x()->mutable_array().begin());
+    assign(*f, *v);
+}
+
+void ActiveLaw::load_tangent(const ActiveState& d, const std::vector<double>& d_sigma0,
+                             const std::vector<double>& d_k0)
+{
+  for (auto [f, v] : {std::pair{kc_dot.get(), &d.kc}, std::pair{tauc_dot.get(), &d.tauc},
+                      std::pair{ec_dot.get(), &d.ec}, std::pair{ec_rate_dot.get(), &d.ec_rate},
+                      std::pair{sigma0_dot.get(), &d_sigma0}, std::pair{k0_dot.get(), &d_k0}})
+    assign(*f, *v);
+}
+
+ActiveState ActiveLaw::next_tangent(std::shared_ptr<const fem::Function<double>> u,
+                                    std::shared_ptr<const fem::Function<double>> u_dot,
+                                    double dt) const
+{
+  ActiveState d = {values(*evaluate(kc_tangent_output, u, dt, u_dot)),
+                   values(*evaluate(tauc_tangent_output, u, dt, u_dot)),
+                   values(*evaluate(ec_tangent_output, u, dt, u_dot)),
+                   {},
+                   {}};
+  const auto e0 = ec_dot->x()->array();
+  d.ec_rate.resize(e0.size());
+  for (std::size_t i = 0; i < e0.size(); ++i)
+    d.ec_rate[i] = (d.ec[i] - e0[i]) / dt;
+  return d;
 }
 } // namespace heart

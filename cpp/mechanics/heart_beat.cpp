@@ -1,11 +1,12 @@
 #include "mechanics/heart_beat.h"
 #include "geometry/boundary_tags.h"
 #include "io/csv_table.h"
+#include "io/stopwatch.h"
+#include "mechanics/dof_vectors.h"
 #include "mechanics/load_stepping.h"
 
 #include <cavity_volume_p1.h>
 #include <cavity_volume_p2.h>
-#include <chrono>
 #include <cmath>
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/petsc.h>
@@ -63,31 +64,6 @@ double global_count(const HeartModel& m, int tag)
   return n;
 }
 
-/// Adds the wall time of its scope to a total.
-class Stopwatch
-{
-public:
-  explicit Stopwatch(double& total) : _total(total), _start(std::chrono::steady_clock::now()) {}
-  ~Stopwatch()
-  {
-    _total += std::chrono::duration<double>(std::chrono::steady_clock::now() - _start).count();
-  }
-
-private:
-  double& _total;
-  std::chrono::steady_clock::time_point _start;
-};
-
-la::petsc::Vector wrap(la::Vector<double>& v)
-{
-  return la::petsc::Vector(la::petsc::create_vector_wrap(v), false);
-}
-
-void copy(const std::vector<double>& from, fem::Function<double>& to)
-{
-  std::copy(from.begin(), from.end(), to.x()->mutable_array().begin());
-}
-
 /// The phase after a step whose outflow has this sign (valves open), or
 /// none (both closed).
 Phase next_phase(Phase before, int outflow_sign)
@@ -104,6 +80,13 @@ Phase next_phase(Phase before, int outflow_sign)
 }
 } // namespace
 
+std::array<double, 2> solve_2x2(const std::array<std::array<double, 2>, 2>& S,
+                                const std::array<double, 2>& b)
+{
+  const double det = S[0][0] * S[1][1] - S[0][1] * S[1][0];
+  return {(b[0] * S[1][1] - S[0][1] * b[1]) / det, (S[0][0] * b[1] - S[1][0] * b[0]) / det};
+}
+
 const char* phase_name(Phase p)
 {
   constexpr const char* names[] = {"filling", "isovolumetric_contraction", "ejection",
@@ -117,24 +100,20 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
 {
   _law = std::make_unique<ActiveLaw>(model, ActiveLawParameters::from_config(config));
   // sigma_0 and k_0 per cell, from the segment values.
-  const auto segment = model.segment->values();
-  const auto& sigma_segments = config.numbers("active.segment_sigma0_kpa");
-  auto s0 = _law->sigma0->x()->mutable_array(), k0 = _law->k0->x()->mutable_array();
-  const auto& dofmap = *_law->sigma0->function_space()->dofmap();
-  for (std::size_t c = 0; c < segment.size(); ++c)
+  const std::vector<double> sigma_segments = configured_segment_sigma0(config);
+  std::vector<double> s0, k0;
+  for (int segment : segment_of_dofs())
   {
-    const double s = (sigma_segments.empty() ? config.real("active.sigma0_kpa")
-                                             : sigma_segments.at(segment[c] - 1))
-                     * kpa;
-    s0[dofmap.cell_dofs(c)[0]] = s;
-    k0[dofmap.cell_dofs(c)[0]] = config.real("active.k0_ratio") * s;
+    s0.push_back(segment > 0 ? sigma_segments.at(segment - 1) : 0.0);
+    k0.push_back(config.real("active.k0_ratio") * s0.back());
   }
+  set_contractility(s0, k0);
 
   // The dynamic problem reads u_prev and v_prev, which live on its own space.
   auto V = displacement_space(model, _parameters.degree);
-  _u_prev = std::make_shared<fem::Function<double>>(V);
-  _v_prev = std::make_shared<fem::Function<double>>(V);
-  const DynamicTerms dynamic = {_u_prev, _v_prev, _law.get()};
+  for (auto* f : {&_u_prev, &_v_prev, &_u_prev_dot, &_v_prev_dot, &_u_dot})
+    *f = std::make_shared<fem::Function<double>>(V);
+  const DynamicTerms dynamic = {_u_prev, _v_prev, _law.get(), _u_prev_dot, _v_prev_dot};
   _problem = std::make_unique<MechanicsProblem>(model, _parameters, &dynamic);
   _problem->set_bcs(base_condition(*_problem, config.string("boundary.base")));
 
@@ -173,6 +152,48 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
     _g.emplace_back(map, 3);
     _x.emplace_back(map, 3);
   }
+  _tangent_solver = config.string("estimation.tangent_solver");
+}
+
+void HeartBeat::set_contractility(const std::vector<double>& sigma0, const std::vector<double>& k0)
+{
+  copy(sigma0, *_law->sigma0);
+  copy(k0, *_law->k0);
+}
+
+std::vector<int> HeartBeat::segment_of_dofs() const
+{
+  const auto segment = _model.segment->values();
+  const auto& dofmap = *_law->sigma0->function_space()->dofmap();
+  std::vector<int> labels(_law->sigma0->x()->array().size(), 0); // 0: a cell without a tag
+  for (std::size_t c = 0; c < segment.size(); ++c)
+    labels[dofmap.cell_dofs(c)[0]] = segment[c];
+  return labels;
+}
+
+void HeartBeat::bind_step(const BeatState& s, double t, double dt)
+{
+  {
+    Stopwatch watch(_timings.active_law);
+    _law->load(s.active);
+    _activation.fill(*_law->activation, t);
+  }
+  copy(s.u, *_u_prev);
+  copy(s.v, *_v_prev);
+  _problem->set("dt", dt);
+}
+
+std::array<std::array<double, 2>, 2>
+HeartBeat::pressure_system(const std::array<Outflow, 2>& q, const std::vector<la::Vector<double>>& g,
+                           const std::vector<la::Vector<double>>& x, double dt) const
+{
+  std::array<std::array<double, 2>, 2> S = {{{1, 0}, {0, 1}}};
+  for (int c = 0; c < 2; ++c)
+    if (_cavities[c] and _prescribed.empty())
+      for (int d = 0; d < 2; ++d)
+        if (_cavities[d])
+          S[c][d] = (c == d ? dt * q[c].dQ_dP : 0) - la::inner_product(g[c], x[d]);
+  return S;
 }
 
 double HeartBeat::pressure_guess(int c, const CavityState& before, double t) const
@@ -269,18 +290,11 @@ CavityState HeartBeat::cavity_after(int c, const CavityState& before, double vol
 BeatState HeartBeat::advance(const BeatState& s, double dt)
 {
   const double t = s.t + dt;
-  {
-    Stopwatch watch(_timings.active_law);
-    _law->load(s.active);
-    _activation.fill(*_law->activation, t);
-  }
-  copy(s.u, *_u_prev);
-  copy(s.v, *_v_prev);
+  bind_step(s, t, dt);
   // Newton starts from the motion continued at constant velocity.
   auto u0 = _problem->u->x()->mutable_array();
   for (std::size_t i = 0; i < u0.size(); ++i)
     u0[i] = s.u[i] + dt * s.v[i];
-  _problem->set("dt", dt);
   if (_factorised_dt != dt)
     _factorised_dt.reset();
   const auto map = _x[0].map();
@@ -371,20 +385,12 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
     Stopwatch watch(_timings.coupling);
     // The 2 x 2 Schur system; an absent cavity is an identity row, and so
     // is a prescribed one (p is already P(t)).
-    double S[2][2] = {{1, 0}, {0, 1}}, rhs[2] = {0, 0};
+    const auto S = pressure_system(q, _g, _x, dt);
+    std::array<double, 2> rhs = {0, 0};
     for (int c = 0; c < 2; ++c)
       if (_cavities[c] and _prescribed.empty())
-      {
-        for (int d = 0; d < 2; ++d)
-          S[c][d] = (c == d ? dt * q[c].dQ_dP : 0)
-                    - (_cavities[d] ? la::inner_product(_g[c], _x[d]) : 0);
-        if (!_cavities[1 - c])
-          S[c][1 - c] = 0;
         rhs[c] = -G[c] + la::inner_product(_g[c], x0);
-      }
-    const double det = S[0][0] * S[1][1] - S[0][1] * S[1][0];
-    const double dp[2] = {(rhs[0] * S[1][1] - S[0][1] * rhs[1]) / det,
-                          (S[0][0] * rhs[1] - S[1][0] * rhs[0]) / det};
+    const std::array<double, 2> dp = solve_2x2(S, rhs);
     auto u = _problem->u->x()->mutable_array();
     const auto X0 = x0.array();
     for (std::size_t i = 0; i < u.size(); ++i)

@@ -44,6 +44,10 @@ enum class Phase : int
 };
 const char* phase_name(Phase p);
 
+/// The solution of the 2 x 2 system S x = b.
+std::array<double, 2> solve_2x2(const std::array<std::array<double, 2>, 2>& S,
+                                const std::array<double, 2>& b);
+
 /// One cavity at the end of a step. SI.
 struct CavityState
 {
@@ -54,7 +58,9 @@ struct CavityState
   Phase phase = Phase::filling;
 };
 
-/// Everything the rest of the beat depends on, at time t.
+/// Everything the rest of the beat depends on, at time t. The derivative of
+/// a state in a parameter (its tangent) has the same shape: every field
+/// differentiated, t, phases and iterations unused.
 struct BeatState
 {
   double t = 0;
@@ -67,6 +73,10 @@ struct BeatState
   int newton_iterations = 0;
 };
 
+/// The tangent of a state that does not depend on the parameters: zeros of
+/// the same shape.
+BeatState zero_tangent(const BeatState& state);
+
 /// Wall time (s) spent in each part of the steps.
 struct BeatTimings
 {
@@ -74,6 +84,15 @@ struct BeatTimings
   double linear_solve = 0; ///< factorisations and solves
   double coupling = 0;     ///< cavity volumes, circulation, Schur system
   double active_law = 0;   ///< electrical input and the law's new state
+  double tangent_assembly = 0; ///< exact Jacobians, input derivatives, the law's tangent
+  double tangent_solve = 0;    ///< the tangent's linear solves
+};
+
+/// How a parameter moves the contractility: d sigma_0 / d theta and
+/// d k_0 / d theta per cell (dofs of the law's DG0 space, ghosts included).
+struct ContractilityDirection
+{
+  std::vector<double> sigma0, k0;
 };
 
 class HeartBeat
@@ -93,6 +112,23 @@ public:
   /// Newton fails.
   BeatState advance_adaptively(const BeatState& state, double dt, int halvings);
 
+  /// The tangent of advance (direct differentiation, paper eq. 11-12): for
+  /// `after` = advance(before, dt) and the derivatives `d_before[j]` of
+  /// `before` in parameter j, which moves the contractility in
+  /// `directions[j]`, the derivatives of `after`. Differentiates the
+  /// discrete step as computed: mechanics, active law, the cavity
+  /// pressures' balance and the circulation. One exact Jacobian for all
+  /// parameters. Collective.
+  std::vector<BeatState> tangent(const BeatState& before, const BeatState& after,
+                                 const std::vector<BeatState>& d_before,
+                                 const std::vector<ContractilityDirection>& directions,
+                                 double dt);
+
+  /// sigma_0 and k_0 per cell (Pa; dofs of the law's DG0 space).
+  void set_contractility(const std::vector<double>& sigma0, const std::vector<double>& k0);
+  /// The segment label of each dof of the law's DG0 space, ghosts included.
+  std::vector<int> segment_of_dofs() const;
+
   /// Sets the displacement, electrical input and fibre stress fields to
   /// those of `state` (for output).
   void show(const BeatState& state);
@@ -107,6 +143,16 @@ public:
   const BeatTimings& timings() const { return _timings; }
 
 private:
+  /// Makes `before`, the electrical input at t and dt the inputs of the
+  /// forms: what a step from `before` to t reads.
+  void bind_step(const BeatState& before, double t, double dt);
+  /// The Schur system of the cavity pressures (identity rows where a cavity
+  /// is absent or its pressure prescribed), for outflows q, dV/du g and
+  /// x = K^-1 dR/dp.
+  std::array<std::array<double, 2>, 2> pressure_system(const std::array<Outflow, 2>& q,
+                                                       const std::vector<dolfinx::la::Vector<double>>& g,
+                                                       const std::vector<dolfinx::la::Vector<double>>& x,
+                                                       double dt) const;
   /// The cavity pressure of a step ending at t that Newton starts from.
   double pressure_guess(int c, const CavityState& before, double t) const;
   void factorise(double dt);
@@ -131,6 +177,13 @@ private:
   /// x_c = K^-1 dR/dp_c.
   std::optional<double> _factorised_dt;
   std::vector<dolfinx::la::Vector<double>> _g, _x;
+  /// The tangent: directions of the previous displacement and velocity and
+  /// of the step's solution; "krylov" or "lu" solves with the exact
+  /// Jacobian (in _K_exact and _tangent_ksp for "krylov").
+  std::shared_ptr<dolfinx::fem::Function<double>> _u_prev_dot, _v_prev_dot, _u_dot;
+  std::string _tangent_solver;
+  std::unique_ptr<dolfinx::la::petsc::Matrix> _K_exact;
+  std::unique_ptr<dolfinx::la::petsc::KrylovSolver> _tangent_ksp;
   BeatTimings _timings;
 };
 } // namespace heart

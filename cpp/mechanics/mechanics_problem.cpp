@@ -19,7 +19,7 @@ namespace
 /// The generated forms of one degree and law.
 struct GeneratedForms
 {
-  ufcx_form *R, *J, *Rdyn, *Jdyn, *energy;
+  ufcx_form *R, *J, *Rdyn, *Jdyn, *Rdyn_tangent, *energy;
   ufcx_expression* P;
   ufcx_function_space* (*space)(const char*);
 };
@@ -29,7 +29,8 @@ struct GeneratedForms
   {                                                                                        \
     form_mechanics_##p##_R_##law, form_mechanics_##p##_J_##law,                            \
         form_mechanics_##p##_Rdyn_##law, form_mechanics_##p##_Jdyn_##law,                  \
-        form_mechanics_##p##_energy_##law, expression_mechanics_##p##_P_##law,             \
+        form_mechanics_##p##_Rdyn_tangent_##law, form_mechanics_##p##_energy_##law,         \
+        expression_mechanics_##p##_P_##law,             \
         functionspace_form_mechanics_##p##_R_##law                                         \
   }
 
@@ -106,6 +107,14 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
               {"ec_rate_prev", a.ec_rate}});
     _constants.insert(a.constants().begin(), a.constants().end());
   }
+  if (dynamic and dynamic->u_prev_dot)
+  {
+    const ActiveLaw& a = *dynamic->active_law;
+    w.insert({{"u_prev_dot", dynamic->u_prev_dot}, {"v_prev_dot", dynamic->v_prev_dot},
+              {"kc_prev_dot", a.kc_dot}, {"tauc_prev_dot", a.tauc_dot},
+              {"ec_prev_dot", a.ec_dot}, {"ec_rate_prev_dot", a.ec_rate_dot},
+              {"sigma0_dot", a.sigma0_dot}, {"k0_dot", a.k0_dot}});
+  }
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
                                                                                _constants.end());
   const std::map<fem::IntegralType, const mesh::MeshTags<int>*> subdomains
@@ -114,6 +123,9 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
       fem::create_form<double>(dynamic ? *g.Rdyn : *g.R, {_V}, w, c, subdomains));
   _J = std::make_shared<fem::Form<double>>(
       fem::create_form<double>(dynamic ? *g.Jdyn : *g.J, {_V, _V}, w, c, subdomains));
+  if (dynamic and dynamic->u_prev_dot)
+    _R_inputs = std::make_shared<fem::Form<double>>(
+        fem::create_form<double>(*g.Rdyn_tangent, {_V}, w, c, subdomains));
 }
 
 void MechanicsProblem::set(const std::string& name, double value)
@@ -140,6 +152,16 @@ void MechanicsProblem::residual(la::Vector<double>& b) const
   fem::assemble_vector(b.mutable_array(), *_R);
   b.scatter_rev(std::plus<double>());
   fem::set_bc<double>(b.mutable_array(), _bcs, u->x()->array(), -1.0);
+}
+
+void MechanicsProblem::input_derivative(la::Vector<double>& b) const
+{
+  if (!_R_inputs)
+    throw std::logic_error("a problem without tangent directions has no input derivative");
+  b.set(0);
+  fem::assemble_vector(b.mutable_array(), *_R_inputs);
+  b.scatter_rev(std::plus<double>());
+  fem::set_bc<double>(b.mutable_array(), _bcs, 0.0);
 }
 
 Mat MechanicsProblem::create_matrix(const std::string& type) const

@@ -1,0 +1,134 @@
+#include "assimilation/observed_beat.h"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+namespace heart
+{
+namespace
+{
+constexpr double mm = 1e-3, ml = 1e-6;
+
+/// The index of the step that ends at t_ms, checked.
+int step_at(double t_ms, double dt_ms, int steps, const std::string& what)
+{
+  const double n = std::round(t_ms / dt_ms);
+  if (!(std::abs(n * dt_ms - t_ms) <= 1e-6 * dt_ms) or n < 1 or n > steps)
+    throw InputError(fmt::format("{}: the observation time {} ms is not a time step of the beat "
+                                 "(every {} ms from {} to {} ms)",
+                                 what, t_ms, dt_ms, dt_ms, steps * dt_ms));
+  return int(n);
+}
+} // namespace
+
+ObservedBeat::ObservedBeat(const HeartModel& model, const Config& config,
+                           const Observations& observations)
+    : _beat(model, config), _dt(config.real("time.dt_ms") * 1e-3)
+{
+  if (!config.lists("estimation.groups").empty())
+    _parameters.emplace(config, _beat.segment_of_dofs());
+  const double dt_ms = config.real("time.dt_ms");
+  _steps = int(std::lround(config.real("time.period_ms") / dt_ms)) * int(config.integer("time.beats"));
+
+  // The distinct observed points, and the row each belongs to.
+  std::map<std::array<double, 3>, std::size_t> point_index;
+  std::vector<std::array<double, 3>> points;
+  for (std::size_t r = 0; r < observations.displacements.size(); ++r)
+  {
+    const auto& d = observations.displacements[r];
+    auto [it, added] = point_index.try_emplace(d.x_mm, points.size());
+    if (added)
+      points.push_back({d.x_mm[0] * mm, d.x_mm[1] * mm, d.x_mm[2] * mm});
+    _point_of_row.push_back(it->second);
+    _displacement_rows[step_at(d.t_ms, dt_ms, _steps, "--observations")].push_back(r);
+  }
+  _points = std::make_unique<PointObservation>(model, _beat.problem().space(), points);
+  _values = 3 * observations.displacements.size();
+  for (std::size_t r = 0; r < observations.volumes.size(); ++r)
+  {
+    const auto& v = observations.volumes[r];
+    const bool rv = std::isfinite(v.rv_ml);
+    if (rv and !_beat.has_cavity(1))
+      throw InputError("--volumes: the file observes an RV volume, but the heart has no RV");
+    _volume_rows[step_at(v.t_ms, dt_ms, _steps, "--volumes")].push_back(r);
+    _volume_offset.push_back(_values);
+    _rv_observed.push_back(rv);
+    _values += rv ? 2 : 1;
+  }
+  _preloaded = _beat.preload(config);
+}
+
+const SegmentParameters& ObservedBeat::parameters() const
+{
+  if (!_parameters)
+    throw InputError("estimation.groups is empty: there is nothing to estimate");
+  return *_parameters;
+}
+
+void ObservedBeat::step(BeatState& s, std::vector<BeatState>& ds, double dt, int halvings,
+                        bool with_tangents)
+{
+  BeatState next;
+  try
+  {
+    next = _beat.advance(s, dt);
+  }
+  catch (const ComputationError& e)
+  {
+    if (halvings == 0)
+      throw;
+    spdlog::warn("{}; halving the time step to {:.3g} ms", e.what(), dt / 2 * 1e3);
+    step(s, ds, dt / 2, halvings - 1, with_tangents);
+    step(s, ds, dt / 2, halvings - 1, with_tangents);
+    return;
+  }
+  if (with_tangents)
+    ds = _beat.tangent(s, next, ds, _parameters->directions(), dt);
+  s = std::move(next);
+}
+
+ObservedBeat::Prediction ObservedBeat::predict(const std::vector<double>& theta,
+                                               bool with_tangents, const StepObserver& observer)
+{
+  if (!theta.empty())
+  {
+    const auto [sigma0, k0] = parameters().fields(theta);
+    _beat.set_contractility(sigma0, k0);
+  }
+  const std::size_t n_parameters = with_tangents ? parameters().size() : 0;
+  Prediction p{std::vector<double>(_values, 0.0),
+               std::vector<std::vector<double>>(n_parameters, std::vector<double>(_values, 0.0))};
+  BeatState s = _preloaded;
+  std::vector<BeatState> ds(n_parameters, zero_tangent(s));
+  const int halvings = 4;
+  for (int n = 1; n <= _steps; ++n)
+  {
+    step(s, ds, _dt, halvings, with_tangents);
+    if (observer)
+      observer(s, ds);
+    // H of the state and of each tangent, in mm and ml.
+    const auto observe = [&](const BeatState& state, std::vector<double>& out)
+    {
+      if (auto rows = _displacement_rows.find(n); rows != _displacement_rows.end())
+      {
+        const std::vector<double> u = (*_points)(state.u);
+        for (std::size_t r : rows->second)
+          for (int c = 0; c < 3; ++c)
+            out[3 * r + c] = u[3 * _point_of_row[r] + c] / mm;
+      }
+      if (auto rows = _volume_rows.find(n); rows != _volume_rows.end())
+        for (std::size_t r : rows->second)
+        {
+          out[_volume_offset[r]] = state.cavity[0].volume / ml;
+          if (_rv_observed[r])
+            out[_volume_offset[r] + 1] = state.cavity[1].volume / ml;
+        }
+    };
+    observe(s, p.values);
+    for (std::size_t j = 0; j < n_parameters; ++j)
+      observe(ds[j], p.derivatives[j]);
+  }
+  return p;
+}
+} // namespace heart

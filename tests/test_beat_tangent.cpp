@@ -1,0 +1,182 @@
+// The tangent of a whole beat against central finite differences of whole
+// beats: the derivatives in sigma_0 of three groups of segments of the
+// displacement at points, the cavity volume, the cavity and the arterial
+// pressure, on a coarse LV beat that passes through all four phases.
+//
+// With alpha = 0 the discrete beat is a smooth function of sigma_0 and the
+// finite differences converge to the tangent at second order. With alpha > 0
+// the law's |de_c/dt| (frozen at the previous step) has a kink in every cell
+// where the contractile strain rate changes sign: the beat is only piecewise
+// smooth there, the tangent is its derivative almost everywhere, and finite
+// differences that straddle a kink are off by O(h); that case is checked at
+// a looser level.
+// Collective: runs serially and on two ranks.
+#include "assimilation/observed_beat.h"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+using namespace heart;
+
+namespace
+{
+Config beat_config(const std::string& alpha, const std::string& tangent_solver = "krylov")
+{
+  // Newton to the floor of round-off, so that finite differences see the
+  // discrete map and not its tolerance.
+  return Config::load(std::nullopt,
+                      {"geometry.kind=lv", "mesh.size_mm=9", "time.period_ms=400",
+                       "active.alpha=" + alpha, "estimation.tangent_solver=" + tangent_solver,
+                       "solver.atol=4e-13", "solver.rtol=1e-15", "solver.max_iterations=60",
+                       "estimation.groups=[[1, 2, 3, 4, 5, 6], [7, 8, 9, 10, 11, 12], [13, 14, 15, 16, 17]]"});
+}
+
+const std::vector<double> theta = {120, 80, 60}; // kPa
+
+/// Mid-wall points of the default LV (endocardium 25/65 mm, epicardium 35/75
+/// mm), at the equator and near the apex, observed every 50 ms.
+Observations observed_points()
+{
+  Observations o;
+  for (int k = 1; k <= 8; ++k)
+  {
+    for (double phi : {0.0, 90.0, 180.0, 270.0})
+    {
+      const double a = phi * M_PI / 180;
+      o.displacements.push_back({50.0 * k, {30 * std::cos(a), 30 * std::sin(a), 0}, {}});
+    }
+    o.displacements.push_back({50.0 * k, {21, 0, -50}, {}});
+  }
+  return o;
+}
+
+/// What the test compares: the observed displacements, and per step the LV
+/// volume, pressure and arterial pressure.
+struct Figures
+{
+  std::vector<double> displacement, volume, pressure, arterial;
+  std::vector<std::vector<double>> d_displacement, d_volume, d_pressure, d_arterial;
+  std::vector<int> phases;
+};
+
+Figures run(ObservedBeat& beat, const std::vector<double>& theta, bool tangents)
+{
+  Figures f;
+  const std::size_t n = tangents ? theta.size() : 0;
+  f.d_volume.resize(n);
+  f.d_pressure.resize(n);
+  f.d_arterial.resize(n);
+  const auto observer = [&](const BeatState& s, const std::vector<BeatState>& ds)
+  {
+    f.volume.push_back(s.cavity[0].volume);
+    f.pressure.push_back(s.cavity[0].pressure);
+    f.arterial.push_back(s.cavity[0].arterial_pressure);
+    f.phases.push_back(int(s.cavity[0].phase));
+    for (std::size_t j = 0; j < ds.size(); ++j)
+    {
+      f.d_volume[j].push_back(ds[j].cavity[0].volume);
+      f.d_pressure[j].push_back(ds[j].cavity[0].pressure);
+      f.d_arterial[j].push_back(ds[j].cavity[0].arterial_pressure);
+    }
+  };
+  ObservedBeat::Prediction p = beat.predict(theta, tangents, observer);
+  f.displacement = p.values;
+  f.d_displacement = p.derivatives;
+  return f;
+}
+
+/// max |(a - b) / (2 h) - t| / max |t|.
+double relative_error(const std::vector<double>& plus, const std::vector<double>& minus, double h,
+                      const std::vector<double>& tangent)
+{
+  double error = 0, scale = 0;
+  for (std::size_t i = 0; i < tangent.size(); ++i)
+  {
+    error = std::max(error, std::abs((plus[i] - minus[i]) / (2 * h) - tangent[i]));
+    scale = std::max(scale, std::abs(tangent[i]));
+  }
+  return error / scale;
+}
+
+/// The errors of the central differences with steps h (kPa) in parameter j
+/// against the tangent: displacements, LV volume, LV pressure, aortic pressure.
+std::array<double, 4> errors(ObservedBeat& beat, const Figures& base, std::size_t j, double h)
+{
+  std::vector<double> plus = theta, minus = theta;
+  plus[j] += h;
+  minus[j] -= h;
+  const Figures a = run(beat, plus, false), b = run(beat, minus, false);
+  const std::array<double, 4> e
+      = {relative_error(a.displacement, b.displacement, h, base.d_displacement[j]),
+         relative_error(a.volume, b.volume, h, base.d_volume[j]),
+         relative_error(a.pressure, b.pressure, h, base.d_pressure[j]),
+         relative_error(a.arterial, b.arterial, h, base.d_arterial[j])};
+  std::cout << fmt::format("group {} h {:6.3f} kPa: relative error of d/dsigma0 of displacements "
+                           "{:.2e}, LV volume {:.2e}, LV pressure {:.2e}, aortic pressure {:.2e}\n",
+                           j + 1, h, e[0], e[1], e[2], e[3]);
+  return e;
+}
+
+HeartModel coarse_lv(const Config& config)
+{
+  return build_heart_model(MPI_COMM_WORLD, GenericAnatomy::from_config(config), 9, 70, -70);
+}
+} // namespace
+
+TEST(BeatTangent, MatchesCentralDifferencesOfWholeBeatsFallingAsHSquared)
+{
+  const Config config = beat_config("0");
+  const HeartModel model = coarse_lv(config);
+  ObservedBeat beat(model, config, observed_points());
+  const Figures base = run(beat, theta, true);
+  for (Phase p : {Phase::isovolumetric_contraction, Phase::ejection,
+                  Phase::isovolumetric_relaxation, Phase::filling})
+    ASSERT_NE(std::find(base.phases.begin(), base.phases.end(), int(p)), base.phases.end())
+        << phase_name(p);
+  for (std::size_t j = 0; j < theta.size(); ++j)
+  {
+    const auto coarse = errors(beat, base, j, 0.4), medium = errors(beat, base, j, 0.1),
+               fine = errors(beat, base, j, 0.025);
+    for (int q = 0; q < 4; ++q)
+    {
+      // Second order: each quartering of h divides the error by 16.
+      EXPECT_LT(fine[q], 1e-6) << "group " << j + 1 << ", quantity " << q;
+      EXPECT_NEAR(coarse[q] / medium[q], 16, 3) << "group " << j + 1 << ", quantity " << q;
+      EXPECT_NEAR(medium[q] / fine[q], 16, 3) << "group " << j + 1 << ", quantity " << q;
+    }
+  }
+}
+
+TEST(BeatTangent, WithTheStrainRateKinksMatchesCentralDifferencesAlmostEverywhere)
+{
+  const Config config = beat_config("1");
+  const HeartModel model = coarse_lv(config);
+  ObservedBeat beat(model, config, observed_points());
+  const Figures base = run(beat, theta, true);
+  for (double e : errors(beat, base, 0, 0.025))
+    EXPECT_LT(e, 1e-4);
+}
+
+TEST(BeatTangent, KrylovAndFreshFactorisationGiveTheSameTangent)
+{
+  std::vector<std::vector<double>> d[2];
+  const char* solvers[2] = {"krylov", "lu"};
+  for (int k = 0; k < 2; ++k)
+  {
+    const Config config = beat_config("1", solvers[k]);
+    const HeartModel model = coarse_lv(config);
+    ObservedBeat beat(model, config, observed_points());
+    d[k] = run(beat, theta, true).d_displacement;
+  }
+  for (std::size_t j = 0; j < theta.size(); ++j)
+  {
+    double error = 0, scale = 0;
+    for (std::size_t i = 0; i < d[0][j].size(); ++i)
+    {
+      error = std::max(error, std::abs(d[0][j][i] - d[1][j][i]));
+      scale = std::max(scale, std::abs(d[1][j][i]));
+    }
+    EXPECT_LT(error, 1e-8 * scale) << "group " << j + 1;
+  }
+}
