@@ -34,6 +34,10 @@ struct RunOptions
                         overrides);
   }
 };
+std::optional<std::filesystem::path> optional_path(const std::string& s)
+{
+  return s.empty() ? std::nullopt : std::optional<std::filesystem::path>(s);
+}
 } // namespace
 
 int run_command_line(int argc, char* argv[], MPI_Comm comm)
@@ -44,8 +48,8 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
   if (rank != 0)
     spdlog::set_level(spdlog::level::off);
 
-  CLI::App app{"heart: a generic heart model and its electromechanics, after "
-               "Sermesant et al. 2006 (the estimation of contractility is to come)"};
+  CLI::App app{"heart: a generic heart model, its electromechanics and the estimation of "
+               "contractility per segment, after Sermesant et al. 2006"};
   app.require_subcommand(1);
 
   RunOptions mesh_options, config_options;
@@ -73,6 +77,25 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
   simulate->add_option("--mesh", mesh_file,
                        "mesh.xdmf written by `heart mesh` (default: build the configured heart)");
 
+  RunOptions observe_options;
+  CLI::App* observe = app.add_subcommand(
+      "observe", "a truth beat observed at mesh nodes (and cavity volumes), with seeded noise");
+  observe_options.add_to(*observe, true);
+  observe->add_option("--mesh", mesh_file,
+                      "mesh.xdmf written by `heart mesh` (default: build the configured heart)");
+  RunOptions estimate_options;
+  std::string observations_file, volumes_file;
+  bool resume = false;
+  CLI::App* estimate = app.add_subcommand(
+      "estimate", "sigma_0 per group of segments from observations by bounded Gauss-Newton");
+  estimate_options.add_to(*estimate, true);
+  estimate->add_option("--mesh", mesh_file,
+                       "mesh.xdmf written by `heart mesh` (default: build the configured heart)");
+  estimate->add_option("--observations", observations_file,
+                       "CSV t_ms,x_mm,y_mm,z_mm,ux_mm,uy_mm,uz_mm of observed displacements");
+  estimate->add_option("--volumes", volumes_file, "CSV t_ms,v_lv_ml[,v_rv_ml] of observed volumes");
+  estimate->add_flag("--resume", resume, "continue from OUT/checkpoint.json");
+
   try
   {
     app.parse(argc, argv);
@@ -98,15 +121,16 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
     else if (*mesh)
       run_mesh(mesh_options.config(), mesh_options.out, comm);
     else if (*inflate)
-      run_inflate(inflate_options.config(),
-                  mesh_file.empty() ? std::nullopt
-                                    : std::optional<std::filesystem::path>(mesh_file),
-                  inflate_options.out, comm);
+      run_inflate(inflate_options.config(), optional_path(mesh_file), inflate_options.out, comm);
     else if (*simulate)
-      run_simulate(simulate_options.config(),
-                   mesh_file.empty() ? std::nullopt
-                                     : std::optional<std::filesystem::path>(mesh_file),
-                   simulate_options.out, comm);
+      run_simulate(simulate_options.config(), optional_path(mesh_file), simulate_options.out,
+                   comm);
+    else if (*observe)
+      run_observe(observe_options.config(), optional_path(mesh_file), observe_options.out, comm);
+    else if (*estimate)
+      run_estimate(estimate_options.config(), optional_path(mesh_file),
+                   optional_path(observations_file), optional_path(volumes_file),
+                   estimate_options.out, resume, comm);
     return 0;
   }
   catch (const InputError& e)

@@ -26,4 +26,14 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
 /// circulation.
 void run_simulate(const Config& config, const std::optional<std::filesystem::path>& mesh_file,
                   const std::filesystem::path& out, MPI_Comm comm);
+/// `heart observe`: a truth beat observed at points and times ([observation]),
+/// with seeded noise.
+void run_observe(const Config& config, const std::optional<std::filesystem::path>& mesh_file,
+                 const std::filesystem::path& out, MPI_Comm comm);
+/// `heart estimate`: sigma_0 per group of segments ([estimation]) from
+/// observed displacements and/or cavity volumes.
+void run_estimate(const Config& config, const std::optional<std::filesystem::path>& mesh_file,
+                  const std::optional<std::filesystem::path>& observations,
+                  const std::optional<std::filesystem::path>& volumes,
+                  const std::filesystem::path& out, bool resume, MPI_Comm comm);
 } // namespace heart

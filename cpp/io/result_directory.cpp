@@ -66,17 +66,32 @@ void ResultDirectory::write_text(const std::string& name, const std::string& tex
   }
 }
 
-void ResultDirectory::commit(nlohmann::json summary, std::chrono::steady_clock::time_point start)
+void ResultDirectory::write_now(const std::string& name, const std::string& text) const
+{
+  if (_rank != 0)
+    return;
+  const fs::path temporary = _staging / (name + ".part");
+  {
+    std::ofstream out(temporary);
+    out << text;
+    if (!out)
+      throw std::runtime_error("cannot write " + temporary.string());
+  }
+  fs::rename(temporary, _path / name);
+}
+
+void ResultDirectory::commit(nlohmann::json summary, std::chrono::steady_clock::time_point start,
+                             const std::string& summary_name)
 {
   summary["wall_time_s"]
       = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_text("summary.json", summary.dump(2) + "\n");
+  write_text(summary_name, summary.dump(2) + "\n");
   MPI_Barrier(_comm);
   if (_rank == 0)
   {
-    // summary.json marks a complete result: it goes in last.
+    // The summary marks a complete result: it goes in last.
     std::stable_partition(_names.begin(), _names.end(),
-                          [](const std::string& n) { return n != "summary.json"; });
+                          [&](const std::string& n) { return n != summary_name; });
     for (const std::string& name : _names)
       if (fs::exists(_staging / name))
         fs::rename(_staging / name, _path / name);

@@ -30,9 +30,14 @@ public:
   void write_text(const std::string& name, const std::string& text);
 
   /// Collective. Adds `wall_time_s` (since `start`) to the summary, writes
-  /// it as summary.json and moves every staged file into place, summary.json
-  /// last.
-  void commit(nlohmann::json summary, std::chrono::steady_clock::time_point start);
+  /// it as `summary_name` and moves every staged file into place, the
+  /// summary last: its presence marks a complete result.
+  void commit(nlohmann::json summary, std::chrono::steady_clock::time_point start,
+              const std::string& summary_name = "summary.json");
+
+  /// Writes `text` to `name` directly in the directory (not staged), by a
+  /// temporary file and a rename, so that it is always whole (rank 0).
+  void write_now(const std::string& name, const std::string& text) const;
 
 private:
   MPI_Comm _comm;

@@ -1,0 +1,232 @@
+// `heart estimate`: sigma_0 per group of segments from observations, by
+// bounded Gauss-Newton with the tangent of the beat (paper section 6).
+//
+// After every iteration EST/checkpoint.json (written whole, by a rename)
+// holds the iterations so far; --resume continues from its last one. The
+// optimiser keeps no memory between iterations (no trust region, no
+// quasi-Newton update), so a resumed run takes the steps an uninterrupted
+// one takes. estimate.json appears only when the estimation has finished.
+#include "app/commands.h"
+#include "assimilation/gauss_newton.h"
+#include "assimilation/observed_beat.h"
+#include "assimilation/posterior.h"
+#include "io/result_directory.h"
+
+#include <cmath>
+#include <fstream>
+#include <spdlog/spdlog.h>
+
+namespace heart
+{
+namespace
+{
+using json = nlohmann::json;
+
+/// sigma_0 (kPa) of each group in truth.json beside the observations, where
+/// the group's segments share one value; null elsewhere. Empty if none.
+json group_truth(const std::optional<std::filesystem::path>& observations,
+                 const SegmentParameters& parameters)
+{
+  if (!observations)
+    return {};
+  const auto file = observations->parent_path() / "truth.json";
+  if (!std::filesystem::is_regular_file(file))
+    return {};
+  json truth;
+  try
+  {
+    truth = json::parse(std::ifstream(file)).at("segment_sigma0_kpa");
+  }
+  catch (const json::exception& e)
+  {
+    throw InputError(fmt::format("'{}' is not a truth of `heart observe`: {}", file.string(), e.what()));
+  }
+  json out = json::array();
+  for (const auto& group : parameters.groups())
+  {
+    const double first = truth.at(group[0] - 1).get<double>();
+    bool uniform = true;
+    for (int s : group)
+      uniform = uniform and truth.at(s - 1).get<double>() == first;
+    out.push_back(uniform ? json(first) : json());
+  }
+  return out;
+}
+
+/// What makes a checkpoint belong to this estimation.
+std::string fingerprint(const Config& config, const Observations& o)
+{
+  return fmt::format("{:x}", std::hash<std::string>()(config.to_toml(false) + o.displacement_csv()
+                                                        + o.volume_csv()));
+}
+
+json iteration_json(const GaussNewtonIteration& it, int number)
+{
+  return {{"iteration", number},
+          {"sigma0_kpa", it.theta},
+          {"cost", it.cost},
+          {"gradient_norm", it.gradient_norm},
+          {"wall_time_s", it.wall_time_s}};
+}
+
+/// A number for JSON: null when not finite.
+json finite(double x) { return std::isfinite(x) ? json(x) : json(); }
+} // namespace
+
+void run_estimate(const Config& config, const std::optional<std::filesystem::path>& mesh_file,
+                  const std::optional<std::filesystem::path>& observations_file,
+                  const std::optional<std::filesystem::path>& volumes_file,
+                  const std::filesystem::path& out, bool resume, MPI_Comm comm)
+{
+  const auto start = std::chrono::steady_clock::now();
+  if (!observations_file and !volumes_file)
+    throw InputError("give the observations: --observations FILE.csv and/or --volumes FILE.csv");
+  const Observations observations = Observations::read(observations_file, volumes_file);
+  const HeartModel model = load_heart(config, mesh_file, comm);
+  ObservedBeat beat(model, config, observations);
+  const SegmentParameters& parameters = beat.parameters();
+  std::vector<double> theta0 = parameters.initial(config);
+  const json truth = group_truth(observations_file, parameters);
+  const std::vector<double> y = observations.values();
+  if (y.size() <= parameters.size())
+    throw InputError(fmt::format("{} observed values cannot determine {} parameters", y.size(),
+                                 parameters.size()));
+
+  ResultDirectory results(comm, out);
+  const std::string key = fingerprint(config, observations);
+  json history = json::array();
+  int forward_beats = 0;
+  double earlier_time = 0;
+  if (resume)
+  {
+    const auto file = out / "checkpoint.json";
+    json checkpoint;
+    try
+    {
+      checkpoint = json::parse(std::ifstream(file));
+    }
+    catch (const json::exception&)
+    {
+      throw InputError(fmt::format("--resume: '{}' is missing or not a checkpoint", file.string()));
+    }
+    if (checkpoint.value("fingerprint", "") != key)
+      throw InputError(fmt::format("--resume: '{}' is the checkpoint of another estimation (other "
+                                   "configuration or observations)",
+                                   file.string()));
+    history = checkpoint.at("iterations");
+    forward_beats = checkpoint.at("forward_beats");
+    earlier_time = checkpoint.at("wall_time_s");
+    theta0 = history.back().at("sigma0_kpa").get<std::vector<double>>();
+    spdlog::info("resuming after iteration {}", history.back().at("iteration").get<int>());
+  }
+  const int done = history.empty() ? 0 : history.back().at("iteration").get<int>();
+  const int max_iterations = int(config.integer("estimation.max_iterations"));
+  if (done >= max_iterations)
+    throw InputError(fmt::format("--resume: the checkpoint has {} iterations, "
+                                 "estimation.max_iterations is {}",
+                                 done, max_iterations));
+
+  // r = H(beat(theta)) - y and its Jacobian; the last point is kept for the
+  // posterior.
+  std::vector<double> last_theta, last_r;
+  std::vector<std::vector<double>> last_J;
+  BeatTimings forward_time;
+  const auto residual = [&](const std::vector<double>& theta, std::vector<double>& r,
+                            std::vector<std::vector<double>>& J)
+  {
+    ObservedBeat::Prediction p = beat.predict(theta, true);
+    ++forward_beats;
+    r = p.values;
+    for (std::size_t i = 0; i < r.size(); ++i)
+      r[i] -= y[i];
+    J = std::move(p.derivatives);
+    last_theta = theta;
+    last_r = r;
+    last_J = J;
+  };
+  const auto monitor = [&](int it, const GaussNewtonIteration& state)
+  {
+    if (it == 0 and resume)
+      return; // the checkpoint's last iteration again
+    GaussNewtonIteration s = state;
+    s.wall_time_s += earlier_time;
+    history.push_back(iteration_json(s, done + it));
+    results.write_now("checkpoint.json", json({{"fingerprint", key},
+                                               {"iterations", history},
+                                               {"forward_beats", forward_beats},
+                                               {"wall_time_s", s.wall_time_s}})
+                                             .dump(1));
+    const double per_iteration = it > 0 ? state.wall_time_s / it : state.wall_time_s;
+    spdlog::info("iteration {}: cost {:.6g}  sigma_0 [{:.5g}] kPa  ({:.0f} s, at most {:.0f} s "
+                 "left)",
+                 done + it, s.cost, fmt::join(s.theta, ", "), s.wall_time_s,
+                 per_iteration * (max_iterations - done - it));
+  };
+  const GaussNewtonSettings settings = {config.real("estimation.lower_kpa"),
+                                        config.real("estimation.upper_kpa"),
+                                        config.real("estimation.tolerance"), max_iterations - done};
+  GaussNewton optimiser(settings, y.size(), residual, monitor);
+  const GaussNewton::Result result = optimiser.solve(theta0);
+  if (last_theta != result.theta)
+  {
+    std::vector<double> r;
+    std::vector<std::vector<double>> J;
+    residual(result.theta, r, J);
+  }
+  const Posterior post = posterior(last_r, last_J, result.theta);
+
+  json estimate = {{"groups", json::array()},
+                   {"group_names", json::array()},
+                   {"sigma0_kpa", result.theta},
+                   {"std_kpa", json::array()},
+                   {"correlation", json::array()},
+                   {"singular_values", post.singular_values},
+                   {"noise_std_estimated", post.noise_std},
+                   {"converged", result.converged},
+                   {"reason", result.reason},
+                   {"iterations", history},
+                   {"forward_beats", forward_beats},
+                   {"observed_values", y.size()}};
+  for (std::size_t j = 0; j < parameters.size(); ++j)
+  {
+    estimate["groups"].push_back(parameters.groups()[j]);
+    estimate["group_names"].push_back(parameters.name(j));
+    estimate["std_kpa"].push_back(finite(post.std[j]));
+    json row = json::array();
+    for (double c : post.correlation[j])
+      row.push_back(finite(c));
+    estimate["correlation"].push_back(row);
+  }
+  if (!truth.empty())
+  {
+    estimate["truth_kpa"] = truth;
+    estimate["error_percent"] = json::array();
+    for (std::size_t j = 0; j < parameters.size(); ++j)
+      estimate["error_percent"].push_back(
+          truth[j].is_null() ? json()
+                             : json(100 * (result.theta[j] - truth[j].get<double>())
+                                    / truth[j].get<double>()));
+  }
+  std::ostringstream csv;
+  csv << "iteration,cost,gradient_norm,wall_time_s";
+  for (std::size_t j = 0; j < parameters.size(); ++j)
+    csv << ",sigma0_" << j + 1 << "_kpa";
+  csv << "\n";
+  for (const json& it : history)
+  {
+    csv << it["iteration"].get<int>() << "," << it["cost"].get<double>() << ","
+        << it["gradient_norm"].get<double>() << "," << it["wall_time_s"].get<double>();
+    for (double t : it["sigma0_kpa"].get<std::vector<double>>())
+      csv << "," << t;
+    csv << "\n";
+  }
+  results.write_text("iterations.csv", csv.str());
+  if (!result.converged)
+    throw ComputationError(fmt::format("the estimation did not converge in {} iterations ({}); "
+                                       "the iterations so far are in {}",
+                                       max_iterations, result.reason,
+                                       (out / "checkpoint.json").string()));
+  estimate["wall_time_s_all_runs"] = earlier_time + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  results.commit(estimate, start, "estimate.json");
+}
+} // namespace heart
