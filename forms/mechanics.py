@@ -12,7 +12,7 @@
 # ufl.derivative of the residual. Constants are SI (Pa, Pa/m).
 #
 # The build compiles this file once per displacement degree (DEGREE = 1, 2).
-from ufl import (Coefficient, Constant, FacetNormal, FiniteElement,
+from ufl import (Coefficient, Constant, as_vector, FacetNormal, FiniteElement,
                  FunctionSpace, Identity, Mesh, TestFunction, TrialFunction,
                  VectorElement, conditional, derivative, det, diff, ds, dx,
                  exp, grad, gt, inner, inv, outer, tetrahedron, tr, variable)
@@ -136,6 +136,8 @@ def bcs_law():
 
 kc_new, tauc_new, ec_new, sigma_1D = bcs_law()
 fibre_strain = inner(f0, E * f0)
+# The law's new state in one evaluation.
+law_update = as_vector([kc_new, tauc_new, ec_new, sigma_1D])
 
 # The heart beat: the same residual plus inertia, the viscous pseudo-potential
 # W_v = eta/2 tr(Edot^2) and damped springs, with sigma_1D as the active
@@ -202,7 +204,7 @@ def law_tangent(f):
     return input_derivative(f) + derivative(f, u, u_dot)
 
 
-kc_tangent, tauc_tangent, ec_tangent = (law_tangent(f) for f in (kc_new, tauc_new, ec_new))
+law_update_tangent = as_vector([law_tangent(f) for f in (kc_new, tauc_new, ec_new)])
 lv_pressure_load = pressure_load(LV_ENDOCARDIUM)
 rv_pressure_load = pressure_load(RV_ENDOCARDIUM)
 
@@ -239,7 +241,5 @@ forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
          energy_mooney_rivlin, energy_guccione, energy_holzapfel_ogden]
 centroid = [[0.25, 0.25, 0.25]]
 expressions = [(P_mooney_rivlin, centroid), (P_guccione, centroid),
-               (P_holzapfel_ogden, centroid), (kc_new, centroid),
-               (tauc_new, centroid), (ec_new, centroid), (sigma_1D, centroid),
-               (fibre_strain, centroid), (kc_tangent, centroid), (tauc_tangent, centroid),
-               (ec_tangent, centroid)]
+               (P_holzapfel_ogden, centroid), (law_update, centroid),
+               (fibre_strain, centroid), (law_update_tangent, centroid)]

@@ -62,6 +62,45 @@ expect_error input_without_its_columns 2 "no column 't_s'" simulate "${coarse[@]
   --set activation.kind=input_file --set activation.input_file="$work/input.csv"
 expect_error beat_newton_fails 1 "did not converge" simulate "${coarse[@]}" \
   --set solver.max_iterations=1 --set time.max_halvings=0
+# The estimation: observations and groups.
+lv=(--set geometry.kind=lv --set mesh.size_mm=9 --set time.period_ms=100
+  --set "estimation.groups=[[1, 2, 3, 4, 5, 6], [7]]")
+"$heart" observe "${lv[@]}" --set observation.nodes=3 --set observation.every_ms=50 \
+  --out "$work/obs" >/dev/null 2>&1 || echo "FAIL observe on a coarse LV"
+good="$work/obs/observations.csv"
+head -1 "$good" >"$work/outside.csv"; echo "50,0,0,500,0,0,0" >>"$work/outside.csv"
+head -1 "$good" >"$work/late.csv"; sed -n 2p "$good" | sed 's/^50,/1234,/' >>"$work/late.csv"
+head -1 "$good" >"$work/bad_number.csv"; echo "50,0,0,x,0,0,0" >>"$work/bad_number.csv"
+expect_error observations_missing 2 "absent.csv" estimate "${lv[@]}" --observations "$work/absent.csv"
+expect_error observations_malformed 2 "'x' in column 'z_mm' is not a number" estimate "${lv[@]}" \
+  --observations "$work/bad_number.csv"
+expect_error observations_without_columns 2 "no column 't_ms'" estimate "${lv[@]}" \
+  --observations "$work/input.csv"
+expect_error observed_point_outside 2 "outside the heart" estimate "${lv[@]}" \
+  --observations "$work/outside.csv"
+expect_error observation_time_outside_the_beat 2 "1234 ms is not a time step" estimate "${lv[@]}" \
+  --observations "$work/late.csv"
+expect_error no_observations 2 "give the observations" estimate "${lv[@]}"
+for group in 0 19; do
+  expect_error "group_with_segment_$group" 2 "estimation.groups" estimate "${lv[@]}" \
+    --set "estimation.groups=[[1, $group]]" --observations "$good"
+done
+expect_error segment_in_two_groups 2 "segment 7 is in group 1 and in group 2" estimate "${lv[@]}" \
+  --set "estimation.groups=[[1, 7], [7]]" --observations "$good"
+expect_error empty_group_list 2 "estimation.groups is empty" estimate "${lv[@]}" \
+  --set "estimation.groups=[]" --observations "$good"
+expect_error lower_above_upper 2 "above estimation.upper_kpa" estimate "${lv[@]}" \
+  --set estimation.lower_kpa=200 --set estimation.upper_kpa=100 --observations "$good"
+expect_error initial_outside_bounds 2 "outside the bounds" estimate "${lv[@]}" \
+  --set "estimation.initial_kpa=[600]" --observations "$good"
+expect_error resume_without_checkpoint 2 "--resume" estimate "${lv[@]}" --observations "$good" --resume
+expect_error truth_newton_fails 1 "did not converge" observe "${lv[@]}" \
+  --set solver.max_iterations=1 --set time.max_halvings=0
+expect_error estimate_newton_fails 1 "did not converge" estimate "${lv[@]}" --observations "$good" \
+  --set solver.max_iterations=1 --set time.max_halvings=0
+expect_error observation_interval 2 "observation.every_ms" observe "${lv[@]}" \
+  --set observation.every_ms=7
+
 if [[ $(id -u) -ne 0 ]]; then # root reads any file
   expect_error unreadable_config 2 "unreadable.toml" mesh --config "$work/unreadable.toml"
 fi

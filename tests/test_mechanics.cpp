@@ -360,9 +360,10 @@ std::array<double, 4> active_law_run(double input, int n, double dt, double seri
   law.kc->x()->set(k_start);
   for (int i = 0; i < n - 1; ++i)
     law.load(law.next(problem.u, dt));
-  // The fibre stress the residual of step n sees, then step n accepted.
-  const double sigma = law.fibre_stress(problem.u, dt)->x()->array()[0];
-  law.load(law.next(problem.u, dt));
+  // Step n, with the fibre stress its residual sees.
+  const ActiveState last = law.next(problem.u, dt);
+  const double sigma = last.stress[0];
+  law.load(last);
   return {law.tauc->x()->array()[0], law.kc->x()->array()[0], law.ec->x()->array()[0], sigma};
 }
 } // namespace

@@ -11,6 +11,7 @@
 #include "assimilation/observed_beat.h"
 #include "assimilation/posterior.h"
 #include "io/result_directory.h"
+#include "io/stopwatch.h"
 
 #include <cmath>
 #include <fstream>
@@ -130,10 +131,11 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
   // posterior.
   std::vector<double> last_theta, last_r;
   std::vector<std::vector<double>> last_J;
-  BeatTimings forward_time;
+  double beats_time = 0;
   const auto residual = [&](const std::vector<double>& theta, std::vector<double>& r,
                             std::vector<std::vector<double>>& J)
   {
+    Stopwatch watch(beats_time);
     ObservedBeat::Prediction p = beat.predict(theta, true);
     ++forward_beats;
     r = p.values;
@@ -166,7 +168,13 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
                                         config.real("estimation.upper_kpa"),
                                         config.real("estimation.tolerance"), max_iterations - done};
   GaussNewton optimiser(settings, y.size(), residual, monitor);
-  const GaussNewton::Result result = optimiser.solve(theta0);
+  double solve_time = 0;
+  const GaussNewton::Result result = [&]
+  {
+    Stopwatch watch(solve_time);
+    return optimiser.solve(theta0);
+  }();
+  const double optimiser_time = solve_time - beats_time;
   if (last_theta != result.theta)
   {
     std::vector<double> r;
@@ -187,6 +195,15 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
                    {"iterations", history},
                    {"forward_beats", forward_beats},
                    {"observed_values", y.size()}};
+  const BeatTimings& split = beat.beat().timings();
+  estimate["time_split_s"] = {{"assembly", split.assembly},
+                              {"linear_solve", split.linear_solve},
+                              {"coupling_0d", split.coupling},
+                              {"active_law", split.active_law},
+                              {"tangent_assembly", split.tangent_assembly},
+                              {"tangent_solve", split.tangent_solve},
+                              {"beats", beats_time},
+                              {"optimiser", optimiser_time}};
   for (std::size_t j = 0; j < parameters.size(); ++j)
   {
     estimate["groups"].push_back(parameters.groups()[j]);

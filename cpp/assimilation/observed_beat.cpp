@@ -24,7 +24,8 @@ int step_at(double t_ms, double dt_ms, int steps, const std::string& what)
 
 ObservedBeat::ObservedBeat(const HeartModel& model, const Config& config,
                            const Observations& observations)
-    : _beat(model, config), _dt(config.real("time.dt_ms") * 1e-3)
+    : _beat(model, config), _dt(config.real("time.dt_ms") * 1e-3),
+      _halvings(int(config.integer("time.max_halvings")))
 {
   if (!config.lists("estimation.groups").empty())
     _parameters.emplace(config, _beat.segment_of_dofs());
@@ -101,10 +102,9 @@ ObservedBeat::Prediction ObservedBeat::predict(const std::vector<double>& theta,
                std::vector<std::vector<double>>(n_parameters, std::vector<double>(_values, 0.0))};
   BeatState s = _preloaded;
   std::vector<BeatState> ds(n_parameters, zero_tangent(s));
-  const int halvings = 4;
   for (int n = 1; n <= _steps; ++n)
   {
-    step(s, ds, _dt, halvings, with_tangents);
+    step(s, ds, _dt, _halvings, with_tangents);
     if (observer)
       observer(s, ds);
     // H of the state and of each tangent, in mm and ml.

@@ -52,7 +52,7 @@ private:
   std::optional<SegmentParameters> _parameters;
   BeatState _preloaded;
   double _dt;
-  int _steps;
+  int _halvings, _steps;
   /// Observation rows by the step that ends at their time.
   std::map<int, std::vector<std::size_t>> _displacement_rows, _volume_rows;
   std::vector<std::size_t> _point_of_row;

@@ -225,7 +225,7 @@ const std::vector<ConfigKey>& config_schema()
       {"estimation.k0_follows_sigma0", true, "",
        "k_0 = active.k0_ratio sigma_0 of the estimated value (else k_0 keeps the configured "
        "sigma_0's)"},
-      {"estimation.tangent_solver", std::string("krylov"), "",
+      {"estimation.tangent_solver", std::string("lu"), "",
        "the tangent's solves with the exact Jacobian of each converged step: 'krylov' (GMRES "
        "preconditioned by Newton's kept factorisation) or 'lu' (a fresh factorisation, "
        "which Newton then keeps)",

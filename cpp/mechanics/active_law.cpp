@@ -10,36 +10,24 @@ using namespace dolfinx;
 
 namespace
 {
+/// The law's generated expressions and their number of components.
 enum Output
 {
-  kc_output,
-  tauc_output,
-  ec_output,
-  stress_output,
-  fibre_strain_output,
-  kc_tangent_output,
-  tauc_tangent_output,
-  ec_tangent_output
+  update_output,        ///< new k_c, tau_c, e_c, sigma_1D
+  fibre_strain_output,  ///< e_1D
+  update_tangent_output ///< derivatives of the new k_c, tau_c, e_c
 };
+constexpr int components[] = {4, 1, 3};
 
 const ufcx_expression& generated(int degree, int which)
 {
-  const ufcx_expression* p1[]
-      = {expression_mechanics_p1_kc_new,       expression_mechanics_p1_tauc_new,
-         expression_mechanics_p1_ec_new,       expression_mechanics_p1_sigma_1D,
-         expression_mechanics_p1_fibre_strain, expression_mechanics_p1_kc_tangent,
-         expression_mechanics_p1_tauc_tangent, expression_mechanics_p1_ec_tangent};
-  const ufcx_expression* p2[]
-      = {expression_mechanics_p2_kc_new,       expression_mechanics_p2_tauc_new,
-         expression_mechanics_p2_ec_new,       expression_mechanics_p2_sigma_1D,
-         expression_mechanics_p2_fibre_strain, expression_mechanics_p2_kc_tangent,
-         expression_mechanics_p2_tauc_tangent, expression_mechanics_p2_ec_tangent};
+  const ufcx_expression* p1[] = {expression_mechanics_p1_law_update,
+                                 expression_mechanics_p1_fibre_strain,
+                                 expression_mechanics_p1_law_update_tangent};
+  const ufcx_expression* p2[] = {expression_mechanics_p2_law_update,
+                                 expression_mechanics_p2_fibre_strain,
+                                 expression_mechanics_p2_law_update_tangent};
   return *(degree == 1 ? p1 : p2)[which];
-}
-
-std::vector<double> values(const fem::Function<double>& f)
-{
-  return {f.x()->array().begin(), f.x()->array().end()};
 }
 
 void assign(fem::Function<double>& f, const std::vector<double>& v)
@@ -80,7 +68,7 @@ ActiveLaw::ActiveLaw(const HeartModel& model, const ActiveLawParameters& p) : _m
                 {"dt", std::make_shared<fem::Constant<double>>(1.0)}};
 }
 
-std::shared_ptr<fem::Function<double>>
+std::vector<std::vector<double>>
 ActiveLaw::evaluate(int which, std::shared_ptr<const fem::Function<double>> u, double dt,
                     std::shared_ptr<const fem::Function<double>> u_dot) const
 {
@@ -97,29 +85,32 @@ ActiveLaw::evaluate(int which, std::shared_ptr<const fem::Function<double>> u, d
               {"k0_dot", k0_dot}});
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
                                                                                _constants.end());
-  auto out = std::make_shared<fem::Function<double>>(
-      std::const_pointer_cast<fem::FunctionSpace>(kc->function_space()));
-  out->interpolate(fem::create_expression<double>(generated(degree, which), w, c, _model.mesh));
-  return out;
-}
-
-std::shared_ptr<fem::Function<double>>
-ActiveLaw::fibre_stress(std::shared_ptr<const fem::Function<double>> u, double dt) const
-{
-  return evaluate(stress_output, u, dt);
+  const int n = components[which];
+  fem::Function<double> out(dg0_space(_model.mesh, n));
+  out.interpolate(fem::create_expression<double>(generated(degree, which), w, c, _model.mesh));
+  // Component k of cell c into the dof of c in the law's scalar space.
+  const auto x = out.x()->array();
+  const auto& scalar = *kc->function_space()->dofmap();
+  const auto& blocked = *out.function_space()->dofmap();
+  const auto cells = _model.mesh->topology().index_map(3);
+  std::vector<std::vector<double>> v(n, std::vector<double>(kc->x()->array().size()));
+  for (std::int32_t cell = 0; cell < cells->size_local() + cells->num_ghosts(); ++cell)
+    for (int k = 0; k < n; ++k)
+      v[k][scalar.cell_dofs(cell)[0]] = x[n * blocked.cell_dofs(cell)[0] + k];
+  return v;
 }
 
 ActiveState ActiveLaw::relaxed(std::shared_ptr<const fem::Function<double>> u) const
 {
   const std::vector<double> zero(kc->x()->array().size(), 0.0);
   // With no active stress, e_c = e_1D is the law's steady state.
-  return {zero, zero, values(*evaluate(fibre_strain_output, u, 1)), zero, zero};
+  return {zero, zero, evaluate(fibre_strain_output, u, 1)[0], zero, zero};
 }
 
 ActiveState ActiveLaw::next(std::shared_ptr<const fem::Function<double>> u, double dt) const
 {
-  ActiveState s = {values(*evaluate(kc_output, u, dt)), values(*evaluate(tauc_output, u, dt)),
-                   values(*evaluate(ec_output, u, dt)), {}, values(*evaluate(stress_output, u, dt))};
+  auto v = evaluate(update_output, u, dt);
+  ActiveState s = {std::move(v[0]), std::move(v[1]), std::move(v[2]), {}, std::move(v[3])};
   const auto e0 = ec->x()->array();
   s.ec_rate.resize(e0.size());
   for (std::size_t i = 0; i < e0.size(); ++i)
@@ -148,11 +139,8 @@ ActiveState ActiveLaw::next_tangent(std::shared_ptr<const fem::Function<double>>
                                     std::shared_ptr<const fem::Function<double>> u_dot,
                                     double dt) const
 {
-  ActiveState d = {values(*evaluate(kc_tangent_output, u, dt, u_dot)),
-                   values(*evaluate(tauc_tangent_output, u, dt, u_dot)),
-                   values(*evaluate(ec_tangent_output, u, dt, u_dot)),
-                   {},
-                   {}};
+  auto v = evaluate(update_tangent_output, u, dt, u_dot);
+  ActiveState d = {std::move(v[0]), std::move(v[1]), std::move(v[2]), {}, {}};
   const auto e0 = ec_dot->x()->array();
   d.ec_rate.resize(e0.size());
   for (std::size_t i = 0; i < e0.size(); ++i)

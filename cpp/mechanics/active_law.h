@@ -78,12 +78,10 @@ public:
     return _constants;
   }
 
-  /// Fibre stress sigma_1D (Pa) per cell, had the step ended at u.
-  std::shared_ptr<dolfinx::fem::Function<double>>
-  fibre_stress(std::shared_ptr<const dolfinx::fem::Function<double>> u, double dt) const;
-
 private:
-  std::shared_ptr<dolfinx::fem::Function<double>>
+  /// A generated expression of the law, per component, at the dofs of the
+  /// law's scalar space.
+  std::vector<std::vector<double>>
   evaluate(int which, std::shared_ptr<const dolfinx::fem::Function<double>> u, double dt,
            std::shared_ptr<const dolfinx::fem::Function<double>> u_dot = nullptr) const;
 

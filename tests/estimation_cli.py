@@ -1,0 +1,106 @@
+"""heart observe and heart estimate on a coarse LV, the paper's experiment in
+small: three groups (AHA 7 and 13 weakened), 18 random nodes plus one per
+group, every 10 ms.
+
+- no noise: every group recovered to 0.01 % in at most 8 iterations;
+- 15 % noise: every group within 3 reported standard deviations of the truth;
+- the same estimate serially and on two ranks (to 1e-6);
+- killed with SIGKILL in the middle of an iteration, no estimate.json is left,
+  and --resume reaches the uninterrupted answer (to 1e-10).
+
+usage: estimation_cli.py HEART"""
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+CASE = ["--set", "geometry.kind=lv", "--set", "mesh.size_mm=9", "--set", "time.period_ms=400",
+        "--set", "active.segment_sigma0_kpa=[120, 120, 120, 120, 120, 120, 69, 120, 120, 120, "
+                 "120, 120, 34, 120, 120, 120, 120, 80]",
+        "--set", "estimation.groups=[[1, 2, 3, 4, 5, 6, 8, 9, 10, 11, 12, 14, 15, 16, 17], [7], [13]]",
+        "--set", "estimation.initial_kpa=[51]"]
+TRUTH = [120, 69, 34]
+MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2"]
+
+passed, failed = 0, 0
+
+
+def check(condition, message):
+    global passed, failed
+    if condition:
+        passed += 1
+    else:
+        failed += 1
+        print("FAIL", message)
+
+
+def heart(*args, launcher=()):
+    subprocess.run([*launcher, HEART, *args], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+
+
+def estimate(work, name, observations, launcher=()):
+    heart("estimate", *CASE, "--observations", f"{observations}/observations.csv",
+          "--out", f"{work}/{name}", launcher=launcher)
+    with open(f"{work}/{name}/estimate.json") as f:
+        return json.load(f)
+
+
+def main(work):
+    heart("observe", *CASE, "--out", f"{work}/clean")
+    heart("observe", *CASE, "--set", "observation.noise=0.15", "--out", f"{work}/noisy")
+
+    clean = estimate(work, "clean_estimate", f"{work}/clean")
+    iterations = clean["iterations"][-1]["iteration"]
+    check(iterations <= 8, f"no noise: {iterations} iterations")
+    for j, (s, t) in enumerate(zip(clean["sigma0_kpa"], TRUTH)):
+        check(abs(s - t) <= 1e-4 * t, f"no noise, group {j + 1}: {s} kPa for {t}")
+    check(clean["truth_kpa"] == TRUTH, f"truth read back as {clean['truth_kpa']}")
+
+    noisy = estimate(work, "noisy_estimate", f"{work}/noisy")
+    for j, (s, sd, t) in enumerate(zip(noisy["sigma0_kpa"], noisy["std_kpa"], TRUTH)):
+        check(abs(s - t) <= 3 * sd, f"15 % noise, group {j + 1}: {s} +- {sd} kPa for {t}")
+
+    parallel = estimate(work, "clean_estimate_np2", f"{work}/clean", launcher=MPI)
+    for j, (a, b) in enumerate(zip(clean["sigma0_kpa"], parallel["sigma0_kpa"])):
+        check(abs(a - b) <= 1e-6 * abs(a), f"group {j + 1}: {a} serially, {b} on 2 ranks")
+
+    # SIGKILL while the third iteration runs, then resume.
+    out = f"{work}/killed"
+    command = [HEART, "estimate", *CASE, "--observations", f"{work}/clean/observations.csv",
+               "--out", out]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 300
+    while time.time() < deadline and process.poll() is None:
+        try:
+            with open(f"{out}/checkpoint.json") as f:
+                if json.load(f)["iterations"][-1]["iteration"] >= 2:
+                    break
+        except (OSError, ValueError, KeyError):
+            pass
+        time.sleep(0.1)
+    time.sleep(1.0)
+    killed = process.poll() is None
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    check(killed, "the estimation ended before it could be killed")
+    check(not os.path.exists(f"{out}/estimate.json"), "a killed run left estimate.json")
+    subprocess.run(command + ["--resume"], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    with open(f"{out}/estimate.json") as f:
+        resumed = json.load(f)
+    for j, (a, b) in enumerate(zip(clean["sigma0_kpa"], resumed["sigma0_kpa"])):
+        check(abs(a - b) <= 1e-10 * abs(a), f"group {j + 1}: {a} uninterrupted, {b} resumed")
+    check(len(resumed["iterations"]) == len(clean["iterations"]),
+          f"{len(resumed['iterations'])} iterations resumed, {len(clean['iterations'])} not")
+
+
+if __name__ == "__main__":
+    HEART = sys.argv[1]
+    with tempfile.TemporaryDirectory() as work:
+        main(work)
+    print(f"{passed} passed, {failed} failed")
+    sys.exit(1 if failed else 0)
