@@ -112,7 +112,10 @@ std::array<double, 4> errors(ObservedBeat& beat, const Figures& base, std::size_
          relative_error(a.volume, b.volume, h, base.d_volume[j]),
          relative_error(a.pressure, b.pressure, h, base.d_pressure[j]),
          relative_error(a.arterial, b.arterial, h, base.d_arterial[j])};
-  std::cout << fmt::format("group {} h {:6.3f} kPa: relative error of d/dsigma0 of displacements "
+  int rank;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank == 0)
+    std::cout << fmt::format("group {} h {:6.3f} kPa: relative error of d/dsigma0 of displacements "
                            "{:.2e}, LV volume {:.2e}, LV pressure {:.2e}, aortic pressure {:.2e}\n",
                            j + 1, h, e[0], e[1], e[2], e[3]);
   return e;

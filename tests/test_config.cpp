@@ -127,3 +127,23 @@ TEST(Config, ListsOfNumbersFromFilesAndOverrides)
                 .find("-1"),
             std::string::npos);
 }
+
+TEST(Config, ListsOfListsFromFilesOverridesAndTheDump)
+{
+  const auto p = write_file("groups.toml", "[estimation]\ngroups = [[1, 2, 3], [7], [13, 14]]\n");
+  const Config c = Config::load(p, {});
+  const std::vector<std::vector<double>> expected = {{1, 2, 3}, {7}, {13, 14}};
+  EXPECT_EQ(c.lists("estimation.groups"), expected);
+  EXPECT_EQ(Config::load(std::nullopt, {"estimation.groups=[[1, 2, 3], [7], [13, 14]]"})
+                .lists("estimation.groups"),
+            expected);
+  // The dump reads back to the same lists.
+  const auto dumped = write_file("groups_dump.toml", c.to_toml(false));
+  EXPECT_EQ(Config::load(dumped, {}).lists("estimation.groups"), expected);
+  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"estimation.groups=[1, 2]"}); })
+                .find("list of lists"),
+            std::string::npos);
+  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"estimation.groups=[[1], [19]]"}); })
+                .find("19"),
+            std::string::npos);
+}

@@ -39,9 +39,6 @@ public:
   /// Solves R(u) = 0 from the current u. On failure u holds the last iterate.
   NewtonReport solve();
 
-  /// The Jacobian at the last iterate (for Taylor tests and sensitivities).
-  Mat jacobian() const { return _A.mat(); }
-
 private:
   MechanicsProblem& _problem;
   NewtonSettings _settings;

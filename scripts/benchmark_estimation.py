@@ -1,0 +1,61 @@
+#!/usr/bin/python3
+"""Benchmark of the estimation on the default heart: the cost of one
+evaluation of the Gauss-Newton residual with its Jacobian (a forward beat
+and the tangents of every parameter) against a forward beat alone, with its
+time split (forward, tangent assembly, tangent solves, optimiser), for the
+paper's 3 groups and for 17 segments, on 1 and 2 MPI ranks, and peak memory.
+
+The estimation starts at the truth with estimation.tolerance = 1, so that it
+stops after one iteration: two evaluations. The whole paper case (its
+iterations and forward beats) is in the README.
+
+usage: benchmark_estimation.py BUILD_DIR OUTPUT_FILE"""
+import json
+import os
+import sys
+import tempfile
+
+from timed_run import machine, timed_run, write_table
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CONFIG = os.path.join(ROOT, "meshes", "paper_estimation.toml")
+SEVENTEEN = "estimation.groups=[" + ", ".join(f"[{s}]" for s in range(1, 18)) + "]"
+TRUTH = [120.0] * 6 + [69.0] + [120.0] * 5 + [34.0] + [120.0] * 4
+
+
+def main():
+    build, output = sys.argv[1:3]
+    heart = os.path.join(build, "heart")
+    lines = [f"# heart estimate: default heart, {os.path.basename(CONFIG)}, dt = 5 ms, one beat",
+             f"machine: {machine()}; MUMPS LU, OpenBLAS 1 thread per rank", "",
+             "| parameters | ranks | forward beat (s) | evaluation (s) | evaluation / forward beat"
+             " | forward part (s) | tangent assembly (s) | tangent solves (s) | optimiser (s)"
+             " | peak memory per process (MiB) |", "|---" * 10 + "|"]
+    with tempfile.TemporaryDirectory() as work:
+        timed_run([heart, "observe", "--config", CONFIG, "--out", f"{work}/obs"], 1)
+        for ranks in (1, 2):
+            timed_run([heart, "simulate", "--config", CONFIG, "--out", f"{work}/sim{ranks}"], ranks)
+            with open(f"{work}/sim{ranks}/summary.json") as f:
+                forward = json.load(f)["time_split_s"]["time_steps"]
+            for name, groups, start in (("3", [], [120, 69, 34]), ("17", [SEVENTEEN], TRUTH)):
+                out = f"{work}/est{name}_{ranks}"
+                sets = sum((["--set", s] for s in groups), [])
+                sets += ["--set", "estimation.tolerance=1",
+                         "--set", f"estimation.initial_kpa={start}"]
+                _, rss = timed_run([heart, "estimate", "--config", CONFIG, *sets, "--observations",
+                                    f"{work}/obs/observations.csv", "--out", out], ranks)
+                with open(f"{out}/estimate.json") as f:
+                    e = json.load(f)
+                split, n = e["time_split_s"], e["forward_beats"]
+                evaluation = split["beats"] / n
+                tangent = split["tangent_assembly"] + split["tangent_solve"]
+                lines.append(f"| {name} | {ranks} | {forward:.1f} | {evaluation:.1f} | "
+                             f"{evaluation / forward:.2f} | {(split['beats'] - tangent) / n:.1f} | "
+                             f"{split['tangent_assembly'] / n:.1f} | {split['tangent_solve'] / n:.1f}"
+                             f" | {split['optimiser']:.3f} | {rss:.0f} |")
+                print(lines[-1], flush=True)
+    write_table(output, lines)
+
+
+if __name__ == "__main__":
+    main()
