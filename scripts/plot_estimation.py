@@ -2,7 +2,8 @@
 """Plots of an estimation (`heart estimate`): sigma_0 per group against the
 Gauss-Newton iteration, truth dashed (the paper's fig. 10c), and AHA
 bull's-eyes of the estimated sigma_0, and of the truth and the error when the
-observations carry a truth. Segments outside every group are grey.
+observations carry a truth. Segments outside every group are grey. Prints
+the estimate of each group against the truth.
 
 usage: plot_estimation.py EST_DIR [OUTPUT_PREFIX]   (default EST_DIR/)"""
 import json
@@ -87,6 +88,11 @@ def main():
     fig.tight_layout()
     fig.savefig(f"{prefix}bullseye.png", dpi=110)
     print(f"wrote {prefix}convergence.png and {prefix}bullseye.png")
+    for j, name in enumerate(names):
+        line = f"{name}: sigma_0 {e['sigma0_kpa'][j]:.2f} +- {e['std_kpa'][j] or float('inf'):.2f} kPa"
+        if truth and truth[j] is not None:
+            line += f" (true {truth[j]:.2f} kPa, error {e['error_percent'][j]:+.2f} %)"
+        print(line)
 
 
 if __name__ == "__main__":

@@ -14,4 +14,10 @@ for case in healthy pathological; do
 done
 /usr/bin/python3 "$root/scripts/plot_beat.py" "$out/beat.png" healthy="$out/healthy" \
   ischaemic="$out/pathological"
+# The paper's estimation experiment with 15 % noise (meshes/paper_estimation.toml).
+estimation=(--mesh "$out/mesh/mesh.xdmf" --config "$root/meshes/paper_estimation.toml")
+"$BUILD_DIR/heart" observe "${estimation[@]}" --set observation.noise=0.15 --out "$out/observations"
+"$BUILD_DIR/heart" estimate "${estimation[@]}" --observations "$out/observations/observations.csv" \
+  --out "$out/estimate"
+/usr/bin/python3 "$root/scripts/plot_estimation.py" "$out/estimate"
 echo "results in $out"

@@ -358,10 +358,11 @@ std::array<double, 4> active_law_run(double input, int n, double dt, double seri
   law.k0->x()->set(350 * kpa);
   law.tauc->x()->set(tau0);
   law.kc->x()->set(k_start);
+  law.set_time_step(dt);
   for (int i = 0; i < n - 1; ++i)
-    law.load(law.next(problem.u, dt));
+    law.load(law.next(problem.u));
   // Step n, with the fibre stress its residual sees.
-  const ActiveState last = law.next(problem.u, dt);
+  const ActiveState last = law.next(problem.u);
   const double sigma = last.stress[0];
   law.load(last);
   return {law.tauc->x()->array()[0], law.kc->x()->array()[0], law.ec->x()->array()[0], sigma};

@@ -25,12 +25,9 @@ using json = nlohmann::json;
 
 /// sigma_0 (kPa) of each group in truth.json beside the observations, where
 /// the group's segments share one value; null elsewhere. Empty if none.
-json group_truth(const std::optional<std::filesystem::path>& observations,
-                 const SegmentParameters& parameters)
+json group_truth(const std::filesystem::path& observations, const SegmentParameters& parameters)
 {
-  if (!observations)
-    return {};
-  const auto file = observations->parent_path() / "truth.json";
+  const auto file = observations.parent_path() / "truth.json";
   if (!std::filesystem::is_regular_file(file))
     return {};
   json truth;
@@ -87,7 +84,7 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
   ObservedBeat beat(model, config, observations);
   const SegmentParameters& parameters = beat.parameters();
   std::vector<double> theta0 = parameters.initial(config);
-  const json truth = group_truth(observations_file, parameters);
+  const json truth = group_truth(observations_file ? *observations_file : *volumes_file, parameters);
   const std::vector<double> y = observations.values();
   if (y.size() <= parameters.size())
     throw InputError(fmt::format("{} observed values cannot determine {} parameters", y.size(),
@@ -158,10 +155,21 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
                                                {"forward_beats", forward_beats},
                                                {"wall_time_s", s.wall_time_s}})
                                              .dump(1));
+    double step = 0, size = 0;
+    if (history.size() > 1)
+    {
+      const auto before = history[history.size() - 2].at("sigma0_kpa").get<std::vector<double>>();
+      for (std::size_t j = 0; j < before.size(); ++j)
+      {
+        step += std::pow(s.theta[j] - before[j], 2);
+        size += std::pow(before[j], 2);
+      }
+    }
     const double per_iteration = it > 0 ? state.wall_time_s / it : state.wall_time_s;
-    spdlog::info("iteration {}: cost {:.6g}  sigma_0 [{:.5g}] kPa  ({:.0f} s, at most {:.0f} s "
-                 "left)",
-                 done + it, s.cost, fmt::join(s.theta, ", "), s.wall_time_s,
+    spdlog::info("iteration {}: cost {:.6g}  step {:.2e}  sigma_0 [{:.5g}] kPa  ({:.0f} s, at "
+                 "most {:.0f} s left)",
+                 done + it, s.cost, size > 0 ? std::sqrt(step / size) : 0.0,
+                 fmt::join(s.theta, ", "), s.wall_time_s,
                  per_iteration * (max_iterations - done - it));
   };
   const GaussNewtonSettings settings = {config.real("estimation.lower_kpa"),
@@ -204,6 +212,7 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
                               {"tangent_solve", split.tangent_solve},
                               {"beats", beats_time},
                               {"optimiser", optimiser_time}};
+  estimate["factorisations"] = split.factorisations;
   for (std::size_t j = 0; j < parameters.size(); ++j)
   {
     estimate["groups"].push_back(parameters.groups()[j]);

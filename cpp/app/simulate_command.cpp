@@ -112,6 +112,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   nlohmann::json summary = {
       {"steps", beats * steps_per_beat},
       {"newton_iterations", newton},
+      {"factorisations", split.factorisations},
       {"lv", ventricle_summary(last_beat, 0, dt, artery)},
       {"time_split_s",
        {{"time_steps", steps_time},

@@ -69,10 +69,9 @@ ActiveLaw::ActiveLaw(const HeartModel& model, const ActiveLawParameters& p) : _m
 }
 
 std::vector<std::vector<double>>
-ActiveLaw::evaluate(int which, std::shared_ptr<const fem::Function<double>> u, double dt,
+ActiveLaw::evaluate(int which, std::shared_ptr<const fem::Function<double>> u,
                     std::shared_ptr<const fem::Function<double>> u_dot) const
 {
-  _constants.at("dt")->value = {dt};
   const int degree = u->function_space()->element()->space_dimension() == 30 ? 2 : 1;
   std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
       = {{"u", u},           {"f0", _model.f0},        {"activation", activation},
@@ -104,12 +103,15 @@ ActiveState ActiveLaw::relaxed(std::shared_ptr<const fem::Function<double>> u) c
 {
   const std::vector<double> zero(kc->x()->array().size(), 0.0);
   // With no active stress, e_c = e_1D is the law's steady state.
-  return {zero, zero, evaluate(fibre_strain_output, u, 1)[0], zero, zero};
+  return {zero, zero, evaluate(fibre_strain_output, u)[0], zero, zero};
 }
 
-ActiveState ActiveLaw::next(std::shared_ptr<const fem::Function<double>> u, double dt) const
+void ActiveLaw::set_time_step(double dt) { _constants.at("dt")->value = {dt}; }
+
+ActiveState ActiveLaw::next(std::shared_ptr<const fem::Function<double>> u) const
 {
-  auto v = evaluate(update_output, u, dt);
+  const double dt = this->dt();
+  auto v = evaluate(update_output, u);
   ActiveState s = {std::move(v[0]), std::move(v[1]), std::move(v[2]), {}, std::move(v[3])};
   const auto e0 = ec->x()->array();
   s.ec_rate.resize(e0.size());
@@ -136,10 +138,10 @@ void ActiveLaw::load_tangent(const ActiveState& d, const std::vector<double>& d_
 }
 
 ActiveState ActiveLaw::next_tangent(std::shared_ptr<const fem::Function<double>> u,
-                                    std::shared_ptr<const fem::Function<double>> u_dot,
-                                    double dt) const
+                                    std::shared_ptr<const fem::Function<double>> u_dot) const
 {
-  auto v = evaluate(update_tangent_output, u, dt, u_dot);
+  const double dt = this->dt();
+  auto v = evaluate(update_tangent_output, u, u_dot);
   ActiveState d = {std::move(v[0]), std::move(v[1]), std::move(v[2]), {}, {}};
   const auto e0 = ec_dot->x()->array();
   d.ec_rate.resize(e0.size());

@@ -53,9 +53,12 @@ public:
   /// the muscle before the beat, after a passive preload.)
   ActiveState relaxed(std::shared_ptr<const dolfinx::fem::Function<double>> u) const;
 
-  /// The state after dt from the current one, for the displacement u (P1 or
-  /// P2) at the end of the step.
-  ActiveState next(std::shared_ptr<const dolfinx::fem::Function<double>> u, double dt) const;
+  /// The time step of the law's update (and of the forms that read it).
+  void set_time_step(double dt);
+
+  /// The state one time step after the current one, for the displacement u
+  /// (P1 or P2) at the end of the step.
+  ActiveState next(std::shared_ptr<const dolfinx::fem::Function<double>> u) const;
 
   /// Makes `state` the current one.
   void load(const ActiveState& state);
@@ -68,11 +71,10 @@ public:
   /// The derivative in the loaded parameter of next(u, dt), u moving with
   /// u_dot (du/dtheta). No fibre stress: it is an output, not a state.
   ActiveState next_tangent(std::shared_ptr<const dolfinx::fem::Function<double>> u,
-                           std::shared_ptr<const dolfinx::fem::Function<double>> u_dot,
-                           double dt) const;
+                           std::shared_ptr<const dolfinx::fem::Function<double>> u_dot) const;
 
   /// The law's constants (alpha, mu_active, series_compliance, xi0, dt) by name,
-  /// shared with the forms that use sigma_1D.
+  /// shared with the forms that use sigma_1D (read-only: set_time_step sets dt).
   const std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>>& constants() const
   {
     return _constants;
@@ -82,8 +84,9 @@ private:
   /// A generated expression of the law, per component, at the dofs of the
   /// law's scalar space.
   std::vector<std::vector<double>>
-  evaluate(int which, std::shared_ptr<const dolfinx::fem::Function<double>> u, double dt,
+  evaluate(int which, std::shared_ptr<const dolfinx::fem::Function<double>> u,
            std::shared_ptr<const dolfinx::fem::Function<double>> u_dot = nullptr) const;
+  double dt() const { return _constants.at("dt")->value[0]; }
 
   const HeartModel& _model;
   std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>> _constants;

@@ -180,7 +180,7 @@ void HeartBeat::bind_step(const BeatState& s, double t, double dt)
   }
   copy(s.u, *_u_prev);
   copy(s.v, *_v_prev);
-  _problem->set("dt", dt);
+  _law->set_time_step(dt); // the law's dt is the forms' dt
 }
 
 std::array<std::array<double, 2>, 2>
@@ -235,6 +235,7 @@ BeatState HeartBeat::preload(const Config& config)
 
 void HeartBeat::factorise(double dt)
 {
+  ++_timings.factorisations;
   Mat K = _K->mat();
   std::vector<la::Vector<double>> b(2, la::Vector<double>(_x[0].map(), 3));
   {
@@ -361,7 +362,7 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
         next.v[i] = (u[i] - s.u[i]) / dt;
       {
         Stopwatch watch(_timings.active_law);
-        next.active = _law->next(_problem->u, dt);
+        next.active = _law->next(_problem->u);
       }
       for (int c = 0; c < 2; ++c)
         next.cavity[c] = _cavities[c] ? cavity_after(c, s.cavity[c], volume[c], p[c], q[c], dt)

@@ -86,6 +86,7 @@ struct BeatTimings
   double active_law = 0;   ///< electrical input and the law's new state
   double tangent_assembly = 0; ///< exact Jacobians, input derivatives, the law's tangent
   double tangent_solve = 0;    ///< the tangent's linear solves
+  long factorisations = 0;     ///< of the Jacobian (a count)
 };
 
 /// How a parameter moves the contractility: d sigma_0 / d theta and

@@ -188,7 +188,7 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
     {
       Stopwatch watch(_timings.tangent_assembly);
       copy(dn.u, *_u_dot);
-      dn.active = _law->next_tangent(_problem->u, _u_dot, dt);
+      dn.active = _law->next_tangent(_problem->u, _u_dot);
     }
     for (int c = 0; c < 2; ++c)
     {
