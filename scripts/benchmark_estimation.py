@@ -9,7 +9,8 @@ The estimation starts at the truth with estimation.tolerance = 1, so that it
 stops after one iteration: two evaluations. The whole paper case (its
 iterations and forward beats) is in the README.
 
-usage: benchmark_estimation.py BUILD_DIR OUTPUT_FILE"""
+usage: benchmark_estimation.py BUILD_DIR OUTPUT_FILE [RANKS [PARAMETERS]]
+       (RANKS and PARAMETERS comma-separated, default 1,2 and 3,17)"""
 import json
 import os
 import sys
@@ -25,6 +26,8 @@ TRUTH = [120.0] * 6 + [69.0] + [120.0] * 5 + [34.0] + [120.0] * 4
 
 def main():
     build, output = sys.argv[1:3]
+    ranks_list = [int(r) for r in (sys.argv[3] if len(sys.argv) > 3 else "1,2").split(",")]
+    cases = (sys.argv[4] if len(sys.argv) > 4 else "3,17").split(",")
     heart = os.path.join(build, "heart")
     lines = [f"# heart estimate: default heart, {os.path.basename(CONFIG)}, dt = 5 ms, one beat",
              f"machine: {machine()}; MUMPS LU, OpenBLAS 1 thread per rank", "",
@@ -33,11 +36,13 @@ def main():
              " | peak memory per process (MiB) |", "|---" * 10 + "|"]
     with tempfile.TemporaryDirectory() as work:
         timed_run([heart, "observe", "--config", CONFIG, "--out", f"{work}/obs"], 1)
-        for ranks in (1, 2):
+        for ranks in ranks_list:
             timed_run([heart, "simulate", "--config", CONFIG, "--out", f"{work}/sim{ranks}"], ranks)
             with open(f"{work}/sim{ranks}/summary.json") as f:
                 forward = json.load(f)["time_split_s"]["time_steps"]
             for name, groups, start in (("3", [], [120, 69, 34]), ("17", [SEVENTEEN], TRUTH)):
+                if name not in cases:
+                    continue
                 out = f"{work}/est{name}_{ranks}"
                 sets = sum((["--set", s] for s in groups), [])
                 sets += ["--set", "estimation.tolerance=1",

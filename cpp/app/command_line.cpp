@@ -10,21 +10,31 @@ namespace heart
 {
 namespace
 {
+std::optional<std::filesystem::path> optional_path(const std::string& s)
+{
+  return s.empty() ? std::nullopt : std::optional<std::filesystem::path>(s);
+}
+
 /// Options every computing subcommand shares.
 struct RunOptions
 {
   std::string config_file;
   std::vector<std::string> overrides;
-  std::string out;
+  std::string out, mesh;
 
-  void add_to(CLI::App& command, bool with_out)
+  void add_to(CLI::App& command, bool with_out, bool with_mesh = false)
   {
     command.add_option("--config", config_file, "configuration file (TOML)");
     command.add_option("--set", overrides,
                        "override one key: section.key=value (repeatable)");
     if (with_out)
       command.add_option("--out", out, "output directory")->required();
+    if (with_mesh)
+      command.add_option("--mesh", mesh,
+                         "mesh.xdmf written by `heart mesh` (default: build the configured heart)");
   }
+
+  std::optional<std::filesystem::path> mesh_file() const { return optional_path(mesh); }
 
   Config config() const
   {
@@ -34,10 +44,6 @@ struct RunOptions
                         overrides);
   }
 };
-std::optional<std::filesystem::path> optional_path(const std::string& s)
-{
-  return s.empty() ? std::nullopt : std::optional<std::filesystem::path>(s);
-}
 } // namespace
 
 int run_command_line(int argc, char* argv[], MPI_Comm comm)
@@ -64,33 +70,23 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
       "mesh", "generic bi-ventricular (or LV) mesh with AHA segments and fibres");
   mesh_options.add_to(*mesh, true);
   RunOptions inflate_options;
-  std::string mesh_file;
   CLI::App* inflate = app.add_subcommand(
       "inflate", "quasi-static inflation by cavity pressures (and active tension)");
-  inflate_options.add_to(*inflate, true);
-  inflate->add_option("--mesh", mesh_file,
-                      "mesh.xdmf written by `heart mesh` (default: build the configured heart)");
+  inflate_options.add_to(*inflate, true, true);
   RunOptions simulate_options;
   CLI::App* simulate = app.add_subcommand(
       "simulate", "heart beats: BCS electromechanics with valves and Windkessel circulation");
-  simulate_options.add_to(*simulate, true);
-  simulate->add_option("--mesh", mesh_file,
-                       "mesh.xdmf written by `heart mesh` (default: build the configured heart)");
-
+  simulate_options.add_to(*simulate, true, true);
   RunOptions observe_options;
   CLI::App* observe = app.add_subcommand(
       "observe", "a truth beat observed at mesh nodes (and cavity volumes), with seeded noise");
-  observe_options.add_to(*observe, true);
-  observe->add_option("--mesh", mesh_file,
-                      "mesh.xdmf written by `heart mesh` (default: build the configured heart)");
+  observe_options.add_to(*observe, true, true);
   RunOptions estimate_options;
   std::string observations_file, volumes_file;
   bool resume = false;
   CLI::App* estimate = app.add_subcommand(
       "estimate", "sigma_0 per group of segments from observations by bounded Gauss-Newton");
-  estimate_options.add_to(*estimate, true);
-  estimate->add_option("--mesh", mesh_file,
-                       "mesh.xdmf written by `heart mesh` (default: build the configured heart)");
+  estimate_options.add_to(*estimate, true, true);
   estimate->add_option("--observations", observations_file,
                        "CSV t_ms,x_mm,y_mm,z_mm,ux_mm,uy_mm,uz_mm of observed displacements");
   estimate->add_option("--volumes", volumes_file, "CSV t_ms,v_lv_ml[,v_rv_ml] of observed volumes");
@@ -121,14 +117,14 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
     else if (*mesh)
       run_mesh(mesh_options.config(), mesh_options.out, comm);
     else if (*inflate)
-      run_inflate(inflate_options.config(), optional_path(mesh_file), inflate_options.out, comm);
+      run_inflate(inflate_options.config(), inflate_options.mesh_file(), inflate_options.out, comm);
     else if (*simulate)
-      run_simulate(simulate_options.config(), optional_path(mesh_file), simulate_options.out,
+      run_simulate(simulate_options.config(), simulate_options.mesh_file(), simulate_options.out,
                    comm);
     else if (*observe)
-      run_observe(observe_options.config(), optional_path(mesh_file), observe_options.out, comm);
+      run_observe(observe_options.config(), observe_options.mesh_file(), observe_options.out, comm);
     else if (*estimate)
-      run_estimate(estimate_options.config(), optional_path(mesh_file),
+      run_estimate(estimate_options.config(), estimate_options.mesh_file(),
                    optional_path(observations_file), optional_path(volumes_file),
                    estimate_options.out, resume, comm);
     return 0;
