@@ -1,4 +1,5 @@
 #include "mechanics/active_law.h"
+#include "mechanics/dof_vectors.h"
 
 #include <dolfinx/fem/utils.h>
 #include <mechanics_p1.h>
@@ -28,11 +29,6 @@ const ufcx_expression& generated(int degree, int which)
                                  expression_mechanics_p2_fibre_strain,
                                  expression_mechanics_p2_law_update_tangent};
   return *(degree == 1 ? p1 : p2)[which];
-}
-
-void assign(fem::Function<double>& f, const std::vector<double>& v)
-{
-  std::copy(v.begin(), v.end(), f.x()->mutable_array().begin());
 }
 } // namespace
 
@@ -110,13 +106,9 @@ void ActiveLaw::set_time_step(double dt) { _constants.at("dt")->value = {dt}; }
 
 ActiveState ActiveLaw::next(std::shared_ptr<const fem::Function<double>> u) const
 {
-  const double dt = this->dt();
   auto v = evaluate(update_output, u);
   ActiveState s = {std::move(v[0]), std::move(v[1]), std::move(v[2]), {}, std::move(v[3])};
-  const auto e0 = ec->x()->array();
-  s.ec_rate.resize(e0.size());
-  for (std::size_t i = 0; i < e0.size(); ++i)
-    s.ec_rate[i] = (s.ec[i] - e0[i]) / dt;
+  s.ec_rate = difference_quotient(s.ec, ec->x()->array(), dt());
   return s;
 }
 
@@ -125,7 +117,7 @@ void ActiveLaw::load(const ActiveState& s)
   for (auto [f, v] : {std::pair{kc.get(), &s.kc}, std::pair{tauc.get(), &s.tauc},
                       std::pair{ec.get(), &s.ec}, std::pair{ec_rate.get(), &s.ec_rate},
                       std::pair{stress.get(), &s.stress}})
-    assign(*f, *v);
+    copy(*v, *f);
 }
 
 void ActiveLaw::load_tangent(const ActiveState& d, const std::vector<double>& d_sigma0,
@@ -134,19 +126,15 @@ void ActiveLaw::load_tangent(const ActiveState& d, const std::vector<double>& d_
   for (auto [f, v] : {std::pair{kc_dot.get(), &d.kc}, std::pair{tauc_dot.get(), &d.tauc},
                       std::pair{ec_dot.get(), &d.ec}, std::pair{ec_rate_dot.get(), &d.ec_rate},
                       std::pair{sigma0_dot.get(), &d_sigma0}, std::pair{k0_dot.get(), &d_k0}})
-    assign(*f, *v);
+    copy(*v, *f);
 }
 
 ActiveState ActiveLaw::next_tangent(std::shared_ptr<const fem::Function<double>> u,
                                     std::shared_ptr<const fem::Function<double>> u_dot) const
 {
-  const double dt = this->dt();
   auto v = evaluate(update_tangent_output, u, u_dot);
   ActiveState d = {std::move(v[0]), std::move(v[1]), std::move(v[2]), {}, {}};
-  const auto e0 = ec_dot->x()->array();
-  d.ec_rate.resize(e0.size());
-  for (std::size_t i = 0; i < e0.size(); ++i)
-    d.ec_rate[i] = (d.ec[i] - e0[i]) / dt;
+  d.ec_rate = difference_quotient(d.ec, ec_dot->x()->array(), dt());
   return d;
 }
 } // namespace heart

@@ -68,7 +68,7 @@ public:
   void load_tangent(const ActiveState& d_state, const std::vector<double>& d_sigma0,
                     const std::vector<double>& d_k0);
 
-  /// The derivative in the loaded parameter of next(u, dt), u moving with
+  /// The derivative in the loaded parameter of next(u), u moving with
   /// u_dot (du/dtheta). No fibre stress: it is an output, not a state.
   ActiveState next_tangent(std::shared_ptr<const dolfinx::fem::Function<double>> u,
                            std::shared_ptr<const dolfinx::fem::Function<double>> u_dot) const;

@@ -233,6 +233,21 @@ BeatState HeartBeat::preload(const Config& config)
   return s;
 }
 
+void HeartBeat::assemble_cavity_vectors(std::vector<la::Vector<double>>& L,
+                                        std::vector<la::Vector<double>>& g) const
+{
+  for (int c = 0; c < 2; ++c)
+    for (auto [vec, form] : {std::pair{&L[c], _pressure_load[c]}, std::pair{&g[c], _volume_derivative[c]}})
+    {
+      if (!_cavities[c])
+        continue;
+      vec->set(0);
+      fem::assemble_vector(vec->mutable_array(), *form);
+      vec->scatter_rev(std::plus<double>());
+      fem::set_bc<double>(vec->mutable_array(), _problem->bcs(), 0.0);
+    }
+}
+
 void HeartBeat::factorise(double dt)
 {
   ++_timings.factorisations;
@@ -241,16 +256,7 @@ void HeartBeat::factorise(double dt)
   {
     Stopwatch watch(_timings.assembly);
     _problem->jacobian(K);
-    for (int c = 0; c < 2; ++c)
-      for (auto [vec, form] : {std::pair{&b[c], _pressure_load[c]}, std::pair{&_g[c], _volume_derivative[c]}})
-      {
-        if (!_cavities[c])
-          continue;
-        vec->set(0);
-        fem::assemble_vector(vec->mutable_array(), *form);
-        vec->scatter_rev(std::plus<double>());
-        fem::set_bc<double>(vec->mutable_array(), _problem->bcs(), 0.0);
-      }
+    assemble_cavity_vectors(b, _g);
   }
   Stopwatch watch(_timings.linear_solve);
   _ksp->set_operator(K);
@@ -357,9 +363,7 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
       next.t = t;
       const auto u = _problem->u->x()->array();
       next.u.assign(u.begin(), u.end());
-      next.v.resize(u.size());
-      for (std::size_t i = 0; i < u.size(); ++i)
-        next.v[i] = (u[i] - s.u[i]) / dt;
+      next.v = difference_quotient(u, s.u, dt);
       {
         Stopwatch watch(_timings.active_law);
         next.active = _law->next(_problem->u);

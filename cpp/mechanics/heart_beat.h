@@ -157,6 +157,10 @@ private:
   /// The cavity pressure of a step ending at t that Newton starts from.
   double pressure_guess(int c, const CavityState& before, double t) const;
   void factorise(double dt);
+  /// dR/dp_c into L[c] and dV_c/du into g[c] at the current u, for the
+  /// cavities present, zero at the Dirichlet dofs.
+  void assemble_cavity_vectors(std::vector<dolfinx::la::Vector<double>>& L,
+                               std::vector<dolfinx::la::Vector<double>>& g) const;
   CavityState cavity_after(int c, const CavityState& before, double volume, double pressure,
                            const Outflow& q, double dt) const;
 

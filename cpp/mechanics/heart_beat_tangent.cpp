@@ -41,14 +41,6 @@ PetscErrorCode apply_kept_factorisation(PC pc, Vec x, Vec y)
   return 0;
 }
 
-/// (a - b) / dt.
-std::vector<double> rate(const std::vector<double>& a, const std::vector<double>& b, double dt)
-{
-  std::vector<double> r(a.size());
-  for (std::size_t i = 0; i < a.size(); ++i)
-    r[i] = (a[i] - b[i]) / dt;
-  return r;
-}
 } // namespace
 
 BeatState zero_tangent(const BeatState& s)
@@ -121,25 +113,17 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
                                            int(reason)));
       y.scatter_fwd();
     };
-    for (int c = 0; c < 2; ++c)
+    std::vector<la::Vector<double>> L(2, la::Vector<double>(map, 3));
+    g_exact = std::vector<la::Vector<double>>(2, la::Vector<double>(map, 3));
+    x_exact = std::vector<la::Vector<double>>(2, la::Vector<double>(map, 3));
     {
-      g_exact.emplace_back(map, 3);
-      x_exact.emplace_back(map, 3);
-      if (!_cavities[c])
-        continue;
-      la::Vector<double> L(map, 3);
-      {
-        Stopwatch watch(_timings.tangent_assembly);
-        for (auto [vec, form] : {std::pair{&L, _pressure_load[c]}, std::pair{&g_exact[c], _volume_derivative[c]}})
-        {
-          fem::assemble_vector(vec->mutable_array(), *form);
-          vec->scatter_rev(std::plus<double>());
-          fem::set_bc<double>(vec->mutable_array(), _problem->bcs(), 0.0);
-        }
-      }
-      Stopwatch watch(_timings.tangent_solve);
-      solve(x_exact[c], L);
+      Stopwatch watch(_timings.tangent_assembly);
+      assemble_cavity_vectors(L, g_exact);
     }
+    Stopwatch watch(_timings.tangent_solve);
+    for (int c = 0; c < 2; ++c)
+      if (_cavities[c])
+        solve(x_exact[c], L[c]);
     g = &g_exact;
     x = &x_exact;
   }
@@ -184,7 +168,7 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
         if (_cavities[c])
           dn.u[i] -= (*x)[c].array()[i] * dp[c];
     }
-    dn.v = rate(dn.u, d.u, dt);
+    dn.v = difference_quotient(dn.u, d.u, dt);
     {
       Stopwatch watch(_timings.tangent_assembly);
       copy(dn.u, *_u_dot);
@@ -196,9 +180,7 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
       if (!_cavities[c])
         continue;
       CavityState& dc = dn.cavity[c];
-      la::Vector<double> du(map, 3);
-      std::copy(dn.u.begin(), dn.u.end(), du.mutable_array().begin());
-      dc.volume = la::inner_product((*g)[c], du);
+      dc.volume = la::inner_product((*g)[c], *_u_dot->x()); // _u_dot holds du/dtheta
       dc.pressure = dp[c];
       if (windkessel)
       {
