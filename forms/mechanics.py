@@ -12,7 +12,7 @@
 # ufl.derivative of the residual. Constants are SI (Pa, Pa/m).
 #
 # The build compiles this file once per displacement degree (DEGREE = 1, 2).
-from ufl import (Coefficient, Constant, as_vector, FacetNormal, FiniteElement,
+from ufl import (CellVolume, Coefficient, Constant, as_vector, FacetNormal, FiniteElement,
                  FunctionSpace, Identity, Mesh, TestFunction, TrialFunction,
                  VectorElement, conditional, derivative, det, diff, ds, dx,
                  exp, grad, gt, inner, inv, outer, tetrahedron, tr, variable)
@@ -148,11 +148,11 @@ rho, eta = Constant(domain), Constant(domain)
 epi_damping, base_damping = Constant(domain), Constant(domain)
 
 
-def dynamic_residual(W):
+def dynamic_residual(W, fibre_stress=sigma_1D):
     F_prev = I + grad(u_prev)
     E_rate = (E - (F_prev.T * F_prev - I) / 2) / dt
     velocity = (u - u_prev) / dt
-    P = diff(W + kappa / 2 * (J - 1)**2, F) + F * (eta * E_rate + sigma_1D * outer(f0, f0))
+    P = diff(W + kappa / 2 * (J - 1)**2, F) + F * (eta * E_rate + fibre_stress * outer(f0, f0))
     metadata = {"quadrature_degree": QUADRATURE}
     in_plane = velocity - inner(velocity, base_normal) * base_normal
     return (residual(P) + rho * inner((velocity - v_prev) / dt, v) * dx(metadata=metadata)
@@ -179,32 +179,30 @@ def mechanical_energy(W):
 v_state = Coefficient(V)
 
 
-# The tangent of a time step (direct differentiation, paper eq. 11-12). The
-# inputs of a step are the previous state and the contractility; a parameter
-# theta moves them in the directions *_dot (d input / d theta). The Gateaux
-# derivative of the residual in those directions is the right-hand side of
-# the tangent system K du/dtheta = -(that + dR/dp dp/dtheta); that of the
-# active law's new state adds the direction u_dot of the step's solution.
-u_prev_dot, v_prev_dot, u_dot = Coefficient(V), Coefficient(V), Coefficient(V)
-kc_prev_dot, tauc_prev_dot = Coefficient(Q0), Coefficient(Q0)
-ec_prev_dot, ec_rate_prev_dot = Coefficient(Q0), Coefficient(Q0)
-sigma0_dot, k0_dot = Coefficient(Q0), Coefficient(Q0)
-step_inputs = [(u_prev, u_prev_dot), (v_prev, v_prev_dot), (kc_prev, kc_prev_dot),
-               (tauc_prev, tauc_prev_dot), (ec_prev, ec_prev_dot),
-               (ec_rate_prev, ec_rate_prev_dot), (sigma0, sigma0_dot), (k0, k0_dot)]
-
-
-def input_derivative(f):
-    """The Gateaux derivative of f in the directions of the step inputs."""
-    return sum(derivative(f, c, d) for c, d in step_inputs)
-
-
-def law_tangent(f):
-    """The total derivative of a new active state variable."""
-    return input_derivative(f) + derivative(f, u, u_dot)
-
-
-law_update_tangent = as_vector([law_tangent(f) for f in (kc_new, tauc_new, ec_new)])
+# The tangent of a time step (direct differentiation, paper eq. 11-12). A
+# step maps its inputs (the previous displacement and velocity, the law's
+# inputs per cell) to the solution u and the law's new state. Linearised:
+#   dR/du u' = -(dR/du_prev u_prev' + dR/dv_prev v_prev' + dR/dlaw law')
+#   state' = dstate/du u' + dstate/dlaw law'
+# with law = (k_c, tau_c, e_c, de_c/dt of the previous step, sigma_0, k_0).
+# Each derivative is a matrix assembled once per step and shared by all
+# parameters. The passive law and the penalty depend on u alone, so the
+# residual's input derivatives do not depend on the material law. The law's
+# state lives at the centroid: its derivatives are centroid values, a
+# one-point rule divided by the cell volume.
+law_inputs = (kc_prev, tauc_prev, ec_prev, ec_rate_prev, sigma0, k0)
+Q0_law = FunctionSpace(domain, VectorElement("Discontinuous Lagrange", tetrahedron, 0,
+                                             dim=len(law_inputs)))
+Q0_state = FunctionSpace(domain, VectorElement("Discontinuous Lagrange", tetrahedron, 0, dim=3))
+law_direction = TrialFunction(Q0_law)
+Rdyn_any_law = dynamic_residual(mooney_rivlin())
+Rdyn_du_prev = derivative(Rdyn_any_law, u_prev, du)
+Rdyn_dv_prev = derivative(Rdyn_any_law, v_prev, du)
+Rdyn_dlaw = derivative(Rdyn_any_law, law_inputs, law_direction)
+law_state_at_centroid = (inner(as_vector([kc_new, tauc_new, ec_new]), TestFunction(Q0_state))
+                         / CellVolume(domain) * dx(metadata={"quadrature_degree": 1}))
+law_state_du = derivative(law_state_at_centroid, u, du)
+law_state_dlaw = derivative(law_state_at_centroid, law_inputs, law_direction)
 lv_pressure_load = pressure_load(LV_ENDOCARDIUM)
 rv_pressure_load = pressure_load(RV_ENDOCARDIUM)
 
@@ -225,9 +223,6 @@ Rdyn_holzapfel_ogden = dynamic_residual(holzapfel_ogden())
 Jdyn_mooney_rivlin = derivative(Rdyn_mooney_rivlin, u, du)
 Jdyn_guccione = derivative(Rdyn_guccione, u, du)
 Jdyn_holzapfel_ogden = derivative(Rdyn_holzapfel_ogden, u, du)
-Rdyn_tangent_mooney_rivlin = input_derivative(Rdyn_mooney_rivlin)
-Rdyn_tangent_guccione = input_derivative(Rdyn_guccione)
-Rdyn_tangent_holzapfel_ogden = input_derivative(Rdyn_holzapfel_ogden)
 
 energy_mooney_rivlin = mechanical_energy(mooney_rivlin())
 energy_guccione = mechanical_energy(guccione())
@@ -236,10 +231,10 @@ energy_holzapfel_ogden = mechanical_energy(holzapfel_ogden())
 forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
          R_holzapfel_ogden, J_holzapfel_ogden,
          Rdyn_mooney_rivlin, Jdyn_mooney_rivlin, Rdyn_guccione, Jdyn_guccione,
-         Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, Rdyn_tangent_mooney_rivlin,
-         Rdyn_tangent_guccione, Rdyn_tangent_holzapfel_ogden, lv_pressure_load, rv_pressure_load,
+         Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, Rdyn_du_prev, Rdyn_dv_prev, Rdyn_dlaw,
+         law_state_du, law_state_dlaw, lv_pressure_load, rv_pressure_load,
          energy_mooney_rivlin, energy_guccione, energy_holzapfel_ogden]
 centroid = [[0.25, 0.25, 0.25]]
 expressions = [(P_mooney_rivlin, centroid), (P_guccione, centroid),
                (P_holzapfel_ogden, centroid), (law_update, centroid),
-               (fibre_strain, centroid), (law_update_tangent, centroid)]
+               (fibre_strain, centroid)]

@@ -14,20 +14,17 @@ namespace
 /// The law's generated expressions and their number of components.
 enum Output
 {
-  update_output,        ///< new k_c, tau_c, e_c, sigma_1D
-  fibre_strain_output,  ///< e_1D
-  update_tangent_output ///< derivatives of the new k_c, tau_c, e_c
+  update_output,      ///< new k_c, tau_c, e_c, sigma_1D
+  fibre_strain_output ///< e_1D
 };
-constexpr int components[] = {4, 1, 3};
+constexpr int components[] = {4, 1};
 
 const ufcx_expression& generated(int degree, int which)
 {
   const ufcx_expression* p1[] = {expression_mechanics_p1_law_update,
-                                 expression_mechanics_p1_fibre_strain,
-                                 expression_mechanics_p1_law_update_tangent};
+                                 expression_mechanics_p1_fibre_strain};
   const ufcx_expression* p2[] = {expression_mechanics_p2_law_update,
-                                 expression_mechanics_p2_fibre_strain,
-                                 expression_mechanics_p2_law_update_tangent};
+                                 expression_mechanics_p2_fibre_strain};
   return *(degree == 1 ? p1 : p2)[which];
 }
 } // namespace
@@ -52,8 +49,7 @@ ActiveLawParameters ActiveLawParameters::from_config(const Config& c)
 ActiveLaw::ActiveLaw(const HeartModel& model, const ActiveLawParameters& p) : _model(model)
 {
   auto Q = dg0_space(model.mesh, 1);
-  for (auto* f : {&activation, &sigma0, &k0, &kc, &tauc, &ec, &ec_rate, &stress, &kc_dot,
-                  &tauc_dot, &ec_dot, &ec_rate_dot, &sigma0_dot, &k0_dot})
+  for (auto* f : {&activation, &sigma0, &k0, &kc, &tauc, &ec, &ec_rate, &stress})
     *f = std::make_shared<fem::Function<double>>(Q);
   activation->name = "electrical_input";
   stress->name = "fibre_stress";
@@ -65,19 +61,13 @@ ActiveLaw::ActiveLaw(const HeartModel& model, const ActiveLawParameters& p) : _m
 }
 
 std::vector<std::vector<double>>
-ActiveLaw::evaluate(int which, std::shared_ptr<const fem::Function<double>> u,
-                    std::shared_ptr<const fem::Function<double>> u_dot) const
+ActiveLaw::evaluate(int which, std::shared_ptr<const fem::Function<double>> u) const
 {
   const int degree = u->function_space()->element()->space_dimension() == 30 ? 2 : 1;
   std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
       = {{"u", u},           {"f0", _model.f0},        {"activation", activation},
          {"sigma0", sigma0}, {"k0", k0},               {"kc_prev", kc},
          {"tauc_prev", tauc}, {"ec_prev", ec},         {"ec_rate_prev", ec_rate}};
-  if (u_dot)
-    w.insert({{"u_dot", u_dot},          {"kc_prev_dot", kc_dot},
-              {"tauc_prev_dot", tauc_dot}, {"ec_prev_dot", ec_dot},
-              {"ec_rate_prev_dot", ec_rate_dot}, {"sigma0_dot", sigma0_dot},
-              {"k0_dot", k0_dot}});
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
                                                                                _constants.end());
   const int n = components[which];
@@ -118,23 +108,5 @@ void ActiveLaw::load(const ActiveState& s)
                       std::pair{ec.get(), &s.ec}, std::pair{ec_rate.get(), &s.ec_rate},
                       std::pair{stress.get(), &s.stress}})
     copy(*v, *f);
-}
-
-void ActiveLaw::load_tangent(const ActiveState& d, const std::vector<double>& d_sigma0,
-                             const std::vector<double>& d_k0)
-{
-  for (auto [f, v] : {std::pair{kc_dot.get(), &d.kc}, std::pair{tauc_dot.get(), &d.tauc},
-                      std::pair{ec_dot.get(), &d.ec}, std::pair{ec_rate_dot.get(), &d.ec_rate},
-                      std::pair{sigma0_dot.get(), &d_sigma0}, std::pair{k0_dot.get(), &d_k0}})
-    copy(*v, *f);
-}
-
-ActiveState ActiveLaw::next_tangent(std::shared_ptr<const fem::Function<double>> u,
-                                    std::shared_ptr<const fem::Function<double>> u_dot) const
-{
-  auto v = evaluate(update_tangent_output, u, u_dot);
-  ActiveState d = {std::move(v[0]), std::move(v[1]), std::move(v[2]), {}, {}};
-  d.ec_rate = difference_quotient(d.ec, ec_dot->x()->array(), dt());
-  return d;
 }
 } // namespace heart

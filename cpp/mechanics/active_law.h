@@ -43,10 +43,6 @@ public:
   /// The state at the start of the step (what the forms read), and its
   /// fibre stress sigma_1D (Pa).
   std::shared_ptr<dolfinx::fem::Function<double>> kc, tauc, ec, ec_rate, stress;
-  /// For the tangent of a step: the directions in which a parameter moves
-  /// the state at the start of the step and sigma_0, k_0.
-  std::shared_ptr<dolfinx::fem::Function<double>> kc_dot, tauc_dot, ec_dot, ec_rate_dot,
-      sigma0_dot, k0_dot;
 
   /// The relaxed state at the displacement u: no active stiffness or stress,
   /// the contractile element at the fibre strain, at rest. (The state of
@@ -63,16 +59,6 @@ public:
   /// Makes `state` the current one.
   void load(const ActiveState& state);
 
-  /// Makes `d_state` (the derivative of the current state in a parameter)
-  /// and the derivatives of sigma_0 and k_0 in it the tangent directions.
-  void load_tangent(const ActiveState& d_state, const std::vector<double>& d_sigma0,
-                    const std::vector<double>& d_k0);
-
-  /// The derivative in the loaded parameter of next(u), u moving with
-  /// u_dot (du/dtheta). No fibre stress: it is an output, not a state.
-  ActiveState next_tangent(std::shared_ptr<const dolfinx::fem::Function<double>> u,
-                           std::shared_ptr<const dolfinx::fem::Function<double>> u_dot) const;
-
   /// The law's constants (alpha, mu_active, series_compliance, xi0, dt) by name,
   /// shared with the forms that use sigma_1D (read-only: set_time_step sets dt).
   const std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>>& constants() const
@@ -84,8 +70,7 @@ private:
   /// A generated expression of the law, per component, at the dofs of the
   /// law's scalar space.
   std::vector<std::vector<double>>
-  evaluate(int which, std::shared_ptr<const dolfinx::fem::Function<double>> u,
-           std::shared_ptr<const dolfinx::fem::Function<double>> u_dot = nullptr) const;
+  evaluate(int which, std::shared_ptr<const dolfinx::fem::Function<double>> u) const;
   double dt() const { return _constants.at("dt")->value[0]; }
 
   const HeartModel& _model;

@@ -111,9 +111,9 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
 
   // The dynamic problem reads u_prev and v_prev, which live on its own space.
   auto V = displacement_space(model, _parameters.degree);
-  for (auto* f : {&_u_prev, &_v_prev, &_u_prev_dot, &_v_prev_dot, &_u_dot})
+  for (auto* f : {&_u_prev, &_v_prev})
     *f = std::make_shared<fem::Function<double>>(V);
-  const DynamicTerms dynamic = {_u_prev, _v_prev, _law.get(), _u_prev_dot, _v_prev_dot};
+  const DynamicTerms dynamic = {_u_prev, _v_prev, _law.get()};
   _problem = std::make_unique<MechanicsProblem>(model, _parameters, &dynamic);
   _problem->set_bcs(base_condition(*_problem, config.string("boundary.base")));
 
@@ -153,6 +153,7 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
     _x.emplace_back(map, 3);
   }
   _tangent_solver = config.string("estimation.tangent_solver");
+  _linearisation = std::make_unique<StepLinearisation>(*_problem, *_law);
 }
 
 void HeartBeat::set_contractility(const std::vector<double>& sigma0, const std::vector<double>& k0)

@@ -28,6 +28,7 @@
 #include "io/time_series.h"
 #include "mechanics/active_law.h"
 #include "mechanics/newton_solver.h"
+#include "mechanics/step_linearisation.h"
 
 #include <array>
 #include <optional>
@@ -182,10 +183,10 @@ private:
   /// x_c = K^-1 dR/dp_c.
   std::optional<double> _factorised_dt;
   std::vector<dolfinx::la::Vector<double>> _g, _x;
-  /// The tangent: directions of the previous displacement and velocity and
-  /// of the step's solution; "krylov" or "lu" solves with the exact
-  /// Jacobian (in _K_exact and _tangent_ksp for "krylov").
-  std::shared_ptr<dolfinx::fem::Function<double>> _u_prev_dot, _v_prev_dot, _u_dot;
+  /// The tangent: the step's linearisation in its inputs; "krylov" or "lu"
+  /// solves with the exact Jacobian (in _K_exact and _tangent_ksp for
+  /// "krylov").
+  std::unique_ptr<StepLinearisation> _linearisation;
   std::string _tangent_solver;
   std::unique_ptr<dolfinx::la::petsc::Matrix> _K_exact;
   std::unique_ptr<dolfinx::la::petsc::KrylovSolver> _tangent_ksp;

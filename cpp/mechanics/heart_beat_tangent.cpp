@@ -4,19 +4,21 @@
 // The step solves R(u, p; y_n, theta) = 0 with the balances
 // G_c = V_c(u) - V_c^n + dt Q_c(p_c, P_d^n) = 0, where y_n is the state before
 // the step. Differentiating, with ' = d/dtheta:
-//   K u' + sum_c L_c p_c' = -b,   b = dR/dy_n y_n' + dR/dtheta (one linear form),
+//   K u' + sum_c L_c p_c' = -b,   b = dR/dy_n y_n' + dR/dtheta,
 //   g_c . u' + dt (dQ_c/dp p_c' + dQ_c/dP_d P_d^n') - V_c^n' = 0,
 // K = dR/du and L_c = dR/dp_c at the converged step, g_c = dV_c/du. The same
 // Schur complement as Newton's: u' = -y - sum_c x_c p_c' with K y = b and
 // K x_c = L_c, and sum_d (dt dQ_c/dp delta_cd - g_c . x_d) p_d'
 // = V_c^n' - dt dQ_c/dP_d P_d^n' + g_c . y. Then v' = (u' - u_n')/dt, the
-// law's new state from its UFL tangent, and the circulation's pressures from
-// their partial derivatives. With prescribed pressures p' = 0.
+// law's new state from its derivatives, and the circulation's pressures from
+// their partial derivatives. With prescribed pressures p' = 0. The
+// derivatives in the step's inputs (b and the law's) are the matrices of
+// StepLinearisation, assembled once per step for all parameters.
 //
 // Newton ends on a kept, stale factorisation; the tangent needs the exact K:
-// "lu" factorises it afresh (and Newton keeps that factorisation for the
-// next step, where it is a good Jacobian), "krylov" assembles it and solves
-// by GMRES preconditioned by the stale factorisation.
+// "lu" factorises it afresh (Newton keeps it for the next step), "krylov"
+// assembles it and solves by GMRES preconditioned by the stale
+// factorisation.
 #include "io/stopwatch.h"
 #include "mechanics/dof_vectors.h"
 #include "mechanics/heart_beat.h"
@@ -135,18 +137,20 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
       q[c] = _circulation[c].outflow(next.cavity[c].pressure, s.cavity[c].distal_pressure, dt);
   const auto S = pressure_system(q, *g, *x, dt);
 
-  la::Vector<double> b(map, 3), y(map, 3);
+  {
+    Stopwatch watch(_timings.tangent_assembly);
+    _linearisation->assemble(dt);
+  }
+  la::Vector<double> b(map, 3), y(map, 3), u_dot(map, 3);
   std::vector<BeatState> dnext(ds.size());
   for (std::size_t j = 0; j < ds.size(); ++j)
   {
     const BeatState& d = ds[j];
     BeatState& dn = dnext[j];
+    const LawInputDirection law_dot = {d.active, directions[j].sigma0, directions[j].k0};
     {
       Stopwatch watch(_timings.tangent_assembly);
-      copy(d.u, *_u_prev_dot);
-      copy(d.v, *_v_prev_dot);
-      _law->load_tangent(d.active, directions[j].sigma0, directions[j].k0);
-      _problem->input_derivative(b);
+      _linearisation->residual_derivative(d.u, d.v, law_dot, b);
     }
     {
       Stopwatch watch(_timings.tangent_solve);
@@ -160,19 +164,20 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
     const std::array<double, 2> dp = solve_2x2(S, rhs);
 
     const auto Y = y.array();
-    dn.u.resize(Y.size());
+    auto U = u_dot.mutable_array();
     for (std::size_t i = 0; i < Y.size(); ++i)
     {
-      dn.u[i] = -Y[i];
+      U[i] = -Y[i];
       for (int c = 0; c < 2; ++c)
         if (_cavities[c])
-          dn.u[i] -= (*x)[c].array()[i] * dp[c];
+          U[i] -= (*x)[c].array()[i] * dp[c];
     }
+    dn.u.assign(U.begin(), U.end());
     dn.v = difference_quotient(dn.u, d.u, dt);
     {
       Stopwatch watch(_timings.tangent_assembly);
-      copy(dn.u, *_u_dot);
-      dn.active = _law->next_tangent(_problem->u, _u_dot);
+      dn.active = _linearisation->state_derivative(u_dot, law_dot);
+      dn.active.ec_rate = difference_quotient(dn.active.ec, d.active.ec, dt);
     }
     for (int c = 0; c < 2; ++c)
     {
@@ -180,7 +185,7 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
       if (!_cavities[c])
         continue;
       CavityState& dc = dn.cavity[c];
-      dc.volume = la::inner_product((*g)[c], *_u_dot->x()); // _u_dot holds du/dtheta
+      dc.volume = la::inner_product((*g)[c], u_dot);
       dc.pressure = dp[c];
       if (windkessel)
       {

@@ -19,7 +19,7 @@ namespace
 /// The generated forms of one degree and law.
 struct GeneratedForms
 {
-  ufcx_form *R, *J, *Rdyn, *Jdyn, *Rdyn_tangent, *energy;
+  ufcx_form *R, *J, *Rdyn, *Jdyn, *energy;
   ufcx_expression* P;
   ufcx_function_space* (*space)(const char*);
 };
@@ -29,8 +29,7 @@ struct GeneratedForms
   {                                                                                        \
     form_mechanics_##p##_R_##law, form_mechanics_##p##_J_##law,                            \
         form_mechanics_##p##_Rdyn_##law, form_mechanics_##p##_Jdyn_##law,                  \
-        form_mechanics_##p##_Rdyn_tangent_##law, form_mechanics_##p##_energy_##law,         \
-        expression_mechanics_##p##_P_##law,             \
+        form_mechanics_##p##_energy_##law, expression_mechanics_##p##_P_##law,             \
         functionspace_form_mechanics_##p##_R_##law                                         \
   }
 
@@ -95,37 +94,31 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
   _constants["base_normal"] = std::make_shared<fem::Constant<double>>(
       std::vector<double>(model.base_normal.begin(), model.base_normal.end()));
 
-  std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
-      = {{"u", u}, {"f0", model.f0}, {"s0", model.s0}, {"n0", model.n0},
-         {"active_tension", active_tension}};
+  _coefficients = {{"u", u}, {"f0", model.f0}, {"s0", model.s0}, {"n0", model.n0},
+                   {"active_tension", active_tension}};
   if (dynamic)
   {
     const ActiveLaw& a = *dynamic->active_law;
-    w.insert({{"u_prev", dynamic->u_prev}, {"v_prev", dynamic->v_prev},
-              {"activation", a.activation}, {"sigma0", a.sigma0}, {"k0", a.k0},
-              {"kc_prev", a.kc}, {"tauc_prev", a.tauc}, {"ec_prev", a.ec},
-              {"ec_rate_prev", a.ec_rate}});
+    _coefficients.insert({{"u_prev", dynamic->u_prev}, {"v_prev", dynamic->v_prev},
+                          {"activation", a.activation}, {"sigma0", a.sigma0}, {"k0", a.k0},
+                          {"kc_prev", a.kc}, {"tauc_prev", a.tauc}, {"ec_prev", a.ec},
+                          {"ec_rate_prev", a.ec_rate}});
     _constants.insert(a.constants().begin(), a.constants().end());
   }
-  if (dynamic and dynamic->u_prev_dot)
-  {
-    const ActiveLaw& a = *dynamic->active_law;
-    w.insert({{"u_prev_dot", dynamic->u_prev_dot}, {"v_prev_dot", dynamic->v_prev_dot},
-              {"kc_prev_dot", a.kc_dot}, {"tauc_prev_dot", a.tauc_dot},
-              {"ec_prev_dot", a.ec_dot}, {"ec_rate_prev_dot", a.ec_rate_dot},
-              {"sigma0_dot", a.sigma0_dot}, {"k0_dot", a.k0_dot}});
-  }
+  _R = bind(dynamic ? *g.Rdyn : *g.R, {_V});
+  _J = bind(dynamic ? *g.Jdyn : *g.J, {_V, _V});
+}
+
+std::shared_ptr<fem::Form<double>>
+MechanicsProblem::bind(const ufcx_form& form,
+                       const std::vector<std::shared_ptr<const fem::FunctionSpace>>& spaces) const
+{
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
                                                                                _constants.end());
   const std::map<fem::IntegralType, const mesh::MeshTags<int>*> subdomains
-      = {{fem::IntegralType::exterior_facet, model.boundary.get()}};
-  _R = std::make_shared<fem::Form<double>>(
-      fem::create_form<double>(dynamic ? *g.Rdyn : *g.R, {_V}, w, c, subdomains));
-  _J = std::make_shared<fem::Form<double>>(
-      fem::create_form<double>(dynamic ? *g.Jdyn : *g.J, {_V, _V}, w, c, subdomains));
-  if (dynamic and dynamic->u_prev_dot)
-    _R_inputs = std::make_shared<fem::Form<double>>(
-        fem::create_form<double>(*g.Rdyn_tangent, {_V}, w, c, subdomains));
+      = {{fem::IntegralType::exterior_facet, _model.boundary.get()}};
+  return std::make_shared<fem::Form<double>>(
+      fem::create_form<double>(form, spaces, _coefficients, c, subdomains));
 }
 
 void MechanicsProblem::set(const std::string& name, double value)
@@ -152,16 +145,6 @@ void MechanicsProblem::residual(la::Vector<double>& b) const
   fem::assemble_vector(b.mutable_array(), *_R);
   b.scatter_rev(std::plus<double>());
   fem::set_bc<double>(b.mutable_array(), _bcs, u->x()->array(), -1.0);
-}
-
-void MechanicsProblem::input_derivative(la::Vector<double>& b) const
-{
-  if (!_R_inputs)
-    throw std::logic_error("a problem without tangent directions has no input derivative");
-  b.set(0);
-  fem::assemble_vector(b.mutable_array(), *_R_inputs);
-  b.scatter_rev(std::plus<double>());
-  fem::set_bc<double>(b.mutable_array(), _bcs, 0.0);
 }
 
 Mat MechanicsProblem::create_matrix(const std::string& type) const

@@ -11,6 +11,7 @@
 #include <dolfinx/la/Vector.h>
 #include <map>
 #include <petscmat.h>
+#include <ufcx.h>
 
 namespace heart
 {
@@ -29,14 +30,11 @@ class ActiveLaw;
 
 /// What turns the quasi-static problem into a time step of the beat: the
 /// previous displacement and velocity, and the active law whose fibre stress
-/// replaces the given active tension. For the tangent of the step, the
-/// directions in which a parameter moves the previous displacement and
-/// velocity (the law holds those of its own inputs).
+/// replaces the given active tension.
 struct DynamicTerms
 {
   std::shared_ptr<const dolfinx::fem::Function<double>> u_prev, v_prev;
   const ActiveLaw* active_law;
-  std::shared_ptr<const dolfinx::fem::Function<double>> u_prev_dot, v_prev_dot;
 };
 
 class MechanicsProblem
@@ -69,10 +67,11 @@ public:
   void residual(dolfinx::la::Vector<double>& b) const;
   /// dR/du, with identity rows and columns at the Dirichlet dofs.
   void jacobian(Mat A) const;
-  /// The Gateaux derivative of the step's residual in the directions of its
-  /// inputs (DynamicTerms), zero at the Dirichlet dofs: the right-hand side
-  /// of the tangent of a step, K du/dtheta = -(b + dR/dp dp/dtheta).
-  void input_derivative(dolfinx::la::Vector<double>& b) const;
+  /// A generated form of forms/mechanics.py on `spaces` (test, then trial),
+  /// bound to the problem's coefficients, constants and facet tags.
+  std::shared_ptr<dolfinx::fem::Form<double>>
+  bind(const ufcx_form& form,
+       const std::vector<std::shared_ptr<const dolfinx::fem::FunctionSpace>>& spaces) const;
   /// A matrix for the Jacobian: "baij" (3 x 3 blocks, the fastest to
   /// assemble and factorise) or "aij" (what GAMG in PETSc 3.18 needs).
   Mat create_matrix(const std::string& type) const;
@@ -90,7 +89,8 @@ private:
   std::string _law;
   std::shared_ptr<dolfinx::fem::FunctionSpace> _V;
   std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>> _constants;
-  std::shared_ptr<dolfinx::fem::Form<double>> _R, _J, _R_inputs;
+  std::map<std::string, std::shared_ptr<const dolfinx::fem::Function<double>>> _coefficients;
+  std::shared_ptr<dolfinx::fem::Form<double>> _R, _J;
   std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<double>>> _bcs;
 };
 

@@ -1,0 +1,123 @@
+#include "mechanics/step_linearisation.h"
+#include "mechanics/dof_vectors.h"
+
+#include <dolfinx/fem/assembler.h>
+#include <dolfinx/fem/petsc.h>
+#include <mechanics_p1.h>
+#include <mechanics_p2.h>
+
+namespace heart
+{
+using namespace dolfinx;
+
+namespace
+{
+constexpr int law_inputs = 6, state_variables = 3;
+
+/// The dof (block) of each cell, owned and ghost cells, in a DG0 space.
+std::vector<std::int32_t> cell_dofs(const fem::FunctionSpace& Q)
+{
+  const auto cells = Q.mesh()->topology().index_map(3);
+  std::vector<std::int32_t> dofs(cells->size_local() + cells->num_ghosts());
+  for (std::size_t c = 0; c < dofs.size(); ++c)
+    dofs[c] = Q.dofmap()->cell_dofs(c)[0];
+  return dofs;
+}
+} // namespace
+
+StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const ActiveLaw& law)
+    : _problem(problem), _scalar(law.kc->function_space()),
+      _inputs(dg0_space(problem.model().mesh, law_inputs)),
+      _state(dg0_space(problem.model().mesh, state_variables)),
+      _law_dot(_inputs->dofmap()->index_map, law_inputs),
+      _state_dot(_state->dofmap()->index_map, state_variables),
+      _u_prev_dot(problem.space()->dofmap()->index_map, 3),
+      _v_prev_dot(problem.space()->dofmap()->index_map, 3)
+{
+  const bool p2 = problem.degree() == 2;
+  auto V = problem.space();
+  _dR_du_prev = problem.bind(p2 ? *form_mechanics_p2_Rdyn_du_prev : *form_mechanics_p1_Rdyn_du_prev,
+                             {V, V});
+  _dR_dv_prev = problem.bind(p2 ? *form_mechanics_p2_Rdyn_dv_prev : *form_mechanics_p1_Rdyn_dv_prev,
+                             {V, V});
+  _dR_dlaw
+      = problem.bind(p2 ? *form_mechanics_p2_Rdyn_dlaw : *form_mechanics_p1_Rdyn_dlaw, {V, _inputs});
+  _dstate_du = problem.bind(p2 ? *form_mechanics_p2_law_state_du : *form_mechanics_p1_law_state_du,
+                            {_state, V});
+  _dstate_dlaw = problem.bind(
+      p2 ? *form_mechanics_p2_law_state_dlaw : *form_mechanics_p1_law_state_dlaw, {_state, _inputs});
+  for (auto [A, a] : {std::pair{&_R_u_prev, _dR_du_prev}, std::pair{&_R_v_prev, _dR_dv_prev},
+                      std::pair{&_R_law, _dR_dlaw}, std::pair{&_state_u, _dstate_du},
+                      std::pair{&_state_law, _dstate_dlaw}})
+    *A = std::make_unique<la::petsc::Matrix>(fem::petsc::create_matrix(*a), false);
+  _scalar_dof = cell_dofs(*_scalar);
+  _input_block = cell_dofs(*_inputs);
+  _state_block = cell_dofs(*_state);
+}
+
+void StepLinearisation::assemble_into(la::petsc::Matrix& A, const fem::Form<double>& a)
+{
+  Mat M = A.mat();
+  MatZeroEntries(M);
+  const int bs0 = a.function_spaces()[0]->dofmap()->bs();
+  const int bs1 = a.function_spaces()[1]->dofmap()->bs();
+  fem::assemble_matrix(la::petsc::Matrix::set_block_expand_fn(M, bs0, bs1, ADD_VALUES), a, {});
+  MatAssemblyBegin(M, MAT_FINAL_ASSEMBLY);
+  MatAssemblyEnd(M, MAT_FINAL_ASSEMBLY);
+}
+
+void StepLinearisation::assemble(double dt)
+{
+  for (auto [A, a] : {std::pair{&_R_u_prev, _dR_du_prev}, std::pair{&_R_law, _dR_dlaw},
+                      std::pair{&_state_u, _dstate_du}, std::pair{&_state_law, _dstate_dlaw}})
+    assemble_into(**A, *a);
+  if (_v_prev_dt != dt)
+  {
+    assemble_into(*_R_v_prev, *_dR_dv_prev);
+    _v_prev_dt = dt;
+  }
+}
+
+la::Vector<double>& StepLinearisation::pack(const LawInputDirection& d)
+{
+  const std::vector<double>* inputs[law_inputs]
+      = {&d.state.kc, &d.state.tauc, &d.state.ec, &d.state.ec_rate, &d.sigma0, &d.k0};
+  auto x = _law_dot.mutable_array();
+  for (std::size_t c = 0; c < _scalar_dof.size(); ++c)
+    for (int i = 0; i < law_inputs; ++i)
+      x[law_inputs * _input_block[c] + i] = (*inputs[i])[_scalar_dof[c]];
+  return _law_dot;
+}
+
+void StepLinearisation::residual_derivative(const std::vector<double>& u_prev_dot,
+                                            const std::vector<double>& v_prev_dot,
+                                            const LawInputDirection& law_dot, la::Vector<double>& b)
+{
+  std::copy(u_prev_dot.begin(), u_prev_dot.end(), _u_prev_dot.mutable_array().begin());
+  std::copy(v_prev_dot.begin(), v_prev_dot.end(), _v_prev_dot.mutable_array().begin());
+  auto u = wrap(_u_prev_dot), v = wrap(_v_prev_dot), law = wrap(pack(law_dot)), r = wrap(b);
+  MatMult(_R_u_prev->mat(), u.vec(), r.vec());
+  MatMultAdd(_R_v_prev->mat(), v.vec(), r.vec(), r.vec());
+  MatMultAdd(_R_law->mat(), law.vec(), r.vec(), r.vec());
+  b.scatter_fwd();
+  fem::set_bc<double>(b.mutable_array(), _problem.bcs(), 0.0);
+}
+
+ActiveState StepLinearisation::state_derivative(la::Vector<double>& u_dot,
+                                                const LawInputDirection& law_dot)
+{
+  auto u = wrap(u_dot), law = wrap(pack(law_dot)), s = wrap(_state_dot);
+  MatMult(_state_u->mat(), u.vec(), s.vec());
+  MatMultAdd(_state_law->mat(), law.vec(), s.vec(), s.vec());
+  _state_dot.scatter_fwd();
+  ActiveState d;
+  std::vector<double>* out[state_variables] = {&d.kc, &d.tauc, &d.ec};
+  for (auto* o : out)
+    o->resize(law_dot.state.kc.size());
+  const auto x = _state_dot.array();
+  for (std::size_t c = 0; c < _scalar_dof.size(); ++c)
+    for (int i = 0; i < state_variables; ++i)
+      (*out[i])[_scalar_dof[c]] = x[state_variables * _state_block[c] + i];
+  return d;
+}
+} // namespace heart
