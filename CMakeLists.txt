@@ -36,7 +36,10 @@ foreach(form ${DEGREE_FORMS})
   file(READ ${CMAKE_SOURCE_DIR}/forms/${form}.py text)
   foreach(degree 1 2)
     string(REPLACE "DEGREE = 1" "DEGREE = ${degree}" variant "${text}")
-    file(WRITE ${FORM_DIR}/${form}_p${degree}.py "${variant}")
+    # Written through a copy that changes only with its content, so that a
+    # CMake run does not make FFCx and the kernels' compile run again.
+    file(WRITE ${FORM_DIR}/${form}_p${degree}.py.in "${variant}")
+    configure_file(${FORM_DIR}/${form}_p${degree}.py.in ${FORM_DIR}/${form}_p${degree}.py COPYONLY)
     list(APPEND FORM_FILES ${FORM_DIR}/${form}_p${degree}.py)
   endforeach()
 endforeach()

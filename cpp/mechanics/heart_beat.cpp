@@ -444,11 +444,12 @@ void HeartBeat::show(const BeatState& s)
   _activation.fill(*_law->activation, s.t);
 }
 
-double HeartBeat::mechanical_energy(const BeatState& s)
+double HeartBeat::mechanical_energy(const BeatState& s) const
 {
-  copy(s.u, *_problem->u);
+  auto displacement = std::make_shared<fem::Function<double>>(_problem->space());
   auto velocity = std::make_shared<fem::Function<double>>(_problem->space());
+  copy(s.u, *displacement);
   copy(s.v, *velocity);
-  return _problem->mechanical_energy(velocity);
+  return _problem->mechanical_energy(displacement, velocity);
 }
 } // namespace heart

@@ -136,7 +136,7 @@ public:
   void show(const BeatState& state);
 
   /// Elastic plus kinetic energy of a state (J). Collective.
-  double mechanical_energy(const BeatState& state);
+  double mechanical_energy(const BeatState& state) const;
 
   const MechanicsProblem& problem() const { return *_problem; }
   const ActiveLaw& active_law() const { return *_law; }

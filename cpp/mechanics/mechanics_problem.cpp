@@ -176,11 +176,12 @@ std::shared_ptr<fem::Function<double>> MechanicsProblem::first_piola_stress() co
   return P;
 }
 
-double MechanicsProblem::mechanical_energy(std::shared_ptr<const fem::Function<double>> velocity) const
+double MechanicsProblem::mechanical_energy(std::shared_ptr<const fem::Function<double>> displacement,
+                                           std::shared_ptr<const fem::Function<double>> velocity) const
 {
   const GeneratedForms g = generated(_degree, _law);
   const std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
-      = {{"u", u}, {"v_state", velocity}, {"f0", _model.f0}, {"s0", _model.s0}, {"n0", _model.n0}};
+      = {{"u", displacement}, {"v_state", velocity}, {"f0", _model.f0}, {"s0", _model.s0}, {"n0", _model.n0}};
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
                                                                                _constants.end());
   const std::map<fem::IntegralType, const mesh::MeshTags<int>*> subdomains

@@ -76,9 +76,11 @@ public:
   /// assemble and factorise) or "aij" (what GAMG in PETSc 3.18 needs).
   Mat create_matrix(const std::string& type) const;
 
-  /// Stored elastic energy (passive law, penalty, springs) plus the kinetic
-  /// energy of `velocity` (J). Collective.
-  double mechanical_energy(std::shared_ptr<const dolfinx::fem::Function<double>> velocity) const;
+  /// Stored elastic energy (passive law, penalty, springs) of `displacement`
+  /// plus the kinetic energy of `velocity` (J); u is left as it is.
+  /// Collective.
+  double mechanical_energy(std::shared_ptr<const dolfinx::fem::Function<double>> displacement,
+                           std::shared_ptr<const dolfinx::fem::Function<double>> velocity) const;
 
   /// First Piola-Kirchhoff stress per cell (for verification).
   std::shared_ptr<dolfinx::fem::Function<double>> first_piola_stress() const;

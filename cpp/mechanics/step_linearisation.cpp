@@ -46,10 +46,14 @@ StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const Acti
                             {_state, V});
   _dstate_dlaw = problem.bind(
       p2 ? *form_mechanics_p2_law_state_dlaw : *form_mechanics_p1_law_state_dlaw, {_state, _inputs});
-  for (auto [A, a] : {std::pair{&_R_u_prev, _dR_du_prev}, std::pair{&_R_v_prev, _dR_dv_prev},
-                      std::pair{&_R_law, _dR_dlaw}, std::pair{&_state_u, _dstate_du},
-                      std::pair{&_state_law, _dstate_dlaw}})
-    *A = std::make_unique<la::petsc::Matrix>(fem::petsc::create_matrix(*a), false);
+  // 3 x 3 blocks (twice as fast to assemble) where rows and columns are
+  // displacements.
+  for (auto [A, a, type] : {std::tuple{&_R_u_prev, _dR_du_prev, "baij"},
+                            std::tuple{&_R_v_prev, _dR_dv_prev, "baij"},
+                            std::tuple{&_R_law, _dR_dlaw, "aij"},
+                            std::tuple{&_state_u, _dstate_du, "aij"},
+                            std::tuple{&_state_law, _dstate_dlaw, "aij"}})
+    *A = std::make_unique<la::petsc::Matrix>(fem::petsc::create_matrix(*a, type), false);
   _scalar_dof = cell_dofs(*_scalar);
   _input_block = cell_dofs(*_inputs);
   _state_block = cell_dofs(*_state);
@@ -59,9 +63,7 @@ void StepLinearisation::assemble_into(la::petsc::Matrix& A, const fem::Form<doub
 {
   Mat M = A.mat();
   MatZeroEntries(M);
-  const int bs0 = a.function_spaces()[0]->dofmap()->bs();
-  const int bs1 = a.function_spaces()[1]->dofmap()->bs();
-  fem::assemble_matrix(la::petsc::Matrix::set_block_expand_fn(M, bs0, bs1, ADD_VALUES), a, {});
+  fem::assemble_matrix(la::petsc::Matrix::set_block_fn(M, ADD_VALUES), a, {});
   MatAssemblyBegin(M, MAT_FINAL_ASSEMBLY);
   MatAssemblyEnd(M, MAT_FINAL_ASSEMBLY);
 }
