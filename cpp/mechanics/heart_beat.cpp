@@ -265,7 +265,7 @@ void HeartBeat::factorise(double dt)
     if (_cavities[c])
     {
       auto b_petsc = wrap(b[c]), x_petsc = wrap(_x[c]);
-      _ksp->solve(x_petsc.vec(), b_petsc.vec());
+      solve_checked(_ksp->ksp(), b_petsc.vec(), x_petsc.vec(), "the pressure load's response");
       _x[c].scatter_fwd();
     }
   _factorised_dt = dt;
@@ -385,7 +385,8 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
     {
       Stopwatch watch(_timings.linear_solve);
       auto R_petsc = wrap(R), x0_petsc = wrap(x0);
-      _ksp->solve(x0_petsc.vec(), R_petsc.vec());
+      solve_checked(_ksp->ksp(), R_petsc.vec(), x0_petsc.vec(),
+                    fmt::format("time {:.4f} s, Newton iteration {}", t, it));
       x0.scatter_fwd();
     }
     Stopwatch watch(_timings.coupling);

@@ -25,7 +25,6 @@
 
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/petsc.h>
-#include <fmt/format.h>
 
 namespace heart
 {
@@ -80,7 +79,7 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
     solve = [this](la::Vector<double>& y, la::Vector<double>& b)
     {
       auto y_petsc = wrap(y), b_petsc = wrap(b);
-      _ksp->solve(y_petsc.vec(), b_petsc.vec());
+      solve_checked(_ksp->ksp(), b_petsc.vec(), y_petsc.vec(), "the tangent");
       y.scatter_fwd();
     };
   }
@@ -107,12 +106,7 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
     solve = [this](la::Vector<double>& y, la::Vector<double>& b)
     {
       auto y_petsc = wrap(y), b_petsc = wrap(b);
-      KSPSolve(_tangent_ksp->ksp(), b_petsc.vec(), y_petsc.vec());
-      KSPConvergedReason reason;
-      KSPGetConvergedReason(_tangent_ksp->ksp(), &reason);
-      if (reason < 0)
-        throw ComputationError(fmt::format("the tangent's GMRES did not converge (reason {})",
-                                           int(reason)));
+      solve_checked(_tangent_ksp->ksp(), b_petsc.vec(), y_petsc.vec(), "the tangent's GMRES");
       y.scatter_fwd();
     };
     std::vector<la::Vector<double>> L(2, la::Vector<double>(map, 3));

@@ -1,4 +1,5 @@
 #include "mechanics/newton_solver.h"
+#include "io/errors.h"
 
 #include <cmath>
 #include <dolfinx/common/IndexMap.h>
@@ -68,6 +69,20 @@ void use_direct_solver(KSP ksp, const std::string& prefix)
   KSPSetFromOptions(ksp);
 }
 
+int solve_checked(KSP ksp, Vec b, Vec x, const std::string& what)
+{
+  if (KSPSolve(ksp, b, x) != 0)
+    throw ComputationError(fmt::format("{}: the linear solver failed in PETSc", what));
+  KSPConvergedReason why;
+  KSPGetConvergedReason(ksp, &why);
+  PetscInt iterations;
+  KSPGetIterationNumber(ksp, &iterations);
+  if (why < 0)
+    throw ComputationError(fmt::format("{}: the linear solver failed ({} after {} iterations)",
+                                       what, KSPConvergedReasons[why], iterations));
+  return int(iterations);
+}
+
 NewtonSettings NewtonSettings::from_config(const Config& c)
 {
   return {c.string("solver.linear"), c.real("solver.rtol"), c.real("solver.atol"),
@@ -129,21 +144,14 @@ NewtonReport NewtonSolver::solve()
     _problem.jacobian(_A.mat());
     _ksp.set_operator(_A.mat());
     // J du = R, then u -= du (R already holds u - g at Dirichlet rows).
-    int solved = 0;
     try
     {
-      solved = _ksp.solve(du_petsc.vec(), b_petsc.vec());
+      solve_checked(_ksp.ksp(), b_petsc.vec(), du_petsc.vec(), "Newton");
     }
-    catch (const std::runtime_error& e) // PETSc errors arrive as exceptions
+    catch (const ComputationError& e)
     {
-      return {false, it, r, fmt::format("the linear solver failed: {}", e.what())};
+      return {false, it, r, e.what()};
     }
-    KSPConvergedReason why;
-    KSPGetConvergedReason(_ksp.ksp(), &why);
-    if (why < 0)
-      return {false, it, r,
-              fmt::format("the linear solver failed ({} after {} iterations)",
-                          KSPConvergedReasons[why], solved)};
     du.scatter_fwd();
     const auto d = du.array();
     for (std::size_t i = 0; i < u.size(); ++i)
