@@ -1,4 +1,5 @@
 #include "activation/activation.h"
+#include "io/units.h"
 #include "geometry/boundary_tags.h"
 #include "geometry/landmarks.h"
 #include "io/csv_table.h"
@@ -35,13 +36,13 @@ std::vector<double> nearest_point_times(const std::vector<double>& x, const CsvT
     double best = std::numeric_limits<double>::max();
     for (std::size_t k = 0; k < table.rows(); ++k)
     {
-      const double dx = x[3 * c] * 1e3 - px[k], dy = x[3 * c + 1] * 1e3 - py[k],
-                   dz = x[3 * c + 2] * 1e3 - pz[k];
+      const double dx = x[3 * c] / units::mm - px[k], dy = x[3 * c + 1] / units::mm - py[k],
+                   dz = x[3 * c + 2] / units::mm - pz[k];
       const double d = dx * dx + dy * dy + dz * dz;
       if (d < best)
       {
         best = d;
-        times[c] = pt[k] * 1e-3;
+        times[c] = pt[k] * units::ms;
       }
     }
   }
@@ -59,9 +60,9 @@ double ActionPotential::operator()(double t) const
 
 Activation::Activation(const Config& c, const HeartModel& model)
     : _gain(c.real("activation.h_per_mv_s")), _threshold_mv(c.real("activation.threshold_mv")),
-      _period(c.real("time.period_ms") * 1e-3)
+      _period(c.real("time.period_ms") * units::ms)
 {
-  _potential.duration_s = c.real("activation.ap_duration_ms") * 1e-3;
+  _potential.duration_s = c.real("activation.ap_duration_ms") * units::ms;
   const std::string& kind = c.string("activation.kind");
   const std::vector<double> x = cell_centroids(*model.mesh);
   if (kind == "plane_wave")

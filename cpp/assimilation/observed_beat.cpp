@@ -1,4 +1,5 @@
 #include "assimilation/observed_beat.h"
+#include "io/units.h"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -8,7 +9,7 @@ namespace heart
 {
 namespace
 {
-constexpr double mm = 1e-3, ml = 1e-6;
+using units::mm, units::ml;
 
 /// The index of the step that ends at t_ms, checked.
 int step_at(double t_ms, double dt_ms, int steps, const std::string& what)
@@ -24,7 +25,7 @@ int step_at(double t_ms, double dt_ms, int steps, const std::string& what)
 
 ObservedBeat::ObservedBeat(const HeartModel& model, const Config& config,
                            const Observations& observations)
-    : _beat(model, config), _dt(config.real("time.dt_ms") * 1e-3),
+    : _beat(model, config), _dt(config.real("time.dt_ms") * units::ms),
       _halvings(int(config.integer("time.max_halvings")))
 {
   if (!config.lists("estimation.groups").empty())
@@ -79,7 +80,7 @@ void ObservedBeat::step(BeatState& s, std::vector<BeatState>& ds, double dt, int
   {
     if (halvings == 0)
       throw;
-    spdlog::warn("{}; halving the time step to {:.3g} ms", e.what(), dt / 2 * 1e3);
+    spdlog::warn("{}; halving the time step to {:.3g} ms", e.what(), dt / 2 / units::ms);
     step(s, ds, dt / 2, halvings - 1, with_tangents);
     step(s, ds, dt / 2, halvings - 1, with_tangents);
     return;

@@ -1,4 +1,5 @@
 #include "assimilation/point_observation.h"
+#include "io/units.h"
 #include "io/errors.h"
 
 #include <dolfinx/fem/Function.h>
@@ -36,7 +37,8 @@ PointObservation::PointObservation(const HeartModel& model,
     if (owner[i] == size)
       throw InputError(fmt::format("the observed point ({:.6g}, {:.6g}, {:.6g}) mm is outside "
                                    "the heart's reference configuration",
-                                   points[i][0] * 1e3, points[i][1] * 1e3, points[i][2] * 1e3));
+                                   points[i][0] / units::mm, points[i][1] / units::mm,
+                                   points[i][2] / units::mm));
 
   // Basis values by evaluating a field that is 1 at one dof at a time.
   fem::Function<double> unit(std::const_pointer_cast<fem::FunctionSpace>(V));

@@ -1,4 +1,5 @@
 #include "assimilation/segment_parameters.h"
+#include "io/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,7 @@ namespace heart
 namespace
 {
 constexpr int segments = 18;
-constexpr double kpa = 1e3;
+using units::kpa;
 } // namespace
 
 SegmentParameters::SegmentParameters(const Config& config, std::vector<int> segment_of_dofs)

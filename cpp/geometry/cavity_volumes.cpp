@@ -17,8 +17,7 @@ CavityVolumes::CavityVolumes(const HeartModel& model, std::shared_ptr<const fem:
         functionspace_form_cavity_volume_p1_myocardium, "u", model.mesh));
     u = std::make_shared<fem::Function<double>>(V);
   }
-  // Dofs per cell of the vector field: 12 for P1, 30 for P2.
-  const bool p2 = u->function_space()->element()->space_dimension() == 30;
+  const bool p2 = lagrange_degree(*u->function_space()) == 2;
   const auto vector = [](const std::array<double, 3>& v)
   {
     return std::make_shared<const fem::Constant<double>>(

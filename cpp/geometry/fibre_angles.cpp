@@ -1,4 +1,5 @@
 #include "geometry/fibre_angles.h"
+#include "io/units.h"
 #include "geometry/aha_segments.h"
 
 #include <dolfinx/common/IndexMap.h>
@@ -40,7 +41,7 @@ LayerElevation mean_elevation_by_layer(const HeartModel& model,
   const auto level = model.level->values();
   const std::array<double, 3> lv_axis = {0, 0, 0};
   const std::array<double, 3> rv_axis
-      = anatomy.rv_epi ? std::array<double, 3>{anatomy.rv_epi->centre[0] * 1e-3, 0, 0}
+      = anatomy.rv_epi ? std::array<double, 3>{anatomy.rv_epi->centre[0] * units::mm, 0, 0}
                        : lv_axis;
   double sum[4] = {0, 0, 0, 0}, count[4] = {0, 0, 0, 0};
   for (std::int32_t c = 0; c < owned; ++c)

@@ -1,4 +1,5 @@
 #include "geometry/heart_model.h"
+#include "io/units.h"
 #include "geometry/aha_segments.h"
 #include "geometry/boundary_tags.h"
 #include "geometry/gmsh_mesher.h"
@@ -20,7 +21,7 @@ using namespace dolfinx;
 
 namespace
 {
-constexpr double mm = 1e-3;
+using units::mm;
 
 std::shared_ptr<mesh::Mesh> distribute(MPI_Comm comm, const TetrahedralMesh& m)
 {
@@ -63,6 +64,12 @@ transfer_tags(const std::shared_ptr<mesh::Mesh>& mesh, int dim,
 }
 
 } // namespace
+
+int lagrange_degree(const fem::FunctionSpace& V)
+{
+  const fem::FiniteElement& e = *V.element();
+  return (e.num_sub_elements() > 0 ? *e.sub_elements().front() : e).basix_element().degree();
+}
 
 std::shared_ptr<fem::FunctionSpace> dg0_space(const std::shared_ptr<mesh::Mesh>& mesh,
                                               int value_size)

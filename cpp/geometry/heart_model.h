@@ -38,6 +38,9 @@ struct HeartModel
 std::shared_ptr<dolfinx::fem::FunctionSpace>
 dg0_space(const std::shared_ptr<dolfinx::mesh::Mesh>& mesh, int value_size);
 
+/// The polynomial degree of a Lagrange space, scalar or vector.
+int lagrange_degree(const dolfinx::fem::FunctionSpace& V);
+
 /// The space of continuous piecewise-linear vector fields (for output: XDMF
 /// stores fields of the mesh's own degree).
 std::shared_ptr<dolfinx::fem::FunctionSpace>

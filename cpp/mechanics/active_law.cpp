@@ -1,4 +1,5 @@
 #include "mechanics/active_law.h"
+#include "io/units.h"
 #include "mechanics/dof_vectors.h"
 
 #include <dolfinx/fem/utils.h>
@@ -35,14 +36,14 @@ std::vector<double> configured_segment_sigma0(const Config& config)
   if (s.empty())
     s.assign(18, config.real("active.sigma0_kpa"));
   for (double& x : s)
-    x *= 1e3;
+    x *= units::kpa;
   return s;
 }
 
 ActiveLawParameters ActiveLawParameters::from_config(const Config& c)
 {
-  const double Es = c.real("active.series_modulus_kpa") * 1e3;
-  return {c.real("active.alpha"), c.real("active.mu_kpa_s") * 1e3, Es > 0 ? 1 / Es : 0.0,
+  const double Es = c.real("active.series_modulus_kpa") * units::kpa;
+  return {c.real("active.alpha"), c.real("active.mu_kpa_s") * units::kpa, Es > 0 ? 1 / Es : 0.0,
           c.real("active.xi0")};
 }
 
@@ -63,7 +64,7 @@ ActiveLaw::ActiveLaw(const HeartModel& model, const ActiveLawParameters& p) : _m
 std::vector<std::vector<double>>
 ActiveLaw::evaluate(int which, std::shared_ptr<const fem::Function<double>> u) const
 {
-  const int degree = u->function_space()->element()->space_dimension() == 30 ? 2 : 1;
+  const int degree = lagrange_degree(*u->function_space());
   std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
       = {{"u", u},           {"f0", _model.f0},        {"activation", activation},
          {"sigma0", sigma0}, {"k0", k0},               {"kc_prev", kc},

@@ -1,4 +1,5 @@
 #include "mechanics/heart_beat.h"
+#include "io/units.h"
 #include "geometry/boundary_tags.h"
 #include "io/csv_table.h"
 #include "io/stopwatch.h"
@@ -22,7 +23,7 @@ using namespace dolfinx;
 
 namespace
 {
-constexpr double kpa = 1e3, ml = 1e-6, mmhg = 133.322;
+using units::kpa, units::ml, units::mmhg;
 
 CirculationParameters circulation(const Config& c, const std::string& side)
 {
@@ -43,7 +44,7 @@ std::vector<TimeSeries> read_prescribed_pressures(const Config& c, bool has_rv)
   if (has_rv)
     columns.push_back("p_rv_kpa");
   const CsvTable table = CsvTable::read(c.string(key), columns, key);
-  const double period = c.real("time.period_ms") * 1e-3;
+  const double period = c.real("time.period_ms") * units::ms;
   const char* names[2] = {"p_lv_kpa", "p_rv_kpa"};
   std::vector<TimeSeries> p;
   for (int c = 0; c < 2; ++c)
@@ -430,7 +431,7 @@ BeatState HeartBeat::advance_adaptively(const BeatState& s, double dt, int halvi
   {
     if (halvings == 0)
       throw;
-    spdlog::warn("{}; halving the time step to {:.3g} ms", e.what(), dt / 2 * 1e3);
+    spdlog::warn("{}; halving the time step to {:.3g} ms", e.what(), dt / 2 / units::ms);
   }
   const BeatState half = advance_adaptively(s, dt / 2, halvings - 1);
   BeatState end = advance_adaptively(half, dt / 2, halvings - 1);

@@ -1,4 +1,5 @@
 #include "mechanics/load_stepping.h"
+#include "io/units.h"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -45,8 +46,8 @@ void ramp_loads(MechanicsProblem& problem, NewtonSolver& newton, const Loads& lo
           "Newton did not converge at load factor {:.4g} (LV {:.4g} kPa, RV {:.4g} kPa, "
           "active tension {:.4g} kPa), even with the increment halved to {:.3g} of a "
           "step: {}; residual {:.3e} N after {} iterations",
-          s + ds, (s + ds) * loads.lv_pressure / 1e3, (s + ds) * loads.rv_pressure / 1e3,
-          (s + ds) * loads.active_tension / 1e3, ds / nominal, report.reason,
+          s + ds, (s + ds) * loads.lv_pressure / units::kpa, (s + ds) * loads.rv_pressure / units::kpa,
+          (s + ds) * loads.active_tension / units::kpa, ds / nominal, report.reason,
           report.residual, report.iterations));
     spdlog::warn("load factor {:.4g}: {}; halving the increment", s + ds, report.reason);
     ds /= 2;

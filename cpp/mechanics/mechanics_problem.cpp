@@ -1,4 +1,5 @@
 #include "mechanics/mechanics_problem.h"
+#include "io/units.h"
 #include "geometry/boundary_tags.h"
 #include "mechanics/active_law.h"
 
@@ -52,7 +53,8 @@ MechanicsParameters MechanicsParameters::from_config(const Config& c)
   MechanicsParameters p;
   p.degree = c.integer("mechanics.degree");
   p.law = c.string("material.law");
-  constexpr double kpa = 1e3, per_mm = 1e3;
+  using units::kpa;
+  constexpr double per_mm = 1 / units::mm;
   const std::pair<const char*, const char*> kpa_keys[] = {
       {"c1", "material.c1_kpa"},         {"c2", "material.c2_kpa"},
       {"guccione_C", "material.guccione_c_kpa"}, {"a", "material.ho_a_kpa"},
