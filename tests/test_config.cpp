@@ -147,3 +147,24 @@ TEST(Config, ListsOfListsFromFilesOverridesAndTheDump)
                 .find("19"),
             std::string::npos);
 }
+
+TEST(Config, NonFiniteNumbersAreErrorsNamingTheKey)
+{
+  // Keys without an upper bound, without any bound, and list entries; from
+  // --set and from a file (TOML has nan and inf literals).
+  for (const std::string set : {"load.lv_pressure_kpa=nan", "material.c1_kpa=inf",
+                                "geometry.base_z_mm=-inf", "estimation.initial_kpa=[51, nan]",
+                                "estimation.groups=[[1, inf]]"})
+  {
+    const std::string message = input_error([&] { Config::load(std::nullopt, {set}); });
+    EXPECT_NE(message.find("'" + set.substr(0, set.find('=')) + "'"), std::string::npos) << set;
+    EXPECT_NE(message.find("finite"), std::string::npos) << set;
+  }
+  const auto p = write_file("nan.toml", "[load]\nrv_pressure_kpa = nan\n");
+  const std::string message = input_error([&] { Config::load(p, {}); });
+  EXPECT_NE(message.find("load.rv_pressure_kpa"), std::string::npos);
+  EXPECT_NE(message.find("finite"), std::string::npos);
+  // Large finite values are still numbers.
+  EXPECT_DOUBLE_EQ(Config::load(std::nullopt, {"material.c1_kpa=1e300"}).real("material.c1_kpa"),
+                   1e300);
+}

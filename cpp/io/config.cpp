@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <fmt/format.h>
 #include <sstream>
 #include <toml++/toml.h>
@@ -315,6 +316,15 @@ void Config::set(const std::string& name, const ConfigValue& value)
       numbers.insert(numbers.end(), list.begin(), list.end());
   for (double x : numbers)
   {
+    // NaN and inf slip through one-sided or absent bounds and fail much
+    // later, inside a solver: reject them here, where the key is known.
+    if (!std::isfinite(x))
+      throw InputError(value.index() >= 4
+                           ? fmt::format("configuration key '{}' has the entry {}; every entry "
+                                         "must be a finite number",
+                                         name, x)
+                           : fmt::format("configuration key '{}' is {}; it must be a finite number",
+                                         name, x));
     const bool below
         = key.min and (key.min_exclusive ? !(x > *key.min) : !(x >= *key.min));
     const bool above = key.max and !(x <= *key.max);
