@@ -13,6 +13,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(pugixml REQUIRED) # reading XDMF files
 find_package(LAPACK REQUIRED) # the posterior's eigenvalues (through PETSc's prototypes)
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
@@ -64,7 +65,7 @@ target_include_directories(heartlib PUBLIC ${CMAKE_SOURCE_DIR}/cpp
                                            ${GMSH_INCLUDE_DIR})
 target_link_libraries(heartlib PUBLIC dolfinx tomlplusplus::tomlplusplus
                       CLI11::CLI11 nlohmann_json::nlohmann_json
-                      spdlog::spdlog LAPACK::LAPACK ${GMSH_LIBRARY})
+                      spdlog::spdlog pugixml::pugixml LAPACK::LAPACK ${GMSH_LIBRARY})
 set_source_files_properties(${FORM_SOURCES} PROPERTIES COMPILE_FLAGS "-w")
 target_compile_options(heartlib PRIVATE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wno-comment>)

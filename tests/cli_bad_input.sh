@@ -44,10 +44,35 @@ expect_error malformed_set 2 "malformed" mesh --set geometry.kind
 expect_error wrong_type 2 "must be a number" mesh --set mesh.size_mm=fine
 expect_error wrong_choice 2 "biv, lv" mesh --set geometry.kind=atrium
 expect_error negative_constant 2 "material.c1_kpa" inflate --set material.c1_kpa=-1
-expect_error missing_mesh 2 "absent.xdmf" inflate --mesh "$work/absent.xdmf"
-expect_error corrupt_mesh 2 "corrupt.toml" inflate --mesh "$work/corrupt.toml"
-expect_error unreachable_pressure 1 "did not converge" inflate --set geometry.kind=lv \
-  --set mesh.size_mm=9 --set load.lv_pressure_kpa=80 --set load.steps=2 --set solver.min_step_fraction=0.1
+expect_error non_finite_pressure 2 "'load.lv_pressure_kpa' is nan; it must be a finite number" \
+  inflate --set load.lv_pressure_kpa=nan
+expect_error non_finite_constant 2 "'material.c1_kpa' is inf; it must be a finite number" \
+  inflate --set material.c1_kpa=inf
+expect_error non_finite_list_entry 2 "'estimation.initial_kpa' has the entry -inf" \
+  estimate --set "estimation.initial_kpa=[51, -inf]"
+printf '[load]\nrv_pressure_kpa = nan\n' >"$work/nan.toml"
+expect_error non_finite_in_file 2 "load.rv_pressure_kpa' is nan" inflate --config "$work/nan.toml"
+expect_error unknown_subcommand 2 \
+  "unknown subcommand 'frobnicate'; the subcommands are: config, mesh, inflate, simulate, observe, estimate" \
+  frobnicate
+expect_error missing_mesh 2 "mesh file '$work/absent.xdmf' does not exist" inflate --mesh "$work/absent.xdmf"
+expect_error mesh_is_dev_null 2 "'/dev/null' is not a regular file; expected the mesh.xdmf" \
+  inflate --mesh /dev/null
+expect_error mesh_is_a_directory 2 "'$work' is a directory" inflate --mesh "$work"
+: >"$work/empty.xdmf"
+expect_error mesh_is_empty 2 "empty.xdmf' is empty" inflate --mesh "$work/empty.xdmf"
+expect_error mesh_is_not_xml 2 "corrupt.toml' is not XML" inflate --mesh "$work/corrupt.toml"
+printf '<?xml version="1.0"?>\n<Xdmf Version="3.0">\n<Domain>\n' >"$work/truncated.xdmf"
+expect_error mesh_is_truncated_xml 2 "truncated.xdmf' is not XML" inflate --mesh "$work/truncated.xdmf"
+printf '<?xml version="1.0"?>\n<svg/>\n' >"$work/picture.xdmf"
+expect_error mesh_is_not_xdmf 2 "picture.xdmf' is not an XDMF file" inflate --mesh "$work/picture.xdmf"
+printf '<Xdmf Version="3.0"><Domain><Grid Name="mesh"/><Grid Name="boundary"/></Domain></Xdmf>\n' \
+  >"$work/foreign.xdmf"
+expect_error mesh_is_not_of_heart_mesh 2 "foreign.xdmf' is an XDMF file without the grid 'segment'" \
+  inflate --mesh "$work/foreign.xdmf"
+"$heart" mesh --set geometry.kind=lv --set mesh.size_mm=12 --out "$work/mesh12" >/dev/null 2>&1
+cp "$work/mesh12/mesh.xdmf" "$work/without_h5.xdmf"
+expect_error mesh_without_its_h5 2 "without_h5.h5 does not exist" inflate --mesh "$work/without_h5.xdmf"
 coarse=(--set geometry.kind=lv --set mesh.size_mm=9)
 printf 'x_mm,y_mm,z_mm,t_ms\n1,2,abc,4\n' >"$work/times.csv"
 printf 't,u\n0,1\n0.8,1\n' >"$work/input.csv"

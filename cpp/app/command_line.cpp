@@ -3,6 +3,9 @@
 #include "io/config.h"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <iostream>
 #include <spdlog/spdlog.h>
 
@@ -44,6 +47,14 @@ struct RunOptions
                         overrides);
   }
 };
+
+std::vector<std::string> subcommand_names(const CLI::App& app)
+{
+  std::vector<std::string> names;
+  for (const CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; }))
+    names.push_back(command->get_name());
+  return names;
+}
 } // namespace
 
 int run_command_line(int argc, char* argv[], MPI_Comm comm)
@@ -92,13 +103,26 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
   estimate->add_option("--volumes", volumes_file, "CSV t_ms,v_lv_ml[,v_rv_ml] of observed volumes");
   estimate->add_flag("--resume", resume, "continue from OUT/checkpoint.json");
 
+  // CLI11 would take an unknown first word for a stray argument and only say
+  // that a subcommand is required.
+  if (const std::vector<std::string> names = subcommand_names(app);
+      argc > 1 and argv[1][0] != '-'
+      and std::find(names.begin(), names.end(), argv[1]) == names.end())
+  {
+    if (rank == 0)
+      std::cerr << fmt::format("heart: error: unknown subcommand '{}'; the subcommands are: {}\n",
+                               argv[1], fmt::join(names, ", "));
+    return 2;
+  }
   try
   {
     app.parse(argc, argv);
   }
   catch (const CLI::ParseError& e)
   {
-    return rank == 0 ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 2);
+    // --help exits 0; every mistake on the command line is bad input.
+    const int code = rank == 0 ? app.exit(e) : e.get_exit_code();
+    return code == 0 ? 0 : 2;
   }
 
   try
