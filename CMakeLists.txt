@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(heart LANGUAGES C CXX)
+project(heart VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -59,10 +59,22 @@ file(GLOB_RECURSE LIBRARY_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/cpp/*.cpp)
 list(FILTER LIBRARY_SOURCES EXCLUDE REGEX ".*/cpp/app/main\\.cpp$")
 
+# The git commit of the sources, for `heart --version` and every summary.json.
+set(GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DOUTPUT=${GENERATED_DIR}/git_commit.h -P ${CMAKE_SOURCE_DIR}/scripts/git_commit.cmake
+  BYPRODUCTS ${GENERATED_DIR}/git_commit.h
+  COMMENT "git commit of the sources" VERBATIM)
+set_source_files_properties(${CMAKE_SOURCE_DIR}/cpp/io/provenance.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "HEART_VERSION=\"${PROJECT_VERSION}\"")
+
 add_library(heartlib ${LIBRARY_SOURCES} ${FORM_SOURCES})
+add_dependencies(heartlib git_commit)
 target_include_directories(heartlib PUBLIC ${CMAKE_SOURCE_DIR}/cpp
                                            ${FORM_DIR}
                                            ${GMSH_INCLUDE_DIR})
+target_include_directories(heartlib PRIVATE ${GENERATED_DIR})
 target_link_libraries(heartlib PUBLIC dolfinx tomlplusplus::tomlplusplus
                       CLI11::CLI11 nlohmann_json::nlohmann_json
                       spdlog::spdlog pugixml::pugixml LAPACK::LAPACK ${GMSH_LIBRARY})

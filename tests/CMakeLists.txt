@@ -35,6 +35,9 @@ add_test(NAME beat_tangent_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:beat_tangent_tes
 # The command line: bad input, and the same figures serial and on two ranks.
 add_test(NAME cli_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:heart>)
+add_test(NAME cli_version
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_version.sh $<TARGET_FILE:heart>
+                 ${CMAKE_SOURCE_DIR})
 add_test(NAME mesh_serial_vs_mpi2
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serial_vs_mpi.py
                  $<TARGET_FILE:heart> mesh --set mesh.size_mm=5)

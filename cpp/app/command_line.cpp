@@ -1,6 +1,7 @@
 #include "app/command_line.h"
 #include "app/commands.h"
 #include "io/config.h"
+#include "io/provenance.h"
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -68,6 +69,9 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
   CLI::App app{"heart: a generic heart model, its electromechanics and the estimation of "
                "contractility per segment, after Sermesant et al. 2006"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", [] { return version_text(); },
+                       "print the version, the git commit and the versions of DOLFINx, PETSc "
+                       "and gmsh, and exit");
 
   RunOptions mesh_options, config_options;
   std::string check_file;
@@ -120,7 +124,7 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
   }
   catch (const CLI::ParseError& e)
   {
-    // --help exits 0; every mistake on the command line is bad input.
+    // --help and --version exit 0; every mistake on the command line is bad input.
     const int code = rank == 0 ? app.exit(e) : e.get_exit_code();
     return code == 0 ? 0 : 2;
   }

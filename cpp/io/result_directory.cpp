@@ -1,5 +1,6 @@
 #include "io/result_directory.h"
 #include "io/config.h"
+#include "io/provenance.h"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -85,6 +86,7 @@ void ResultDirectory::commit(nlohmann::json summary, std::chrono::steady_clock::
 {
   summary["wall_time_s"]
       = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary["provenance"] = provenance_json();
   write_text(summary_name, summary.dump(2) + "\n");
   MPI_Barrier(_comm);
   if (_rank == 0)

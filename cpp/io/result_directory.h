@@ -29,7 +29,8 @@ public:
   /// Writes a text file (rank 0) into the staging folder.
   void write_text(const std::string& name, const std::string& text);
 
-  /// Collective. Adds `wall_time_s` (since `start`) to the summary, writes
+  /// Collective. Adds `wall_time_s` (since `start`) and the `provenance`
+  /// (version, commit, libraries) to the summary, writes
   /// it as `summary_name` and moves every staged file into place, the
   /// summary last: its presence marks a complete result.
   void commit(nlohmann::json summary, std::chrono::steady_clock::time_point start,
