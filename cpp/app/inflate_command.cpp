@@ -86,6 +86,7 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
                motion.write_function(u_out, step);
              });
   motion.close();
+  results.write_paraview_view("displacement.xdmf", "displacement_paraview.xdmf");
 
   const auto endo_apex = lowest_point(model, tags::lv_endocardium);
   const auto epi_apex = lowest_point(model, tags::epicardium);

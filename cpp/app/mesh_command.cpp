@@ -81,6 +81,7 @@ void run_mesh(const Config& config, const std::filesystem::path& out,
     dolfinx::io::XDMFFile file(comm, results.file("mesh.xdmf", {"mesh.h5"}), "w");
     write_heart_model(file, model);
   }
+  results.write_paraview_view("mesh.xdmf", "mesh_paraview.xdmf", "boundary_paraview.xdmf");
   results.commit(summary, start);
 }
 } // namespace heart

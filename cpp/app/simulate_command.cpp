@@ -104,6 +104,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
     }
   }
   motion.close();
+  results.write_paraview_view("motion.xdmf", "motion_paraview.xdmf");
   const double steps_time
       = std::chrono::duration<double>(std::chrono::steady_clock::now() - steps_start).count();
 

@@ -1,5 +1,6 @@
 #include "io/result_directory.h"
 #include "io/config.h"
+#include "io/paraview_view.h"
 #include "io/provenance.h"
 
 #include <fmt/format.h>
@@ -65,6 +66,16 @@ void ResultDirectory::write_text(const std::string& name, const std::string& tex
     if (!out)
       throw std::runtime_error("cannot write " + path.string());
   }
+}
+
+void ResultDirectory::write_paraview_view(const std::string& xdmf, const std::string& view,
+                                          const std::string& facet_view)
+{
+  const fs::path view_path = file(view);
+  const std::optional<fs::path> facet_path
+      = facet_view.empty() ? std::nullopt : std::optional<fs::path>(file(facet_view));
+  if (_rank == 0)
+    heart::write_paraview_view(_staging / xdmf, view_path, facet_path);
 }
 
 void ResultDirectory::write_now(const std::string& name, const std::string& text) const

@@ -29,6 +29,12 @@ public:
   /// Writes a text file (rank 0) into the staging folder.
   void write_text(const std::string& name, const std::string& text);
 
+  /// Writes `view`, the ParaView view of the XDMF file `xdmf` written
+  /// (and closed) in this directory, and the view of its facet tags as
+  /// `facet_view` if given (rank 0; see paraview_view.h).
+  void write_paraview_view(const std::string& xdmf, const std::string& view,
+                           const std::string& facet_view = "");
+
   /// Collective. Adds `wall_time_s` (since `start`) and the `provenance`
   /// (version, commit, libraries) to the summary, writes
   /// it as `summary_name` and moves every staged file into place, the
