@@ -8,8 +8,9 @@ packages=(build-essential cmake pkg-config git
   libdolfinx-dev python3-dolfinx python3-ffcx python3-ufl python3-basix
   libbasix-dev petsc-dev libopenmpi-dev openmpi-bin gmsh libgmsh-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
-  libgtest-dev python3-matplotlib python3-h5py python3-numpy time
-  libopenblas0-pthread)
+  libpugixml-dev libgtest-dev python3-matplotlib python3-h5py python3-numpy time
+  libopenblas0-pthread
+  paraview python3-paraview xvfb xauth) # pvbatch under a virtual X server: tests, pictures
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" \

@@ -50,8 +50,13 @@ add_test(NAME simulate_serial_vs_mpi2
                  --set time.period_ms=400 --set time.beats=2)
 add_test(NAME estimation_cli
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/estimation_cli.py $<TARGET_FILE:heart>)
+# Every field file opened with ParaView (pvbatch), serially and on two ranks;
+# skipped where ParaView is not installed.
+add_test(NAME paraview_views
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paraview_views.py $<TARGET_FILE:heart>)
+set_tests_properties(paraview_views PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(heart_model_mpi2 mechanics_mpi2 heart_beat_mpi2 beat_tangent_mpi2
-                     estimation_cli mesh_serial_vs_mpi2
+                     estimation_cli paraview_views mesh_serial_vs_mpi2
                      inflate_serial_vs_mpi2 simulate_serial_vs_mpi2 PROPERTIES
                      PROCESSORS 2 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 
