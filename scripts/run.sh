@@ -14,6 +14,8 @@ for case in healthy pathological; do
 done
 /usr/bin/python3 "$root/scripts/plot_beat.py" "$out/beat.png" healthy="$out/healthy" \
   ischaemic="$out/pathological"
+# The healthy beat at end-diastole and end-systole, as in the README.
+xvfb-run -a pvbatch "$root/scripts/render_beat.py" "$out/healthy" "$out/healthy/beat"
 # The paper's estimation experiment with 15 % noise (meshes/paper_estimation.toml).
 estimation=(--mesh "$out/mesh/mesh.xdmf" --config "$root/meshes/paper_estimation.toml")
 "$BUILD_DIR/heart" observe "${estimation[@]}" --set observation.noise=0.15 --out "$out/observations"
