@@ -1,6 +1,7 @@
 #pragma once
-// The heart model as XDMF (+HDF5) that ParaView opens: the mesh, the facet
-// and cell tags, and the fibre fields.
+// The heart model as XDMF (+HDF5): the mesh, the facet and cell tags, and the
+// fibre fields, each a grid of its own, as `--mesh` reads them back (ParaView
+// opens its view, see paraview_view.h).
 #include "geometry/heart_model.h"
 #include <dolfinx/io/XDMFFile.h>
 #include <filesystem>
