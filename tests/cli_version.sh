@@ -24,7 +24,8 @@ check "exit code 0" test $? -eq 0
 echo "--- heart --version"; cat "$work/version.txt"
 has_line() { grep -qx -- "$1" "$work/version.txt"; }
 check "version $version" has_line "heart $version"
-check "commit $commit" grep -qE -- "^commit $commit(-dirty)?$" "$work/version.txt"
+# (A build older than the last commit fails here: rebuild before testing.)
+check "commit $commit of the sources" grep -qE -- "^commit $commit(-dirty)?$" "$work/version.txt"
 check "DOLFINx $dolfinx" has_line "DOLFINx $dolfinx"
 check "PETSc $petsc" has_line "PETSc $petsc"
 check "gmsh $gmsh" has_line "gmsh $gmsh"
