@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(heart LANGUAGES C CXX)
+project(heart VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -13,6 +13,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(pugixml REQUIRED) # reading XDMF files
 find_package(LAPACK REQUIRED) # the posterior's eigenvalues (through PETSc's prototypes)
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
@@ -61,13 +62,25 @@ file(GLOB_RECURSE LIBRARY_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/cpp/*.cpp)
 list(FILTER LIBRARY_SOURCES EXCLUDE REGEX ".*/cpp/app/main\\.cpp$")
 
+# The git commit of the sources, for `heart --version` and every summary.json.
+set(GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DOUTPUT=${GENERATED_DIR}/git_commit.h -P ${CMAKE_SOURCE_DIR}/scripts/git_commit.cmake
+  BYPRODUCTS ${GENERATED_DIR}/git_commit.h
+  COMMENT "git commit of the sources" VERBATIM)
+set_source_files_properties(${CMAKE_SOURCE_DIR}/cpp/io/provenance.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "HEART_VERSION=\"${PROJECT_VERSION}\"")
+
 add_library(heartlib ${LIBRARY_SOURCES} ${FORM_SOURCES})
+add_dependencies(heartlib git_commit)
 target_include_directories(heartlib PUBLIC ${CMAKE_SOURCE_DIR}/cpp
                                            ${FORM_DIR}
                                            ${GMSH_INCLUDE_DIR})
+target_include_directories(heartlib PRIVATE ${GENERATED_DIR})
 target_link_libraries(heartlib PUBLIC dolfinx tomlplusplus::tomlplusplus
                       CLI11::CLI11 nlohmann_json::nlohmann_json
-                      spdlog::spdlog LAPACK::LAPACK ${GMSH_LIBRARY})
+                      spdlog::spdlog pugixml::pugixml LAPACK::LAPACK ${GMSH_LIBRARY})
 set_source_files_properties(${FORM_SOURCES} PROPERTIES COMPILE_FLAGS "-w")
 target_compile_options(heartlib PRIVATE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wno-comment>)

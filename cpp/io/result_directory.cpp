@@ -1,5 +1,7 @@
 #include "io/result_directory.h"
 #include "io/config.h"
+#include "io/paraview_view.h"
+#include "io/provenance.h"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -66,6 +68,16 @@ void ResultDirectory::write_text(const std::string& name, const std::string& tex
   }
 }
 
+void ResultDirectory::write_paraview_view(const std::string& xdmf, const std::string& view,
+                                          const std::string& facet_view)
+{
+  const fs::path view_path = file(view);
+  const std::optional<fs::path> facet_path
+      = facet_view.empty() ? std::nullopt : std::optional<fs::path>(file(facet_view));
+  if (_rank == 0)
+    heart::write_paraview_view(_staging / xdmf, view_path, facet_path);
+}
+
 void ResultDirectory::write_now(const std::string& name, const std::string& text) const
 {
   if (_rank != 0)
@@ -85,6 +97,7 @@ void ResultDirectory::commit(nlohmann::json summary, std::chrono::steady_clock::
 {
   summary["wall_time_s"]
       = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary["provenance"] = provenance_json();
   write_text(summary_name, summary.dump(2) + "\n");
   MPI_Barrier(_comm);
   if (_rank == 0)
