@@ -1,4 +1,5 @@
 #include "app/commands.h"
+#include "io/units.h"
 #include "geometry/boundary_tags.h"
 #include "geometry/cavity_volumes.h"
 #include "geometry/landmarks.h"
@@ -19,7 +20,7 @@ namespace
 {
 nlohmann::json mm(const std::array<double, 3>& x)
 {
-  return {x[0] * 1e3, x[1] * 1e3, x[2] * 1e3};
+  return {x[0] / units::mm, x[1] / units::mm, x[2] / units::mm};
 }
 } // namespace
 
@@ -47,7 +48,7 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
   u_out.interpolate(*problem.u);
   motion.write_function(u_out, 0.0);
 
-  constexpr double ml = 1e6, kpa = 1e-3;
+  using units::kpa, units::ml;
   const CavityVolumes volumes(model, problem.u);
   const Volumes v0 = volumes.measure();
   nlohmann::json steps = nlohmann::json::array();
@@ -56,21 +57,21 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
          "newton_iterations\n";
   const auto record = [&](int step, double s, const Loads& loads, const Volumes& v, int iterations)
   {
-    csv << step << "," << s << "," << loads.lv_pressure * kpa << "," << loads.rv_pressure * kpa
-        << "," << v.lv_cavity * ml << "," << v.rv_cavity * ml << "," << iterations << "\n";
-    steps.push_back({{"lv_pressure_kpa", loads.lv_pressure * kpa},
-                     {"rv_pressure_kpa", loads.rv_pressure * kpa},
-                     {"lv_volume_ml", v.lv_cavity * ml},
-                     {"rv_volume_ml", v.rv_cavity * ml},
+    csv << step << "," << s << "," << loads.lv_pressure / kpa << "," << loads.rv_pressure / kpa
+        << "," << v.lv_cavity / ml << "," << v.rv_cavity / ml << "," << iterations << "\n";
+    steps.push_back({{"lv_pressure_kpa", loads.lv_pressure / kpa},
+                     {"rv_pressure_kpa", loads.rv_pressure / kpa},
+                     {"lv_volume_ml", v.lv_cavity / ml},
+                     {"rv_volume_ml", v.rv_cavity / ml},
                      {"newton_iterations", iterations}});
   };
   record(0, 0, {}, v0, 0);
 
-  Loads target = {config.real("load.lv_pressure_kpa") / kpa,
-                  config.real("load.rv_pressure_kpa") / kpa,
-                  config.real("active.tension_kpa") / kpa};
+  Loads target = {config.real("load.lv_pressure_kpa") * kpa,
+                  config.real("load.rv_pressure_kpa") * kpa,
+                  config.real("active.tension_kpa") * kpa};
   for (double t : config.numbers("active.segment_tension_kpa"))
-    target.segment_tension.push_back(t / kpa);
+    target.segment_tension.push_back(t * kpa);
   int step = 0;
   ramp_loads(problem, newton, target, config.integer("load.steps"),
              config.real("solver.min_step_fraction"),
@@ -80,8 +81,8 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
                record(++step, s.load_factor, s.loads, v, s.newton_iterations);
                spdlog::info("step {}: LV {:.3f} kPa, RV {:.3f} kPa -> LV {:.2f} ml, RV {:.2f} ml "
                             "({} Newton iterations)",
-                            step, s.loads.lv_pressure * kpa, s.loads.rv_pressure * kpa,
-                            v.lv_cavity * ml, v.rv_cavity * ml, s.newton_iterations);
+                            step, s.loads.lv_pressure / kpa, s.loads.rv_pressure / kpa,
+                            v.lv_cavity / ml, v.rv_cavity / ml, s.newton_iterations);
                u_out.interpolate(*problem.u);
                motion.write_function(u_out, step);
              });
@@ -108,7 +109,8 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
   };
   if (!mesh_file) // the unloaded cavity against the closed form it meshes
     summary["lv_volume_closed_form_ml"]
-        = GenericAnatomy::from_config(config).lv_cavity_volume() * 1e-9 * ml;
+        = GenericAnatomy::from_config(config).lv_cavity_volume() * units::mm * units::mm * units::mm
+          / ml;
   results.write_text("pv.csv", csv.str());
   results.commit(summary, start);
 }

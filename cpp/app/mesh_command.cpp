@@ -1,4 +1,5 @@
 #include "app/commands.h"
+#include "io/units.h"
 #include "geometry/cavity_volumes.h"
 #include "geometry/fibre_angles.h"
 #include "geometry/heart_model.h"
@@ -45,8 +46,8 @@ void run_mesh(const Config& config, const std::filesystem::path& out,
   const QualityStatistics q = mesh_quality(*model.mesh);
   const Volumes v = measure_volumes(model);
   const LayerElevation e = mean_elevation_by_layer(model, anatomy);
-  constexpr double ml = 1e6;   // per m^3
-  constexpr double mm3 = 1e-9; // m^3 per mm^3
+  using units::ml;
+  constexpr double mm3 = units::mm * units::mm * units::mm;
   nlohmann::json summary = {
       {"kind", config.string("geometry.kind")},
       {"nodes", model.mesh->geometry().index_map()->size_global()},
@@ -55,18 +56,18 @@ void run_mesh(const Config& config, const std::filesystem::path& out,
       {"segments", cells_per_segment(model)},
       {"aha_anchor_deg", anatomy.anchor_deg},
       {"volumes_ml",
-       {{"lv_cavity", v.lv_cavity * ml},
-        {"rv_cavity", v.rv_cavity * ml},
-        {"myocardium", v.myocardium * ml}}},
+       {{"lv_cavity", v.lv_cavity / ml},
+        {"rv_cavity", v.rv_cavity / ml},
+        {"myocardium", v.myocardium / ml}}},
       // Closed forms where they exist (the LV cavity; the wall of kind lv),
       // otherwise the volume of the OpenCASCADE solid the mesh approximates.
       {"reference_volumes_ml",
-       {{"lv_cavity", anatomy.lv_cavity_volume() * mm3 * ml},
-        {"rv_cavity", model.reference_rv_cavity * ml},
+       {{"lv_cavity", anatomy.lv_cavity_volume() * mm3 / ml},
+        {"rv_cavity", model.reference_rv_cavity / ml},
         {"myocardium", (anatomy.biventricular()
                             ? model.reference_wall
                             : anatomy.lv_wall_volume() * mm3)
-                           * ml}}},
+                           / ml}}},
       {"fibre_elevation_deg",
        {{"endo_mean", e.endo}, {"mid_mean", e.mid}, {"epi_mean", e.epi}}},
   };
@@ -75,7 +76,7 @@ void run_mesh(const Config& config, const std::filesystem::path& out,
                summary["cells"].get<std::int64_t>(), q.mean, q.std, q.min);
   spdlog::info("volumes: LV cavity {:.1f} ml, RV cavity {:.1f} ml, "
                "myocardium {:.1f} ml",
-               v.lv_cavity * ml, v.rv_cavity * ml, v.myocardium * ml);
+               v.lv_cavity / ml, v.rv_cavity / ml, v.myocardium / ml);
 
   {
     dolfinx::io::XDMFFile file(comm, results.file("mesh.xdmf", {"mesh.h5"}), "w");

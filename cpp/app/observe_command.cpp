@@ -1,6 +1,7 @@
 // `heart observe`: a truth beat seen as the estimation will see it, with
 // seeded noise: observations.csv (and volumes.csv), truth.json.
 #include "app/commands.h"
+#include "io/units.h"
 #include "assimilation/observed_beat.h"
 #include "assimilation/observed_nodes.h"
 #include "geometry/boundary_tags.h"
@@ -57,7 +58,7 @@ void run_observe(const Config& config, const std::optional<std::filesystem::path
                                     : std::vector<std::array<double, 3>>{};
   for (double t : times)
     for (const auto& p : points)
-      o.displacements.push_back({t, {p[0] * 1e3, p[1] * 1e3, p[2] * 1e3}, {0, 0, 0}});
+      o.displacements.push_back({t, {p[0] / units::mm, p[1] / units::mm, p[2] / units::mm}, {0, 0, 0}});
   int rv_facets = int(model.boundary->find(tags::rv_endocardium).size());
   MPI_Allreduce(MPI_IN_PLACE, &rv_facets, 1, MPI_INT, MPI_SUM, comm);
   if (volumes)

@@ -1,4 +1,5 @@
 #include "app/commands.h"
+#include "io/units.h"
 #include "io/heart_model_file.h"
 #include "io/result_directory.h"
 #include "mechanics/heart_beat.h"
@@ -14,7 +15,7 @@ using namespace dolfinx;
 
 namespace
 {
-constexpr double kpa = 1e3, ml = 1e-6;
+using units::kpa, units::ml;
 
 /// Figures of one ventricle over the last beat.
 nlohmann::json ventricle_summary(const std::vector<std::array<CavityState, 2>>& beat, int c,
@@ -35,7 +36,7 @@ nlohmann::json ventricle_summary(const std::vector<std::array<CavityState, 2>>& 
   nlohmann::json phases;
   for (Phase p : {Phase::isovolumetric_contraction, Phase::ejection,
                   Phase::isovolumetric_relaxation, Phase::filling})
-    phases[phase_name(p)] = duration[p] * 1e3;
+    phases[phase_name(p)] = duration[p] / units::ms;
   nlohmann::json summary = {{"edv_ml", edv / ml},
                             {"esv_ml", esv / ml},
                             {"sv_ml", (edv - esv) / ml},
@@ -61,7 +62,8 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   spdlog::info("preloading to the end-diastolic pressures");
   BeatState state = beat.preload(config);
 
-  const double dt = config.real("time.dt_ms") * 1e-3, period = config.real("time.period_ms") * 1e-3;
+  const double dt = config.real("time.dt_ms") * units::ms,
+               period = config.real("time.period_ms") * units::ms;
   const int steps_per_beat = int(std::lround(period / dt));
   const int beats = config.integer("time.beats"), every = config.integer("output.every");
   const int halvings = config.integer("time.max_halvings");
