@@ -26,8 +26,7 @@ std::vector<std::int32_t> cell_dofs(const fem::FunctionSpace& Q)
 } // namespace
 
 StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const ActiveLaw& law)
-    : _problem(problem), _scalar(law.kc->function_space()),
-      _inputs(dg0_space(problem.model().mesh, law_inputs)),
+    : _problem(problem), _inputs(dg0_space(problem.model().mesh, law_inputs)),
       _state(dg0_space(problem.model().mesh, state_variables)),
       _law_dot(_inputs->dofmap()->index_map, law_inputs),
       _state_dot(_state->dofmap()->index_map, state_variables),
@@ -54,7 +53,7 @@ StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const Acti
                             std::tuple{&_state_u, _dstate_du, "aij"},
                             std::tuple{&_state_law, _dstate_dlaw, "aij"}})
     *A = std::make_unique<la::petsc::Matrix>(fem::petsc::create_matrix(*a, type), false);
-  _scalar_dof = cell_dofs(*_scalar);
+  _scalar_dof = cell_dofs(*law.kc->function_space());
   _input_block = cell_dofs(*_inputs);
   _state_block = cell_dofs(*_state);
 }

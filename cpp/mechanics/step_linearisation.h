@@ -53,7 +53,7 @@ private:
   static void assemble_into(dolfinx::la::petsc::Matrix& A, const dolfinx::fem::Form<double>& a);
 
   const MechanicsProblem& _problem;
-  std::shared_ptr<const dolfinx::fem::FunctionSpace> _scalar, _inputs, _state;
+  std::shared_ptr<const dolfinx::fem::FunctionSpace> _inputs, _state;
   std::shared_ptr<dolfinx::fem::Form<double>> _dR_du_prev, _dR_dv_prev, _dR_dlaw, _dstate_du,
       _dstate_dlaw;
   std::unique_ptr<dolfinx::la::petsc::Matrix> _R_u_prev, _R_v_prev, _R_law, _state_u, _state_law;
