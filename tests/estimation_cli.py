@@ -17,6 +17,8 @@ import sys
 import tempfile
 import time
 
+from check_tally import check, report
+
 CASE = ["--set", "geometry.kind=lv", "--set", "mesh.size_mm=9", "--set", "time.period_ms=400",
         "--set", "active.segment_sigma0_kpa=[120, 120, 120, 120, 120, 120, 69, 120, 120, 120, "
                  "120, 120, 34, 120, 120, 120, 120, 80]",
@@ -24,17 +26,6 @@ CASE = ["--set", "geometry.kind=lv", "--set", "mesh.size_mm=9", "--set", "time.p
         "--set", "estimation.initial_kpa=[51]"]
 TRUTH = [120, 69, 34]
 MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2"]
-
-passed, failed = 0, 0
-
-
-def check(condition, message):
-    global passed, failed
-    if condition:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL", message)
 
 
 def heart(*args, launcher=()):
@@ -102,5 +93,4 @@ if __name__ == "__main__":
     HEART = sys.argv[1]
     with tempfile.TemporaryDirectory() as work:
         main(work)
-    print(f"{passed} passed, {failed} failed")
-    sys.exit(1 if failed else 0)
+    sys.exit(report())

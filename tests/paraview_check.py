@@ -17,16 +17,7 @@ from paraview.simple import (ColorBy, CreateView, Delete, OpenDataFile, ResetCam
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkIOImage import vtkPNGReader
 
-passed, failed = 0, 0
-
-
-def check(condition, message):
-    global passed, failed
-    if condition:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL", message)
+from check_tally import check, report
 
 
 def times(reader):
@@ -151,8 +142,7 @@ def main(expected):
             check_frame(view, e, source, t)
         view.UpdatePipeline() if frames[-1] is None else view.UpdatePipeline(frames[-1])
         check_picture(view, e)
-    print(f"{passed} passed, {failed} failed")
-    return 1 if failed else 0
+    return report()
 
 
 if __name__ == "__main__":
