@@ -74,16 +74,8 @@ ActiveLaw::evaluate(int which, std::shared_ptr<const fem::Function<double>> u) c
   const int n = components[which];
   fem::Function<double> out(dg0_space(_model.mesh, n));
   out.interpolate(fem::create_expression<double>(generated(degree, which), w, c, _model.mesh));
-  // Component k of cell c into the dof of c in the law's scalar space.
-  const auto x = out.x()->array();
-  const auto& scalar = *kc->function_space()->dofmap();
-  const auto& blocked = *out.function_space()->dofmap();
-  const auto cells = _model.mesh->topology().index_map(3);
-  std::vector<std::vector<double>> v(n, std::vector<double>(kc->x()->array().size()));
-  for (std::int32_t cell = 0; cell < cells->size_local() + cells->num_ghosts(); ++cell)
-    for (int k = 0; k < n; ++k)
-      v[k][scalar.cell_dofs(cell)[0]] = x[n * blocked.cell_dofs(cell)[0] + k];
-  return v;
+  return split_components(out.x()->array(), n, dg0_cell_dofs(*kc->function_space()),
+                          dg0_cell_dofs(*out.function_space()));
 }
 
 ActiveState ActiveLaw::relaxed(std::shared_ptr<const fem::Function<double>> u) const

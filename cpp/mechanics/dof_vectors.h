@@ -3,6 +3,7 @@
 #include <dolfinx/fem/Function.h>
 #include <dolfinx/la/Vector.h>
 #include <dolfinx/la/petsc.h>
+#include <span>
 #include <vector>
 
 namespace heart
@@ -17,6 +18,19 @@ inline dolfinx::la::petsc::Vector wrap(dolfinx::la::Vector<double>& v)
 inline void copy(const std::vector<double>& from, dolfinx::fem::Function<double>& to)
 {
   std::copy(from.begin(), from.end(), to.x()->mutable_array().begin());
+}
+
+/// The n components of a blocked DG0 array (the block of cell c at
+/// block[c]) as n arrays of a scalar DG0 space (cell c at scalar[c]).
+inline std::vector<std::vector<double>> split_components(std::span<const double> x, int n,
+                                                         const std::vector<std::int32_t>& scalar,
+                                                         const std::vector<std::int32_t>& block)
+{
+  std::vector<std::vector<double>> v(n, std::vector<double>(scalar.size()));
+  for (std::size_t c = 0; c < scalar.size(); ++c)
+    for (int k = 0; k < n; ++k)
+      v[k][scalar[c]] = x[n * block[c] + k];
+  return v;
 }
 
 /// (after - before) / dt, entry by entry: a backward-Euler rate.

@@ -154,7 +154,6 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
     _x.emplace_back(map, 3);
   }
   _tangent_solver = config.string("estimation.tangent_solver");
-  _linearisation = std::make_unique<StepLinearisation>(*_problem, *_law);
 }
 
 void HeartBeat::set_contractility(const std::vector<double>& sigma0, const std::vector<double>& k0)

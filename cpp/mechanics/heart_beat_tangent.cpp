@@ -133,6 +133,8 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
 
   {
     Stopwatch watch(_timings.tangent_assembly);
+    if (!_linearisation) // made on first use: a forward beat needs none of it
+      _linearisation = std::make_unique<StepLinearisation>(*_problem, *_law);
     _linearisation->assemble(dt);
   }
   la::Vector<double> b(map, 3), y(map, 3), u_dot(map, 3);

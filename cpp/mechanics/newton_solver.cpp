@@ -69,7 +69,7 @@ void use_direct_solver(KSP ksp, const std::string& prefix)
   KSPSetFromOptions(ksp);
 }
 
-int solve_checked(KSP ksp, Vec b, Vec x, const std::string& what)
+void solve_checked(KSP ksp, Vec b, Vec x, const std::string& what)
 {
   if (KSPSolve(ksp, b, x) != 0)
     throw ComputationError(fmt::format("{}: the linear solver failed in PETSc", what));
@@ -80,7 +80,6 @@ int solve_checked(KSP ksp, Vec b, Vec x, const std::string& what)
   if (why < 0)
     throw ComputationError(fmt::format("{}: the linear solver failed ({} after {} iterations)",
                                        what, KSPConvergedReasons[why], iterations));
-  return int(iterations);
 }
 
 NewtonSettings NewtonSettings::from_config(const Config& c)

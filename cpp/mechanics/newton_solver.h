@@ -12,9 +12,8 @@ namespace heart
 void use_direct_solver(KSP ksp, const std::string& prefix);
 
 /// Solves with `ksp` into x for b; a ComputationError saying why (`what`
-/// names the system) when PETSc fails or the solver diverges. Returns the
-/// iterations. Collective.
-int solve_checked(KSP ksp, Vec b, Vec x, const std::string& what);
+/// names the system) when PETSc fails or the solver diverges. Collective.
+void solve_checked(KSP ksp, Vec b, Vec x, const std::string& what);
 
 struct NewtonSettings
 {

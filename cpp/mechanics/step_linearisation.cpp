@@ -13,16 +13,6 @@ using namespace dolfinx;
 namespace
 {
 constexpr int law_inputs = 6, state_variables = 3;
-
-/// The dof (block) of each cell, owned and ghost cells, in a DG0 space.
-std::vector<std::int32_t> cell_dofs(const fem::FunctionSpace& Q)
-{
-  const auto cells = Q.mesh()->topology().index_map(3);
-  std::vector<std::int32_t> dofs(cells->size_local() + cells->num_ghosts());
-  for (std::size_t c = 0; c < dofs.size(); ++c)
-    dofs[c] = Q.dofmap()->cell_dofs(c)[0];
-  return dofs;
-}
 } // namespace
 
 StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const ActiveLaw& law)
@@ -53,9 +43,9 @@ StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const Acti
                             std::tuple{&_state_u, _dstate_du, "aij"},
                             std::tuple{&_state_law, _dstate_dlaw, "aij"}})
     *A = std::make_unique<la::petsc::Matrix>(fem::petsc::create_matrix(*a, type), false);
-  _scalar_dof = cell_dofs(*law.kc->function_space());
-  _input_block = cell_dofs(*_inputs);
-  _state_block = cell_dofs(*_state);
+  _scalar_dof = dg0_cell_dofs(*law.kc->function_space());
+  _input_block = dg0_cell_dofs(*_inputs);
+  _state_block = dg0_cell_dofs(*_state);
 }
 
 void StepLinearisation::assemble_into(la::petsc::Matrix& A, const fem::Form<double>& a)
@@ -111,14 +101,7 @@ ActiveState StepLinearisation::state_derivative(la::Vector<double>& u_dot,
   MatMult(_state_u->mat(), u.vec(), s.vec());
   MatMultAdd(_state_law->mat(), law.vec(), s.vec(), s.vec());
   _state_dot.scatter_fwd();
-  ActiveState d;
-  std::vector<double>* out[state_variables] = {&d.kc, &d.tauc, &d.ec};
-  for (auto* o : out)
-    o->resize(law_dot.state.kc.size());
-  const auto x = _state_dot.array();
-  for (std::size_t c = 0; c < _scalar_dof.size(); ++c)
-    for (int i = 0; i < state_variables; ++i)
-      (*out[i])[_scalar_dof[c]] = x[state_variables * _state_block[c] + i];
-  return d;
+  auto v = split_components(_state_dot.array(), state_variables, _scalar_dof, _state_block);
+  return {std::move(v[0]), std::move(v[1]), std::move(v[2]), {}, {}};
 }
 } // namespace heart
