@@ -15,6 +15,12 @@ find_package(nlohmann_json REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(pugixml REQUIRED) # reading XDMF files
 find_package(LAPACK REQUIRED) # the posterior's eigenvalues (through PETSc's prototypes)
+# ITK for the images, only the modules used: the full set would pull in serial
+# HDF5 (and MINC, DCMTK), which clashes with DOLFINx's MPI HDF5.
+find_package(ITK REQUIRED COMPONENTS ITKIOGDCM ITKGDCM ITKIONIFTI ITKIOPNG ITKStatistics
+             ITKSmoothing ITKThresholding ITKConnectedComponents ITKImageIntensity
+             ITKImageGradient ITKBinaryMathematicalMorphology ITKDistanceMap)
+include(${ITK_USE_FILE}) # registers the image IO factories
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 
@@ -61,6 +67,8 @@ set_source_files_properties(${FORM_SOURCES} PROPERTIES COMPILE_OPTIONS "-fno-mat
 file(GLOB_RECURSE LIBRARY_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/cpp/*.cpp)
 list(FILTER LIBRARY_SOURCES EXCLUDE REGEX ".*/cpp/app/main\\.cpp$")
+list(FILTER LIBRARY_SOURCES EXCLUDE REGEX ".*/cpp/imaging/.*")
+file(GLOB IMAGING_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cpp/imaging/*.cpp)
 
 # The git commit of the sources, for `heart --version` and every summary.json.
 set(GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
@@ -84,6 +92,15 @@ target_link_libraries(heartlib PUBLIC dolfinx tomlplusplus::tomlplusplus
 set_source_files_properties(${FORM_SOURCES} PROPERTIES COMPILE_FLAGS "-w")
 target_compile_options(heartlib PRIVATE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wno-comment>)
+
+# The images (ITK): its headers stay inside this target; its interface is
+# plain data (cpp/imaging/*.h include no ITK header).
+add_library(heartimaging ${IMAGING_SOURCES})
+target_include_directories(heartimaging PUBLIC ${CMAKE_SOURCE_DIR}/cpp)
+target_link_libraries(heartimaging PRIVATE ${ITK_LIBRARIES}
+                      PUBLIC nlohmann_json::nlohmann_json spdlog::spdlog)
+target_compile_options(heartimaging PRIVATE -Wall -Wextra)
+target_link_libraries(heartlib PUBLIC heartimaging)
 
 add_executable(heart cpp/app/main.cpp)
 target_link_libraries(heart PRIVATE heartlib)

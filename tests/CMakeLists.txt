@@ -32,6 +32,18 @@ target_link_libraries(beat_tangent_tests PRIVATE heartlib GTest::gtest)
 add_test(NAME beat_tangent COMMAND beat_tangent_tests)
 add_test(NAME beat_tangent_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:beat_tangent_tests>)
 
+# The images: geometry, and the shared examination where it is (skipped
+# otherwise).
+set(HEART_TEST_DATA ${CMAKE_SOURCE_DIR}/../shared/data CACHE PATH
+    "folder of the shared test data (cine-patient1)")
+add_executable(imaging_tests test_main.cpp test_imaging.cpp)
+target_link_libraries(imaging_tests PRIVATE heartlib GTest::gtest)
+target_compile_definitions(imaging_tests PRIVATE HEART_TEST_DATA="${HEART_TEST_DATA}")
+add_test(NAME imaging COMMAND imaging_tests)
+add_test(NAME fit_cli
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fit_cli.py $<TARGET_FILE:heart>
+                 ${HEART_TEST_DATA})
+
 # The command line: bad input, and the same figures serial and on two ranks.
 add_test(NAME cli_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:heart>)

@@ -107,6 +107,16 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
   estimate->add_option("--volumes", volumes_file, "CSV t_ms,v_lv_ml[,v_rv_ml] of observed volumes");
   estimate->add_flag("--resume", resume, "continue from OUT/checkpoint.json");
 
+  RunOptions fit_options;
+  std::string dicom_folder, reference_folder;
+  CLI::App* fit = app.add_subcommand(
+      "fit", "the generic heart placed in a patient's cine MRI (DICOM folder)");
+  fit_options.add_to(*fit, true);
+  fit->add_option("--dicom", dicom_folder, "folder of the cine examination's DICOM files")
+      ->required();
+  fit->add_option("--reference", reference_folder,
+                  "folder of an analyst's contour points (GPFile_NNN.txt) to measure the fit");
+
   // CLI11 would take an unknown first word for a stray argument and only say
   // that a subcommand is required.
   if (const std::vector<std::string> names = subcommand_names(app);
@@ -155,6 +165,9 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
       run_estimate(estimate_options.config(), estimate_options.mesh_file(),
                    optional_path(observations_file), optional_path(volumes_file),
                    estimate_options.out, resume, comm);
+    else if (*fit)
+      run_fit(fit_options.config(), dicom_folder, optional_path(reference_folder), fit_options.out,
+              comm);
     return 0;
   }
   catch (const InputError& e)

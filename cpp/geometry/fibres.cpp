@@ -1,4 +1,5 @@
 #include "geometry/fibres.h"
+#include "geometry/aha_segments.h"
 #include "geometry/transmural_laplace.h"
 
 #include <dolfinx/fem/utils.h>
@@ -47,5 +48,13 @@ void compute_fibres(HeartModel& model, const std::vector<std::int32_t>& in_rv_wa
   model.n0 = evaluate(*expression_fibres_n0, DG0v, w, c, "n0");
   model.depth = evaluate(*expression_fibres_depth, DG0, w, c, "depth");
 
+}
+
+void compute_fibres_by_segment(HeartModel& model, double endo_deg, double epi_deg)
+{
+  std::vector<std::int32_t> in_rv(model.segment->values().size());
+  for (std::size_t c = 0; c < in_rv.size(); ++c)
+    in_rv[c] = model.segment->values()[c] == rv_free_wall_segment;
+  compute_fibres(model, in_rv, endo_deg, epi_deg);
 }
 } // namespace heart

@@ -10,6 +10,10 @@ namespace heart
 void compute_fibres(HeartModel& model, const std::vector<std::int32_t>& in_rv_wall,
                     double endo_deg, double epi_deg);
 
+/// compute_fibres with the RV free wall read from model.segment (segment 18),
+/// for a model whose labels exist already (read from a file, or mapped).
+void compute_fibres_by_segment(HeartModel& model, double endo_deg, double epi_deg);
+
 /// Layer of a transmural depth in [0, 1]: thirds of the wall.
 inline Layer transmural_layer(double depth)
 {

@@ -1,34 +1,22 @@
 #include "geometry/mesh_quality.h"
+#include "geometry/vec3.h"
 #include <dolfinx/common/IndexMap.h>
 #include <cmath>
 
 namespace heart
 {
-namespace
-{
-using Vec3 = std::array<double, 3>;
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 cross(const Vec3& a, const Vec3& b)
-{
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-          a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
-} // namespace
-
 double tetrahedron_quality(const Tetrahedron& t)
 {
   // r_in = 3 V / (total face area)
   const double volume
-      = std::abs(dot(sub(t[1], t[0]), cross(sub(t[2], t[0]), sub(t[3], t[0])))) / 6;
+      = std::abs(dot(t[1] - t[0], cross(t[2] - t[0], t[3] - t[0]))) / 6;
   double area = 0, l_max = 0;
   constexpr int faces[4][3] = {{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
   for (const auto& f : faces)
-    area += 0.5 * norm(cross(sub(t[f[1]], t[f[0]]), sub(t[f[2]], t[f[0]])));
+    area += 0.5 * norm(cross(t[f[1]] - t[f[0]], t[f[2]] - t[f[0]]));
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j)
-      l_max = std::max(l_max, norm(sub(t[i], t[j])));
+      l_max = std::max(l_max, norm(t[i] - t[j]));
   return 2 * std::sqrt(6.0) * (3 * volume / area) / l_max;
 }
 

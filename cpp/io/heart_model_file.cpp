@@ -1,5 +1,4 @@
 #include "io/heart_model_file.h"
-#include "geometry/aha_segments.h"
 #include "geometry/boundary_tags.h"
 #include "geometry/fibres.h"
 #include "io/errors.h"
@@ -149,10 +148,7 @@ HeartModel read_heart_model(MPI_Comm comm, const std::filesystem::path& path, do
                                  file, e.what()));
   }
   find_base_plane(model);
-  std::vector<std::int32_t> in_rv(model.segment->values().size());
-  for (std::size_t c = 0; c < in_rv.size(); ++c)
-    in_rv[c] = model.segment->values()[c] == rv_free_wall_segment;
-  compute_fibres(model, in_rv, endo_deg, epi_deg);
+  compute_fibres_by_segment(model, endo_deg, epi_deg);
   return model;
 }
 } // namespace heart

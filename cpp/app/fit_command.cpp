@@ -1,0 +1,181 @@
+#include "app/commands.h"
+#include "geometry/cavity_volumes.h"
+#include "geometry/generic_anatomy.h"
+#include "geometry/mapped_heart.h"
+#include "geometry/mesh_quality.h"
+#include "geometry/surface_triangles.h"
+#include "imaging/blood_pools.h"
+#include "imaging/cine_examination.h"
+#include "imaging/guide_points.h"
+#include "imaging/heart_placement.h"
+#include "imaging/overlay.h"
+#include "io/heart_model_file.h"
+#include "io/result_directory.h"
+#include "io/units.h"
+
+#include <algorithm>
+#include <chrono>
+#include <spdlog/spdlog.h>
+
+namespace heart
+{
+namespace
+{
+/// The end-diastolic phase: the first after the R wave, as cine series start.
+constexpr int end_diastole = 0;
+
+nlohmann::json quality_json(const QualityStatistics& q)
+{
+  return {{"mean", q.mean}, {"std", q.std}, {"min", q.min}};
+}
+
+nlohmann::json vector_json(const Vec3& v) { return {v[0], v[1], v[2]}; }
+
+/// Mean, median and 95th percentile of the distances (mm) from the points to
+/// the surface.
+nlohmann::json distance_json(const std::vector<Vec3>& points, const std::vector<Triangle>& surface)
+{
+  std::vector<double> d;
+  for (const Vec3& x : points)
+    d.push_back(distance_to_surface(x, surface));
+  if (d.empty())
+    return {{"points", 0}};
+  std::sort(d.begin(), d.end());
+  double mean = 0;
+  for (double v : d)
+    mean += v / d.size();
+  const auto quantile = [&d](double q) { return d[static_cast<std::size_t>(q * (d.size() - 1) + 0.5)]; };
+  return {{"points", d.size()}, {"mean", mean}, {"median", quantile(0.5)}, {"p95", quantile(0.95)}};
+}
+
+/// The fitted surfaces' sections on every slice at end-diastole (rank 0).
+void write_overlays(const CineExamination& exam,
+                    const std::array<std::vector<Triangle>, 4>& surfaces,
+                    const std::optional<GuidePoints>& reference, ResultDirectory& results)
+{
+  constexpr std::array<std::array<unsigned char, 3>, 4> colours
+      = {{{255, 40, 40}, {255, 220, 0}, {40, 120, 255}, {0, 230, 230}}};
+  const auto draw = [&](const CineSlice& slice, const std::string& name)
+  {
+    const SliceGeometry& g = slice.geometry;
+    std::vector<OverlayCurve> curves;
+    for (int s = 0; s < 4; ++s)
+      curves.push_back({plane_section(surfaces[s], g.origin, g.normal), colours[s]});
+    if (reference)
+    {
+      // The analyst's points on this slice, as small green crosses.
+      OverlayCurve points{{}, {0, 255, 0}};
+      for (const auto& surface : reference->surface)
+        for (const Vec3& x : surface)
+          if (std::abs(g.pixel(x)[2]) < 0.5 * g.thickness)
+          {
+            const Vec3 a = 0.7 * g.spacing[0] * g.row, b = 0.7 * g.spacing[1] * g.column;
+            points.segments.push_back({x - a, x + a});
+            points.segments.push_back({x - b, x + b});
+          }
+      curves.push_back(points);
+    }
+    write_overlay_png(slice, end_diastole, curves, results.file("overlay_" + name));
+  };
+  for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
+    draw(exam.short_axis[k], fmt::format("sax{}_ed.png", k + 1));
+  for (std::size_t k = 0; k < exam.long_axis.size(); ++k)
+    draw(exam.long_axis[k], fmt::format("lax{}_ed.png", k + 1));
+}
+} // namespace
+
+void run_fit(const Config& config, const std::filesystem::path& dicom,
+             const std::optional<std::filesystem::path>& reference_folder,
+             const std::filesystem::path& out, MPI_Comm comm)
+{
+  const auto start = std::chrono::steady_clock::now();
+  const GenericAnatomy anatomy = GenericAnatomy::from_config(config);
+  if (!anatomy.biventricular())
+    throw InputError("heart fit needs the bi-ventricular anatomy (geometry.kind = \"biv\")");
+  const std::optional<GuidePoints> reference
+      = reference_folder ? std::optional(read_guide_points(*reference_folder, end_diastole))
+                         : std::nullopt;
+  ResultDirectory results(comm, out);
+
+  const CineExamination exam = read_cine_dicom(dicom);
+  const BloodPools pools = segment_blood_pools(exam);
+  const HeartPlacement placement = place_heart(
+      exam, pools, end_diastole,
+      {anatomy.lv_endo.semi_axes[0], anatomy.lv_endo.semi_axes[2], anatomy.base_z});
+
+  spdlog::info("meshing the generic heart (target edge {} mm)", config.real("mesh.size_mm"));
+  HeartModel model = build_heart_model(comm, anatomy, config.real("mesh.size_mm"),
+                                       config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
+  model.mesh->topology_mutable().create_connectivity(2, 3);
+  const QualityStatistics before = mesh_quality(*model.mesh);
+  map_heart_model(model, placement.map, config.real("fibres.endo_deg"),
+                  config.real("fibres.epi_deg"));
+  const QualityStatistics after = mesh_quality(*model.mesh);
+  const Volumes v = measure_volumes(model);
+
+  std::array<std::vector<Triangle>, 4> surfaces;
+  for (HeartSurface s : heart_surfaces)
+    surfaces[static_cast<int>(s)] = surface_triangles(model, s);
+
+  nlohmann::json slices = nlohmann::json::array();
+  for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
+    slices.push_back({{"source", exam.short_axis[k].source},
+                      {"lv_pool_mm2", pools.short_axis[k].lv_area_mm2[end_diastole]},
+                      {"rv_pool_mm2", pools.short_axis[k].rv_area_mm2[end_diastole]}});
+  const IntensityMixture& m = pools.mixture;
+  using units::ml;
+  nlohmann::json summary = {
+      {"stage", "placement"},
+      {"images",
+       {{"short_axis", exam.short_axis.size()},
+        {"long_axis", exam.long_axis.size()},
+        {"phases", exam.phases()},
+        {"end_diastole_phase", end_diastole}}},
+      {"intensity_classes",
+       {{"mean", m.mean}, {"sd", m.sd}, {"weight", m.weight}, {"blood_threshold", m.blood_threshold}}},
+      {"short_axis_pools_ed", slices},
+      {"transform",
+       {{"matrix", placement.map.matrix},
+        {"offset_mm", vector_json(placement.map.offset)},
+        {"long_axis", vector_json(placement.long_axis)},
+        {"rv_direction", vector_json(placement.rv_direction)},
+        {"lv_cavity_radius_mm", placement.radius},
+        {"lv_cavity_half_length_mm", placement.half_length},
+        {"section_area_rms_mm2", placement.area_rms_mm2}}},
+      {"nodes", model.mesh->geometry().index_map()->size_global()},
+      {"quality", {{"before", quality_json(before)}, {"after", quality_json(after)}}},
+      {"volumes_ml",
+       {{"lv_cavity", v.lv_cavity / ml}, {"rv_cavity", v.rv_cavity / ml},
+        {"myocardium", v.myocardium / ml}}},
+  };
+  spdlog::info("fitted heart: LV cavity {:.1f} ml, RV cavity {:.1f} ml, myocardium {:.1f} ml; "
+               "quality mean {:.3f} min {:.3f}",
+               v.lv_cavity / ml, v.rv_cavity / ml, v.myocardium / ml, after.mean, after.min);
+  if (reference)
+  {
+    nlohmann::json distances;
+    for (HeartSurface s : heart_surfaces)
+    {
+      const int i = static_cast<int>(s);
+      distances[name(s)] = distance_json(reference->surface[i], surfaces[i]);
+      if (distances[name(s)].contains("mean"))
+        spdlog::info("{}: {:.2f} mm mean, {:.2f} median, {:.2f} p95 from {} reference points",
+                     name(s), distances[name(s)]["mean"].get<double>(),
+                     distances[name(s)]["median"].get<double>(),
+                     distances[name(s)]["p95"].get<double>(), reference->surface[i].size());
+    }
+    summary["distance_mm"] = distances;
+  }
+
+  {
+    dolfinx::io::XDMFFile file(comm, results.file("mesh.xdmf", {"mesh.h5"}), "w");
+    write_heart_model(file, model);
+  }
+  results.write_paraview_view("mesh.xdmf", "mesh_paraview.xdmf", "boundary_paraview.xdmf");
+  int rank;
+  MPI_Comm_rank(comm, &rank);
+  if (rank == 0)
+    write_overlays(exam, surfaces, reference, results);
+  results.commit(summary, start);
+}
+} // namespace heart

@@ -1,0 +1,32 @@
+#pragma once
+// An affine map of space, x -> matrix x + offset (as used in mm).
+#include "geometry/vec3.h"
+
+namespace heart
+{
+struct AffineMap
+{
+  std::array<std::array<double, 3>, 3> matrix;
+  Vec3 offset;
+
+  Vec3 operator()(const Vec3& x) const { return linear(x) + offset; }
+  Vec3 linear(const Vec3& x) const
+  {
+    Vec3 y{0, 0, 0};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        y[i] += matrix[i][j] * x[j];
+    return y;
+  }
+  /// The image of a plane's normal: the inverse transpose applied to it
+  /// (the cofactor matrix, up to the determinant's positive factor).
+  Vec3 normal(const Vec3& n) const
+  {
+    const auto& m = matrix;
+    const Vec3 c0 = {m[0][0], m[1][0], m[2][0]}, c1 = {m[0][1], m[1][1], m[2][1]},
+               c2 = {m[0][2], m[1][2], m[2][2]};
+    const Vec3 r0 = cross(c1, c2), r1 = cross(c2, c0), r2 = cross(c0, c1);
+    return normalised(n[0] * r0 + n[1] * r1 + n[2] * r2);
+  }
+};
+} // namespace heart

@@ -1,0 +1,122 @@
+#include "geometry/surface_triangles.h"
+#include "geometry/aha_segments.h"
+#include "geometry/boundary_tags.h"
+#include "io/units.h"
+
+#include <algorithm>
+#include <dolfinx/common/IndexMap.h>
+#include <dolfinx/mesh/utils.h>
+#include <limits>
+
+namespace heart
+{
+using namespace dolfinx;
+
+std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface surface)
+{
+  const auto& mesh = *model.mesh;
+  const int tag = surface == HeartSurface::lv_endocardium   ? tags::lv_endocardium
+                  : surface == HeartSurface::rv_endocardium ? tags::rv_endocardium
+                                                            : tags::epicardium;
+  const std::vector<std::int32_t> facets = model.boundary->find(tag);
+  const std::int32_t owned = mesh.topology().index_map(2)->size_local();
+  const auto facet_cells = mesh.topology().connectivity(2, 3);
+  const auto nodes = mesh::entities_to_geometry(mesh, 2, facets, false);
+  const auto x = mesh.geometry().x();
+  std::vector<double> mine;
+  for (std::size_t f = 0; f < facets.size(); ++f)
+  {
+    if (facets[f] >= owned)
+      continue;
+    if (tag == tags::epicardium)
+    {
+      const bool on_rv = model.segment->values()[facet_cells->links(facets[f])[0]]
+                         == rv_free_wall_segment;
+      if (on_rv != (surface == HeartSurface::rv_epicardium))
+        continue;
+    }
+    for (int v = 0; v < 3; ++v)
+      for (int k = 0; k < 3; ++k)
+        mine.push_back(x[3 * nodes[3 * f + v] + k] / units::mm);
+  }
+  // Every rank gets every triangle.
+  const int count = static_cast<int>(mine.size());
+  int ranks;
+  MPI_Comm_size(mesh.comm(), &ranks);
+  std::vector<int> counts(ranks), displacements(ranks, 0);
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, mesh.comm());
+  for (int r = 1; r < ranks; ++r)
+    displacements[r] = displacements[r - 1] + counts[r - 1];
+  std::vector<double> all(displacements.back() + counts.back());
+  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displacements.data(),
+                 MPI_DOUBLE, mesh.comm());
+  std::vector<Triangle> triangles(all.size() / 9);
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    for (int v = 0; v < 3; ++v)
+      triangles[t][v] = {all[9 * t + 3 * v], all[9 * t + 3 * v + 1], all[9 * t + 3 * v + 2]};
+  return triangles;
+}
+
+namespace
+{
+/// The point of triangle abc nearest to p (Ericson, Real-Time Collision
+/// Detection, 5.1.5): by the Voronoi region of p.
+Vec3 closest_point(const Vec3& p, const Triangle& t)
+{
+  const Vec3 &a = t[0], &b = t[1], &c = t[2];
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0)
+    return a;
+  const Vec3 bp = p - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3)
+    return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0)
+    return a + (d1 / (d1 - d3)) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6)
+    return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0)
+    return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denominator = 1 / (va + vb + vc);
+  return a + (vb * denominator) * ab + (vc * denominator) * ac;
+}
+} // namespace
+
+double distance_to_surface(const Vec3& x, const std::vector<Triangle>& triangles)
+{
+  double best = std::numeric_limits<double>::max();
+  for (const Triangle& t : triangles)
+    best = std::min(best, norm(x - closest_point(x, t)));
+  return best;
+}
+
+std::vector<std::array<Vec3, 2>> plane_section(const std::vector<Triangle>& triangles,
+                                               const Vec3& point, const Vec3& normal)
+{
+  std::vector<std::array<Vec3, 2>> segments;
+  for (const Triangle& t : triangles)
+  {
+    std::array<double, 3> h;
+    for (int v = 0; v < 3; ++v)
+      h[v] = dot(t[v] - point, normal);
+    std::vector<Vec3> cut;
+    for (int v = 0; v < 3; ++v)
+    {
+      const int w = (v + 1) % 3;
+      if ((h[v] < 0) != (h[w] < 0))
+        cut.push_back(t[v] + (h[v] / (h[v] - h[w])) * (t[w] - t[v]));
+    }
+    if (cut.size() == 2)
+      segments.push_back({cut[0], cut[1]});
+  }
+  return segments;
+}
+} // namespace heart

@@ -1,0 +1,22 @@
+#pragma once
+// The boundary surfaces of a heart model as triangles (mm), gathered on
+// every rank: distances to contour points, sections by image planes.
+#include "geometry/heart_model.h"
+#include "geometry/heart_surfaces.h"
+#include "geometry/vec3.h"
+#include <vector>
+
+namespace heart
+{
+using Triangle = std::array<Vec3, 3>;
+
+/// The facets of `surface` in mm. Collective.
+std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface surface);
+
+/// The distance (mm) from x to the nearest of the triangles.
+double distance_to_surface(const Vec3& x, const std::vector<Triangle>& triangles);
+
+/// The segments in which the plane (point, unit normal) cuts the triangles.
+std::vector<std::array<Vec3, 2>> plane_section(const std::vector<Triangle>& triangles,
+                                               const Vec3& point, const Vec3& normal);
+} // namespace heart

@@ -1,0 +1,402 @@
+#include "imaging/blood_pools.h"
+#include "imaging/itk_images.h"
+#include "io/errors.h"
+
+#include <itkBinaryBallStructuringElement.h>
+#include <itkBinaryMorphologicalOpeningImageFilter.h>
+#include <itkConnectedComponentImageFilter.h>
+#include <itkExpectationMaximizationMixtureModelEstimator.h>
+#include <itkGaussianMixtureModelComponent.h>
+#include <itkListSample.h>
+#include <itkSmoothingRecursiveGaussianImageFilter.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <numeric>
+#include <spdlog/spdlog.h>
+
+namespace heart
+{
+using namespace itk_images;
+
+namespace
+{
+/// Radius (mm) around the moving centre line in which the pools are sought.
+constexpr double roi_radius_mm = 70;
+/// Smallest pool (mm^2) and largest LV pool, and the most elongated LV
+/// section (ratio of the principal axes).
+constexpr double min_pool_mm2 = 60, max_lv_mm2 = 5000, max_lv_elongation = 2.2;
+/// Half-width (mm) of the band around the LV centre line that the LV pool
+/// of a long-axis slice covers.
+constexpr double axis_band_mm = 6;
+/// The thickest septum (mm) between the two pools.
+constexpr double max_septum_mm = 16;
+
+std::vector<float> temporal_sd(const CineSlice& s)
+{
+  const std::size_t n = s.frames.front().size();
+  std::vector<float> sd(n);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    double sum = 0, sum2 = 0;
+    for (const auto& f : s.frames)
+      sum += f[k], sum2 += double(f[k]) * f[k];
+    const double mean = sum / s.phases();
+    sd[k] = std::sqrt(std::max(0.0, sum2 / s.phases() - mean * mean));
+  }
+  return sd;
+}
+
+std::vector<float> smoothed(const std::array<int, 2>& size, const std::vector<float>& pixels,
+                            double sigma_px)
+{
+  auto filter = itk::SmoothingRecursiveGaussianImageFilter<FloatImage, FloatImage>::New();
+  filter->SetInput(make<FloatImage>(size, pixels));
+  filter->SetSigma(sigma_px);
+  filter->Update();
+  return itk_images::pixels<float>(*filter->GetOutput());
+}
+
+/// The point of strongest motion in each short-axis slice, smoothed over 8 mm;
+/// their median in the plane is the centre line of the heart.
+Vec3 motion_centre(const CineExamination& exam)
+{
+  std::vector<double> a, b;
+  const SliceGeometry& g0 = exam.short_axis.front().geometry;
+  for (const CineSlice& s : exam.short_axis)
+  {
+    const SliceGeometry& g = s.geometry;
+    const auto sd = smoothed(g.size, temporal_sd(s), 8 / g.spacing[0]);
+    const auto k = std::distance(sd.begin(), std::max_element(sd.begin(), sd.end()));
+    const Vec3 x = g.point(k % g.size[0], k / g.size[0]);
+    a.push_back(dot(x - g0.origin, g0.row));
+    b.push_back(dot(x - g0.origin, g0.column));
+  }
+  const auto median = [](std::vector<double> v)
+  {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  return g0.origin + median(a) * g0.row + median(b) * g0.column;
+}
+
+/// Pixel (i, j) of a slice within the region of interest around the line.
+bool in_roi(const SliceGeometry& g, const Vec3& centre, const Vec3& axis, int i, int j)
+{
+  const Vec3 d = g.point(i, j) - centre;
+  return norm(d - dot(d, axis) * axis) < roi_radius_mm;
+}
+
+double gaussian(double x, double mean, double sd)
+{
+  const double t = (x - mean) / sd;
+  return std::exp(-0.5 * t * t) / sd;
+}
+
+/// A three-class Gaussian mixture of the intensities near the heart, by ITK's
+/// expectation-maximisation estimator, started from the 20/50/90 % quantiles.
+IntensityMixture fit_mixture(const CineExamination& exam, const Vec3& centre)
+{
+  using Measurement = itk::Vector<double, 1>;
+  using Sample = itk::Statistics::ListSample<Measurement>;
+  auto sample = Sample::New();
+  sample->SetMeasurementVectorSize(1);
+  std::vector<double> values;
+  for (const CineSlice& s : exam.short_axis)
+    for (int p = 0; p < s.phases(); p += 4)
+      for (int j = 0; j < s.geometry.size[1]; j += 2)
+        for (int i = 0; i < s.geometry.size[0]; i += 2)
+          if (in_roi(s.geometry, centre, exam.short_axis_normal, i, j))
+            values.push_back(s.value(p, i, j));
+  for (double v : values)
+    sample->PushBack(Measurement(v));
+  std::vector<double> sorted = values;
+  std::sort(sorted.begin(), sorted.end());
+  const double spread = sorted[sorted.size() * 9 / 10] - sorted[sorted.size() / 10];
+
+  using Component = itk::Statistics::GaussianMixtureModelComponent<Sample>;
+  auto estimator = itk::Statistics::ExpectationMaximizationMixtureModelEstimator<Sample>::New();
+  estimator->SetSample(sample);
+  estimator->SetMaximumIteration(300);
+  itk::Array<double> proportions(3);
+  proportions.Fill(1.0 / 3);
+  estimator->SetInitialProportions(proportions);
+  std::vector<Component::Pointer> components;
+  for (double q : {0.2, 0.5, 0.9})
+  {
+    itk::Array<double> parameters(2);
+    parameters[0] = sorted[static_cast<std::size_t>(q * (sorted.size() - 1))];
+    parameters[1] = std::pow(spread / 6, 2);
+    components.push_back(Component::New());
+    components.back()->SetSample(sample);
+    components.back()->SetParameters(parameters);
+    estimator->AddComponent(components.back());
+  }
+  estimator->Update();
+  IntensityMixture m;
+  for (int k = 0; k < 3; ++k)
+  {
+    const auto parameters = components[k]->GetFullParameters();
+    m.mean[k] = parameters[0];
+    m.sd[k] = std::sqrt(parameters[1]);
+    m.weight[k] = estimator->GetProportions()[k];
+  }
+  std::array<int, 3> order{0, 1, 2};
+  std::sort(order.begin(), order.end(), [&m](int a, int b) { return m.mean[a] < m.mean[b]; });
+  IntensityMixture sorted_m = m;
+  for (int k = 0; k < 3; ++k)
+    sorted_m.mean[k] = m.mean[order[k]], sorted_m.sd[k] = m.sd[order[k]],
+    sorted_m.weight[k] = m.weight[order[k]];
+  m = sorted_m;
+  // Blood where the bright class is the more probable of the upper two.
+  double lo = m.mean[1], hi = m.mean[2];
+  const auto excess = [&m](double x)
+  { return m.weight[2] * gaussian(x, m.mean[2], m.sd[2]) - m.weight[1] * gaussian(x, m.mean[1], m.sd[1]); };
+  for (int it = 0; it < 60; ++it)
+  {
+    const double mid = 0.5 * (lo + hi);
+    (excess(mid) > 0 ? hi : lo) = mid;
+  }
+  m.blood_threshold = 0.5 * (lo + hi);
+  return m;
+}
+
+/// A connected bright region of one image.
+struct Region
+{
+  std::vector<int> pixels;
+  double area_mm2 = 0, elongation = 0, motion = 0;
+  Vec3 centroid;
+};
+
+std::vector<Region> bright_regions(const CineSlice& s, int phase, const std::vector<float>& motion,
+                                   double threshold, const Vec3& centre, const Vec3& axis)
+{
+  const SliceGeometry& g = s.geometry;
+  std::vector<unsigned char> mask(s.frames[phase].size(), 0);
+  for (int j = 0; j < g.size[1]; ++j)
+    for (int i = 0; i < g.size[0]; ++i)
+      mask[i + j * g.size[0]]
+          = s.value(phase, i, j) > threshold && in_roi(g, centre, axis, i, j);
+  // An opening cuts the thin bridges between pools (valves, trabeculae).
+  using Ball = itk::BinaryBallStructuringElement<unsigned char, 2>;
+  Ball ball;
+  ball.SetRadius(1);
+  ball.CreateStructuringElement();
+  auto opening = itk::BinaryMorphologicalOpeningImageFilter<MaskImage, MaskImage, Ball>::New();
+  opening->SetInput(make<MaskImage>(g.size, mask));
+  opening->SetKernel(ball);
+  opening->SetForegroundValue(1);
+  auto components = itk::ConnectedComponentImageFilter<MaskImage, LabelImage>::New();
+  components->SetInput(opening->GetOutput());
+  components->Update();
+  const auto labels = pixels<unsigned int>(*components->GetOutput());
+  const unsigned int count = components->GetObjectCount();
+  std::vector<Region> regions(count);
+  for (std::size_t k = 0; k < labels.size(); ++k)
+    if (labels[k] > 0)
+      regions[labels[k] - 1].pixels.push_back(static_cast<int>(k));
+  std::vector<Region> kept;
+  for (Region& r : regions)
+  {
+    r.area_mm2 = r.pixels.size() * g.pixel_area();
+    if (r.area_mm2 < min_pool_mm2)
+      continue;
+    double si = 0, sj = 0, sii = 0, sjj = 0, sij = 0;
+    for (int k : r.pixels)
+    {
+      const double i = k % g.size[0], j = k / g.size[0];
+      si += i, sj += j, sii += i * i, sjj += j * j, sij += i * j;
+      r.motion += motion[k];
+    }
+    const double n = r.pixels.size();
+    si /= n, sj /= n;
+    const double cii = sii / n - si * si, cjj = sjj / n - sj * sj, cij = sij / n - si * sj;
+    const double mean = 0.5 * (cii + cjj), dev = std::sqrt(0.25 * (cii - cjj) * (cii - cjj) + cij * cij);
+    r.elongation = std::sqrt((mean + dev) / std::max(mean - dev, 1e-12));
+    r.motion /= n;
+    r.centroid = g.point(si, sj);
+    kept.push_back(std::move(r));
+  }
+  return kept;
+}
+
+double in_plane_distance(const Vec3& a, const Vec3& b, const Vec3& axis)
+{
+  const Vec3 d = a - b;
+  return norm(d - dot(d, axis) * axis);
+}
+
+/// The smallest distance (mm) between pixels of two regions of a slice.
+double gap_mm(const SliceGeometry& g, const std::vector<int>& a, const std::vector<int>& b)
+{
+  double gap2 = std::numeric_limits<double>::max();
+  for (int p : a)
+    for (int q : b)
+    {
+      const double di = (p % g.size[0] - q % g.size[0]) * g.spacing[0];
+      const double dj = (p / g.size[0] - q / g.size[0]) * g.spacing[1];
+      gap2 = std::min(gap2, di * di + dj * dj);
+    }
+  return std::sqrt(gap2);
+}
+
+/// The pixels of the convex hull of a region: the endocardial contour as an
+/// analyst draws it, around the papillary muscles and trabeculae.
+std::vector<int> convex_hull(const SliceGeometry& g, const std::vector<int>& region)
+{
+  using Point = std::array<long, 2>;
+  std::vector<Point> points;
+  for (int k : region)
+    points.push_back({k % g.size[0], k / g.size[0]});
+  std::sort(points.begin(), points.end());
+  const auto turn = [](const Point& o, const Point& a, const Point& b)
+  { return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]); };
+  // Andrew's monotone chain: lower then upper hull, counter-clockwise.
+  std::vector<Point> hull(2 * points.size());
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    while (n >= 2 && turn(hull[n - 2], hull[n - 1], points[i]) <= 0)
+      --n;
+    hull[n++] = points[i];
+  }
+  for (std::size_t i = points.size() - 1, lower = n + 1; i-- > 0;)
+  {
+    while (n >= lower && turn(hull[n - 2], hull[n - 1], points[i]) <= 0)
+      --n;
+    hull[n++] = points[i];
+  }
+  hull.resize(n - 1);
+  std::vector<int> inside;
+  const auto [lo, hi] = std::minmax_element(region.begin(), region.end());
+  for (long j = *lo / g.size[0]; j <= *hi / g.size[0]; ++j)
+    for (long i = 0; i < g.size[0]; ++i)
+    {
+      bool in = true;
+      for (std::size_t e = 0; e < hull.size() && in; ++e)
+        in = turn(hull[e], hull[(e + 1) % hull.size()], {i, j}) >= 0;
+      if (in)
+        inside.push_back(static_cast<int>(i + j * g.size[0]));
+    }
+  return inside;
+}
+
+SlicePools segment_slice(const CineSlice& s, const IntensityMixture& mixture, const Vec3& centre,
+                         const Vec3& axis)
+{
+  const SliceGeometry& g = s.geometry;
+  const std::vector<float> motion = temporal_sd(s);
+  SlicePools pools;
+  // The LV seed: the centre line, then the LV of the phase before.
+  Vec3 seed = centre + dot(g.origin - centre, axis) * axis;
+  for (int p = 0; p < s.phases(); ++p)
+  {
+    std::vector<std::uint8_t> labels(s.frames[p].size(), no_pool);
+    const auto regions = bright_regions(s, p, motion, mixture.blood_threshold, centre, axis);
+    const Region* lv = nullptr;
+    double best = 25; // mm: the LV lies on the centre line
+    for (const Region& r : regions)
+    {
+      const double d = in_plane_distance(r.centroid, seed, axis);
+      if (r.area_mm2 < max_lv_mm2 && r.elongation < max_lv_elongation && d < best)
+        lv = &r, best = d;
+    }
+    double lv_area = 0, rv_area = 0;
+    if (lv)
+    {
+      for (int k : convex_hull(g, lv->pixels))
+        labels[k] = lv_pool;
+      lv_area = std::count(labels.begin(), labels.end(), lv_pool) * g.pixel_area();
+      seed = lv->centroid;
+      // The RV: the most moving bright region across the septum from the LV.
+      const Region* rv = nullptr;
+      double score = 0;
+      for (const Region& r : regions)
+      {
+        if (&r == lv || gap_mm(g, r.pixels, lv->pixels) > max_septum_mm)
+          continue;
+        if (r.motion * r.area_mm2 > score)
+          rv = &r, score = r.motion * r.area_mm2;
+      }
+      if (rv)
+      {
+        for (int k : rv->pixels)
+          labels[k] = rv_pool;
+        rv_area = rv->area_mm2;
+      }
+    }
+    pools.labels.push_back(std::move(labels));
+    pools.lv_area_mm2.push_back(lv_area);
+    pools.rv_area_mm2.push_back(rv_area);
+  }
+  return pools;
+}
+} // namespace
+
+LongAxisPool long_axis_lv_pool(const CineSlice& slice, const BloodPools& pools, int phase)
+{
+  const SliceGeometry& g = slice.geometry;
+  const auto regions = bright_regions(slice, phase, temporal_sd(slice),
+                                      pools.mixture.blood_threshold, pools.centre, pools.axis);
+  // The LV: the region with the most pixels near the centre line.
+  const Region* lv = nullptr;
+  std::size_t best = 0;
+  for (const Region& r : regions)
+  {
+    std::size_t hits = 0;
+    for (int k : r.pixels)
+    {
+      const Vec3 x = g.point(k % g.size[0], k / g.size[0]);
+      hits += in_plane_distance(x, pools.centre, pools.axis) < axis_band_mm;
+    }
+    if (hits > best)
+      lv = &r, best = hits;
+  }
+  LongAxisPool pool;
+  if (!lv)
+    return pool;
+  pool.pixels = lv->pixels;
+  pool.lowest = std::numeric_limits<double>::max();
+  pool.highest = std::numeric_limits<double>::lowest();
+  for (int k : lv->pixels)
+  {
+    const double h = dot(g.point(k % g.size[0], k / g.size[0]) - pools.centre, pools.axis);
+    pool.lowest = std::min(pool.lowest, h), pool.highest = std::max(pool.highest, h);
+  }
+  return pool;
+}
+
+BloodPools segment_blood_pools(const CineExamination& exam)
+{
+  BloodPools pools;
+  pools.axis = exam.short_axis_normal;
+  pools.centre = motion_centre(exam);
+  pools.mixture = fit_mixture(exam, pools.centre);
+  const IntensityMixture& m = pools.mixture;
+  spdlog::info("intensity classes: {:.0f} +- {:.0f} ({:.0f} %), {:.0f} +- {:.0f} ({:.0f} %), "
+               "{:.0f} +- {:.0f} ({:.0f} %); blood above {:.0f}",
+               m.mean[0], m.sd[0], 100 * m.weight[0], m.mean[1], m.sd[1], 100 * m.weight[1],
+               m.mean[2], m.sd[2], 100 * m.weight[2], m.blood_threshold);
+  for (const CineSlice& s : exam.short_axis)
+    pools.short_axis.push_back(segment_slice(s, m, pools.centre, pools.axis));
+  // The LV centre line: through the area-weighted centroid of the first
+  // phase's LV pools.
+  Vec3 sum{0, 0, 0};
+  double area = 0;
+  for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
+  {
+    const SliceGeometry& g = exam.short_axis[k].geometry;
+    const auto& labels = pools.short_axis[k].labels.front();
+    for (std::size_t q = 0; q < labels.size(); ++q)
+      if (labels[q] == lv_pool)
+        sum = sum + g.point(q % g.size[0], q / g.size[0]), area += 1;
+  }
+  if (area == 0)
+    throw InputError("no LV blood pool found on any short-axis slice");
+  pools.centre = (1 / area) * sum;
+  return pools;
+}
+} // namespace heart

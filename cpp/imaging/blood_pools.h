@@ -1,0 +1,49 @@
+#pragma once
+// The LV and RV blood pools of every phase of the short-axis stack (paper
+// section 4.1): bright blood against darker myocardium, told apart by a
+// Gaussian mixture of intensities; the heart found by its motion over the
+// cycle; each pool a connected region, the LV the one on the moving centre
+// line, the RV the largest moving region beside it.
+#include "imaging/cine_examination.h"
+#include <cstdint>
+#include <vector>
+
+namespace heart
+{
+enum PoolLabel : std::uint8_t { no_pool = 0, lv_pool = 1, rv_pool = 2 };
+
+/// The three intensity classes (dark background and lung, myocardium and
+/// other tissue, blood) and the intensity above which a pixel is blood.
+struct IntensityMixture
+{
+  std::array<double, 3> mean, sd, weight;
+  double blood_threshold;
+};
+
+struct SlicePools
+{
+  std::vector<std::vector<std::uint8_t>> labels; ///< per phase, PoolLabel per pixel
+  std::vector<double> lv_area_mm2, rv_area_mm2;  ///< per phase
+};
+
+struct BloodPools
+{
+  IntensityMixture mixture;
+  /// The LV centre line: a point (the centroid of the first phase's LV
+  /// pools) and the stack's normal.
+  Vec3 centre, axis;
+  std::vector<SlicePools> short_axis; ///< as exam.short_axis
+};
+
+BloodPools segment_blood_pools(const CineExamination& exam);
+
+/// The extent of the LV blood pool along the centre line on a long-axis
+/// slice: the heights (mm along `pools.axis`) of its lowest and highest
+/// pixels, and its pixels. Empty when the slice does not cross the LV.
+struct LongAxisPool
+{
+  double lowest = 0, highest = 0;
+  std::vector<int> pixels;
+};
+LongAxisPool long_axis_lv_pool(const CineSlice& slice, const BloodPools& pools, int phase);
+} // namespace heart

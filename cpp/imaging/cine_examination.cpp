@@ -1,0 +1,214 @@
+#include "imaging/cine_examination.h"
+#include "io/errors.h"
+
+#include <gdcmTrace.h>
+#include <itkGDCMImageIO.h>
+#include <itkImage.h>
+#include <itkImageFileReader.h>
+#include <itkMetaDataObject.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <map>
+#include <sstream>
+#include <spdlog/spdlog.h>
+
+namespace heart
+{
+namespace
+{
+/// One DICOM file: its geometry, phase and pixels.
+struct DicomImage
+{
+  std::filesystem::path file;
+  std::string description;
+  SliceGeometry geometry;
+  double trigger_ms;
+  std::vector<float> pixels;
+};
+
+std::string tag(const itk::MetaDataDictionary& dictionary, const std::string& key)
+{
+  std::string value;
+  itk::ExposeMetaData<std::string>(dictionary, key, value);
+  return value;
+}
+
+/// The backslash-separated numbers of a DICOM tag; InputError unless there
+/// are `count` of them.
+std::vector<double> numbers(const itk::MetaDataDictionary& dictionary, const std::string& key,
+                            const std::string& name, std::size_t count,
+                            const std::filesystem::path& file)
+{
+  std::string text = tag(dictionary, key);
+  std::replace(text.begin(), text.end(), '\\', ' ');
+  std::istringstream in(text);
+  std::vector<double> values;
+  for (double v; in >> v;)
+    values.push_back(v);
+  if (values.size() != count || !std::all_of(values.begin(), values.end(),
+                                             [](double v) { return std::isfinite(v); }))
+    throw InputError(fmt::format("DICOM file '{}': {} ({}) is missing or not {} numbers",
+                                 file.string(), name, key, count));
+  return values;
+}
+
+DicomImage read_image(const std::filesystem::path& file)
+{
+  using Image = itk::Image<float, 2>;
+  auto io = itk::GDCMImageIO::New();
+  auto reader = itk::ImageFileReader<Image>::New();
+  reader->SetImageIO(io);
+  reader->SetFileName(file.string());
+  try
+  {
+    reader->Update();
+  }
+  catch (const itk::ExceptionObject& e)
+  {
+    throw InputError(
+        fmt::format("cannot read DICOM file '{}': {}", file.string(), e.GetDescription()));
+  }
+  const itk::MetaDataDictionary& d = io->GetMetaDataDictionary();
+  DicomImage image;
+  image.file = file;
+  image.description = tag(d, "0008|103e");
+  const auto position = numbers(d, "0020|0032", "ImagePositionPatient", 3, file);
+  const auto orientation = numbers(d, "0020|0037", "ImageOrientationPatient", 6, file);
+  const auto spacing = numbers(d, "0028|0030", "PixelSpacing", 2, file);
+  SliceGeometry& g = image.geometry;
+  g.origin = {position[0], position[1], position[2]};
+  g.row = normalised({orientation[0], orientation[1], orientation[2]});
+  g.column = normalised({orientation[3], orientation[4], orientation[5]});
+  g.normal = normalised(cross(g.row, g.column));
+  // PixelSpacing is (between rows, between columns).
+  g.spacing = {spacing[1], spacing[0]};
+  const Image::SizeType size = reader->GetOutput()->GetLargestPossibleRegion().GetSize();
+  g.size = {static_cast<int>(size[0]), static_cast<int>(size[1])};
+  g.thickness = numbers(d, "0018|0050", "SliceThickness", 1, file)[0];
+  image.trigger_ms = numbers(d, "0018|1060", "TriggerTime", 1, file)[0];
+  const float* begin = reader->GetOutput()->GetBufferPointer();
+  image.pixels.assign(begin, begin + size[0] * size[1]);
+  return image;
+}
+
+/// The slice a file belongs to: its plane (position and orientation), to
+/// 0.01 mm and 1e-4.
+std::string slice_key(const SliceGeometry& g)
+{
+  return fmt::format("{:.2f} {:.2f} {:.2f} {:.4f} {:.4f} {:.4f} {:.4f} {:.4f} {:.4f}",
+                     g.origin[0], g.origin[1], g.origin[2], g.row[0], g.row[1], g.row[2],
+                     g.column[0], g.column[1], g.column[2]);
+}
+
+CineSlice make_slice(std::vector<DicomImage>& images)
+{
+  std::sort(images.begin(), images.end(),
+            [](const DicomImage& a, const DicomImage& b) { return a.trigger_ms < b.trigger_ms; });
+  CineSlice slice;
+  slice.source = images.front().file.parent_path().string();
+  slice.description = images.front().description;
+  slice.geometry = images.front().geometry;
+  if (images.size() < 2)
+    throw InputError(fmt::format("DICOM slice in '{}' has one phase only: not a cine series",
+                                 slice.source));
+  for (std::size_t p = 0; p < images.size(); ++p)
+  {
+    if (p > 0 && images[p].trigger_ms == images[p - 1].trigger_ms)
+      throw InputError(fmt::format("DICOM files '{}' and '{}' are the same slice at the same "
+                                   "TriggerTime {} ms",
+                                   images[p - 1].file.string(), images[p].file.string(),
+                                   images[p].trigger_ms));
+    if (images[p].geometry.size != slice.geometry.size)
+      throw InputError(fmt::format("DICOM file '{}' has another image size than its slice",
+                                   images[p].file.string()));
+    slice.trigger_ms.push_back(images[p].trigger_ms);
+    slice.frames.push_back(std::move(images[p].pixels));
+  }
+  return slice;
+}
+} // namespace
+
+CineExamination read_cine_dicom(const std::filesystem::path& folder)
+{
+  if (!std::filesystem::is_directory(folder))
+    throw InputError(fmt::format("DICOM folder '{}' does not exist", folder.string()));
+  gdcm::Trace::WarningOff(); // anonymised files carry private tags GDCM warns about
+
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder))
+    if (entry.is_regular_file())
+      files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  auto probe = itk::GDCMImageIO::New();
+  std::map<std::string, std::vector<DicomImage>> by_slice;
+  for (const auto& file : files)
+  {
+    // A file named .dcm that GDCM does not recognise is corrupt; other files
+    // (notes, DICOMDIR indexes) are not images.
+    const bool named_dicom = file.extension() == ".dcm" || file.extension() == ".DCM";
+    if (!probe->CanReadFile(file.c_str()))
+    {
+      if (named_dicom)
+        throw InputError(fmt::format("'{}' is not a readable DICOM file", file.string()));
+      continue;
+    }
+    DicomImage image = read_image(file);
+    by_slice[slice_key(image.geometry)].push_back(std::move(image));
+  }
+  if (by_slice.empty())
+    throw InputError(fmt::format("no DICOM image under '{}'", folder.string()));
+
+  std::vector<CineSlice> slices;
+  for (auto& [key, images] : by_slice)
+    slices.push_back(make_slice(images));
+  for (const CineSlice& s : slices)
+    if (s.phases() != slices.front().phases())
+      throw InputError(fmt::format("DICOM slice in '{}' has {} phases, the slice in '{}' {}",
+                                   s.source, s.phases(), slices.front().source,
+                                   slices.front().phases()));
+
+  // The short-axis stack: the largest set of parallel slices (normals within
+  // 5 degrees).
+  const double parallel = std::cos(5 * M_PI / 180);
+  std::size_t best = 0, best_count = 0;
+  for (std::size_t a = 0; a < slices.size(); ++a)
+  {
+    std::size_t count = 0;
+    for (const CineSlice& s : slices)
+      count += std::abs(dot(s.geometry.normal, slices[a].geometry.normal)) > parallel;
+    if (count > best_count)
+      best = a, best_count = count;
+  }
+  CineExamination exam;
+  exam.short_axis_normal = slices[best].geometry.normal;
+  // A long-axis plane contains the short-axis normal: within 30 degrees.
+  const double across = std::sin(30 * M_PI / 180);
+  for (CineSlice& s : slices)
+  {
+    const double c = std::abs(dot(s.geometry.normal, exam.short_axis_normal));
+    if (c > parallel)
+      exam.short_axis.push_back(std::move(s));
+    else if (c < across)
+      exam.long_axis.push_back(std::move(s));
+    else
+      throw InputError(fmt::format(
+          "DICOM slice in '{}' ({}) is at {:.0f} degrees to the short-axis stack: neither a "
+          "short- nor a long-axis slice",
+          s.source, s.description, std::acos(c) * 180 / M_PI));
+  }
+  if (exam.short_axis.size() < 2)
+    throw InputError(fmt::format("DICOM folder '{}' has no short-axis stack (fewer than two "
+                                 "parallel slices)",
+                                 folder.string()));
+  const Vec3 n = exam.short_axis_normal;
+  std::sort(exam.short_axis.begin(), exam.short_axis.end(),
+            [&n](const CineSlice& a, const CineSlice& b)
+            { return dot(a.geometry.origin, n) < dot(b.geometry.origin, n); });
+  spdlog::info("read {} files under {}: {} short-axis and {} long-axis slices, {} phases",
+               files.size(), folder.string(), exam.short_axis.size(), exam.long_axis.size(),
+               exam.phases());
+  return exam;
+}
+} // namespace heart

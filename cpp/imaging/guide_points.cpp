@@ -1,0 +1,46 @@
+#include "imaging/guide_points.h"
+#include "io/errors.h"
+
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace heart
+{
+GuidePoints read_guide_points(const std::filesystem::path& folder, int frame)
+{
+  const std::filesystem::path file = folder / fmt::format("GPFile_{:03d}.txt", frame);
+  std::ifstream in(file);
+  if (!in)
+    throw InputError(fmt::format("cannot open the reference contour file '{}'", file.string()));
+  // The RV endocardium is drawn as free wall and septum.
+  const std::map<std::string, HeartSurface> surfaces = {
+      {"LV_ENDOCARDIAL", HeartSurface::lv_endocardium},
+      {"LV_EPICARDIAL", HeartSurface::lv_epicardium},
+      {"RV_FREEWALL", HeartSurface::rv_endocardium},
+      {"RV_SEPTUM", HeartSurface::rv_endocardium},
+      {"RV_EPICARDIAL", HeartSurface::rv_epicardium}};
+  GuidePoints points;
+  std::string line;
+  std::getline(in, line); // header
+  for (int number = 2; std::getline(in, line); ++number)
+  {
+    if (line.find_first_not_of(" \t\r") == std::string::npos)
+      continue;
+    std::istringstream fields(line);
+    Vec3 x;
+    std::string type;
+    if (!(fields >> x[0] >> x[1] >> x[2] >> type))
+      throw InputError(fmt::format("'{}' line {}: expected x y z and a contour type",
+                                   file.string(), number));
+    // SAX_ and LAX_ contours of the same surface count alike.
+    const auto underscore = type.find('_');
+    const std::string kind = underscore == std::string::npos ? type : type.substr(underscore + 1);
+    if (const auto s = surfaces.find(kind);
+        s != surfaces.end() && (type.starts_with("SAX_") || type.starts_with("LAX_")))
+      points.surface[static_cast<int>(s->second)].push_back(x);
+  }
+  return points;
+}
+} // namespace heart

@@ -1,0 +1,24 @@
+#pragma once
+// An analyst's contour points of one frame (GPFile_NNN.txt: x, y, z in
+// patient coordinates (mm), contour type, slice id, weight, time frame), the
+// reference the fit is measured against.
+#include "geometry/heart_surfaces.h"
+#include "geometry/vec3.h"
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace heart
+{
+struct GuidePoints
+{
+  /// Per HeartSurface: the points of its contours (short and long axis).
+  std::array<std::vector<Vec3>, 4> surface;
+};
+
+/// Reads the frame's file `GPFile_NNN.txt` (NNN = frame, three digits) in
+/// `folder`. Valve, insertion and apex points are not contours and are left
+/// out. A missing or malformed file is an InputError naming it and the line.
+GuidePoints read_guide_points(const std::filesystem::path& folder, int frame);
+} // namespace heart

@@ -1,0 +1,118 @@
+#include "imaging/heart_placement.h"
+#include "io/errors.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <spdlog/spdlog.h>
+
+namespace heart
+{
+namespace
+{
+/// Area-weighted centroid of the pixels with `label` in one image.
+Vec3 centroid(const SliceGeometry& g, const std::vector<std::uint8_t>& labels, PoolLabel label)
+{
+  double si = 0, sj = 0, n = 0;
+  for (std::size_t k = 0; k < labels.size(); ++k)
+    if (labels[k] == label)
+      si += k % g.size[0], sj += k / g.size[0], n += 1;
+  return g.point(si / n, sj / n);
+}
+
+struct Section
+{
+  double height, area; // along the axis (mm), mm^2
+};
+
+/// r^2 of the least-squares fit of pi r^2 (1 - ((h - h0) / c)^2) to the
+/// sections, and the RMS misfit.
+std::pair<double, double> fit_radius(const std::vector<Section>& sections, double h0, double c)
+{
+  double sff = 0, sfa = 0;
+  const auto profile = [&](double h) { return M_PI * std::max(0.0, 1 - std::pow((h - h0) / c, 2)); };
+  for (const Section& s : sections)
+    sff += profile(s.height) * profile(s.height), sfa += profile(s.height) * s.area;
+  const double r2 = sfa / sff;
+  double misfit = 0;
+  for (const Section& s : sections)
+    misfit += std::pow(r2 * profile(s.height) - s.area, 2);
+  return {std::sqrt(r2), std::sqrt(misfit / sections.size())};
+}
+} // namespace
+
+HeartPlacement place_heart(const CineExamination& exam, const BloodPools& pools, int phase,
+                           const GenericCavity& generic)
+{
+  const Vec3 n = exam.short_axis_normal;
+  std::vector<Section> sections;
+  Vec3 lv_sum{0, 0, 0}, rv_sum{0, 0, 0};
+  double lv_weight = 0;
+  for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
+  {
+    const SliceGeometry& g = exam.short_axis[k].geometry;
+    const SlicePools& p = pools.short_axis[k];
+    const double lv = p.lv_area_mm2[phase], rv = p.rv_area_mm2[phase];
+    if (lv == 0)
+      continue;
+    sections.push_back({dot(g.origin, n), lv});
+    const Vec3 c_lv = centroid(g, p.labels[phase], lv_pool);
+    lv_sum = lv_sum + lv * c_lv;
+    lv_weight += lv;
+    if (rv > 0)
+      rv_sum = rv_sum + rv * (centroid(g, p.labels[phase], rv_pool) - c_lv);
+  }
+  if (sections.size() < 3)
+    throw InputError(fmt::format("the LV blood pool is found on {} short-axis slices at phase "
+                                 "{}; placing the heart needs three",
+                                 sections.size(), phase));
+  Vec3 rv_direction = rv_sum - dot(rv_sum, n) * n;
+  if (norm(rv_direction) == 0)
+    throw InputError("no RV blood pool found beside the LV: the heart cannot be oriented");
+  rv_direction = normalised(rv_direction);
+
+  // The apex: the lowest point of the LV pool on the long-axis slices
+  // (their median); the base: half a slice spacing above the most basal
+  // short-axis slice with an LV pool. Heights along the stack's normal.
+  std::vector<double> apex;
+  for (const CineSlice& slice : exam.long_axis)
+    if (const LongAxisPool pool = long_axis_lv_pool(slice, pools, phase); !pool.pixels.empty())
+      apex.push_back(dot(pools.centre, n) + pool.lowest);
+  if (apex.empty())
+    throw InputError("no long-axis slice crosses the LV blood pool: the apex cannot be placed");
+  std::nth_element(apex.begin(), apex.begin() + apex.size() / 2, apex.end());
+  const double apex_h = apex[apex.size() / 2];
+  const auto [lowest, highest] = std::minmax_element(
+      sections.begin(), sections.end(),
+      [](const Section& a, const Section& b) { return a.height < b.height; });
+  const double spacing = (highest->height - lowest->height) / (sections.size() - 1);
+  // The apex lies below the stack's sections or above them.
+  const bool apex_below = apex_h < lowest->height;
+  const Vec3 axis = apex_below ? n : -1.0 * n;
+  const double base_h = apex_below ? highest->height + spacing / 2 : lowest->height - spacing / 2;
+  const double length = std::abs(base_h - apex_h);
+  const double s_long = length / (generic.base_z + generic.half_length);
+  const double centre_h = apex_h + (apex_below ? 1 : -1) * generic.half_length * s_long;
+  const auto [radius, rms] = fit_radius(sections, centre_h, generic.half_length * s_long);
+
+  const Vec3 mean_lv = (1 / lv_weight) * lv_sum;
+  HeartPlacement placement;
+  placement.long_axis = axis;
+  placement.centre = mean_lv + (centre_h - dot(mean_lv, n)) * n;
+  placement.rv_direction = rv_direction;
+  placement.radius = radius;
+  placement.half_length = generic.half_length * s_long;
+  placement.area_rms_mm2 = rms;
+
+  const Vec3 ex = rv_direction, ez = axis, ey = cross(ez, ex);
+  const double s_radial = radius / generic.radius;
+  for (int i = 0; i < 3; ++i)
+    placement.map.matrix[i] = {s_radial * ex[i], s_radial * ey[i], s_long * ez[i]};
+  placement.map.offset = placement.centre;
+  spdlog::info("placement: LV cavity {:.1f} mm long, radius {:.1f} mm (section areas fitted "
+               "to {:.0f} mm^2 RMS); scales {:.3f} radial, {:.3f} long",
+               length, radius, rms, s_radial, s_long);
+  return placement;
+}
+} // namespace heart

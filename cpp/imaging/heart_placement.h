@@ -1,0 +1,39 @@
+#pragma once
+// The affine map that places, orients and scales the generic heart in the
+// patient's images (paper section 4.2), from the end-diastolic blood pools
+// of the short-axis stack:
+// - the long axis is the stack's normal, through the LV pools' centroid;
+// - the apex is the lowest point of the LV pool on the long-axis slices, the
+//   base half a slice spacing above the most basal short-axis LV pool;
+// - the radius is that of the ellipsoid whose sections best fit the pools'
+//   areas, A(h) = pi r^2 (1 - ((h - h0) / c)^2);
+// - the generic +x (towards the RV) turns to the RV pools' side.
+#include "geometry/affine_map.h"
+#include "imaging/blood_pools.h"
+
+namespace heart
+{
+/// What the generic LV cavity is: an ellipsoid of revolution about z centred
+/// at the origin, cut at z = base_z (mm).
+struct GenericCavity
+{
+  double radius, half_length, base_z;
+};
+
+struct HeartPlacement
+{
+  AffineMap map; ///< generic (mm) to patient (mm)
+  /// The fitted patient LV cavity: centre on the axis, unit long axis (apex to
+  /// base), unit direction towards the RV, radius and long semi-axis (mm).
+  Vec3 centre, long_axis, rv_direction;
+  double radius, half_length;
+  /// RMS misfit (mm^2) of the ellipsoid's section areas to the pools'.
+  double area_rms_mm2;
+};
+
+/// The placement from the pools of `phase` (the end-diastolic one). An
+/// InputError when fewer than three short-axis slices show an LV pool, none an
+/// RV pool, or no long-axis slice the LV.
+HeartPlacement place_heart(const CineExamination& exam, const BloodPools& pools, int phase,
+                           const GenericCavity& generic);
+} // namespace heart

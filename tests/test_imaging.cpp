@@ -1,0 +1,161 @@
+// The images: pixel geometry, and the reading and segmentation of the shared
+// cine examination against its README and its analyst's contours (skipped
+// where the data is absent).
+#include "geometry/affine_map.h"
+#include "geometry/surface_triangles.h"
+#include "imaging/blood_pools.h"
+#include "imaging/cine_examination.h"
+#include "imaging/guide_points.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <gtest/gtest.h>
+
+using namespace heart;
+
+namespace
+{
+const std::filesystem::path data = HEART_TEST_DATA "/cine-patient1";
+const std::filesystem::path dicom = data / "dicoms" / "patient1";
+const std::filesystem::path contours = data / "guidepoints" / "default" / "patient1";
+
+#define REQUIRE_DATA()                                                                             \
+  if (!std::filesystem::is_directory(dicom))                                                      \
+  GTEST_SKIP() << "no cine examination at " << dicom << " (set HEART_TEST_DATA when configuring)"
+
+/// Area (mm^2) of the contour through the points of a slice, ordered by
+/// angle about their centroid (a star-shaped closed contour).
+double contour_area(const SliceGeometry& g, const std::vector<Vec3>& points)
+{
+  Vec3 c{0, 0, 0};
+  for (const Vec3& p : points)
+    c = c + (1.0 / points.size()) * p;
+  std::vector<std::array<double, 3>> polar;
+  for (const Vec3& p : points)
+  {
+    const double u = dot(p - c, g.row), w = dot(p - c, g.column);
+    polar.push_back({std::atan2(w, u), u, w});
+  }
+  std::sort(polar.begin(), polar.end());
+  double area = 0;
+  for (std::size_t k = 0; k < polar.size(); ++k)
+  {
+    const auto& p = polar[k];
+    const auto& q = polar[(k + 1) % polar.size()];
+    area += p[1] * q[2] - q[1] * p[2];
+  }
+  return std::abs(area) / 2;
+}
+
+/// The examination, read once for the tests that use it.
+const CineExamination& examination()
+{
+  static const CineExamination exam = read_cine_dicom(dicom);
+  return exam;
+}
+} // namespace
+
+TEST(SliceGeometry, PixelOfPointInvertsPointOfPixel)
+{
+  SliceGeometry g{{10, -5, 3}, normalised({1, 1, 0}), normalised({-1, 1, 1}), {}, {1.5, 2}, {64, 32}, 6};
+  g.normal = cross(g.row, g.column);
+  const Vec3 x = g.point(12.25, 7.5) + 2.0 * g.normal;
+  const auto p = g.pixel(x);
+  EXPECT_NEAR(p[0], 12.25, 1e-12);
+  EXPECT_NEAR(p[1], 7.5, 1e-12);
+  EXPECT_NEAR(p[2], 2.0, 1e-12);
+}
+
+TEST(AffineMap, NormalIsTheInverseTransposeImage)
+{
+  // A plane through 0 spanned by a, b maps to the plane spanned by M a, M b;
+  // its normal must be orthogonal to both.
+  const AffineMap m{{{{1.2, 0.3, -0.1}, {0.0, 0.8, 0.4}, {0.2, -0.5, 1.7}}}, {3, 4, 5}};
+  const Vec3 a = normalised({1, 2, 0}), b = normalised({0, 1, 3});
+  const Vec3 n = m.normal(normalised(cross(a, b)));
+  EXPECT_NEAR(norm(n), 1, 1e-14);
+  EXPECT_NEAR(dot(n, m.linear(a)), 0, 1e-14);
+  EXPECT_NEAR(dot(n, m.linear(b)), 0, 1e-14);
+}
+
+TEST(SurfaceTriangles, DistanceToATriangleInEachVoronoiRegion)
+{
+  const std::vector<Triangle> t = {{{{0, 0, 0}, {2, 0, 0}, {0, 2, 0}}}};
+  EXPECT_NEAR(distance_to_surface({0.5, 0.5, 3}, t), 3, 1e-14);           // face
+  EXPECT_NEAR(distance_to_surface({-1, -1, 0}, t), std::sqrt(2.0), 1e-14); // vertex
+  EXPECT_NEAR(distance_to_surface({1, -2, 0}, t), 2, 1e-14);               // edge
+  EXPECT_NEAR(distance_to_surface({2, 2, 0}, t), std::sqrt(2.0), 1e-14);   // hypotenuse
+}
+
+TEST(SurfaceTriangles, PlaneSectionOfATriangle)
+{
+  const std::vector<Triangle> t = {{{{0, 0, -1}, {2, 0, 1}, {0, 2, 1}}}};
+  const auto s = plane_section(t, {0, 0, 0}, {0, 0, 1});
+  ASSERT_EQ(s.size(), 1u);
+  // The plane z = 0 halves the edges from the lowest vertex.
+  const Vec3 a = s[0][0], b = s[0][1];
+  EXPECT_NEAR(std::min(a[0], b[0]), 0, 1e-14);
+  EXPECT_NEAR(std::max(a[0], b[0]), 1, 1e-14);
+  EXPECT_NEAR(a[2], 0, 1e-14);
+  EXPECT_NEAR(norm(a - b), std::sqrt(2.0), 1e-14);
+}
+
+TEST(CineExamination, ReadsTheSharedExaminationAsItsReadmeDescribes)
+{
+  REQUIRE_DATA();
+  const CineExamination& exam = examination();
+  ASSERT_EQ(exam.short_axis.size(), 6u);
+  ASSERT_EQ(exam.long_axis.size(), 5u);
+  EXPECT_EQ(exam.phases(), 25);
+  for (const auto* slices : {&exam.short_axis, &exam.long_axis})
+    for (const CineSlice& s : *slices)
+    {
+      EXPECT_EQ(s.phases(), 25);
+      EXPECT_NEAR(s.geometry.spacing[0], 1.40625, 1e-6);
+      EXPECT_NEAR(s.geometry.spacing[1], 1.40625, 1e-6);
+      EXPECT_NEAR(s.geometry.thickness, 6, 1e-6);
+      EXPECT_EQ(s.geometry.size[0] * s.geometry.size[1], 208 * 256);
+      EXPECT_NEAR(dot(s.geometry.row, s.geometry.column), 0, 1e-4);
+      EXPECT_TRUE(std::is_sorted(s.trigger_ms.begin(), s.trigger_ms.end()));
+      // 25 phases over about 830 ms.
+      EXPECT_GT(s.trigger_ms.back(), 740);
+      EXPECT_LT(s.trigger_ms.back(), 940);
+    }
+  for (std::size_t k = 1; k < exam.short_axis.size(); ++k)
+    EXPECT_NEAR(dot(exam.short_axis[k].geometry.origin - exam.short_axis[k - 1].geometry.origin,
+                    exam.short_axis_normal),
+                17.7, 0.05);
+}
+
+TEST(BloodPools, EndDiastolicLvPoolsMatchTheAnalystsContours)
+{
+  REQUIRE_DATA();
+  const CineExamination& exam = examination();
+  const BloodPools pools = segment_blood_pools(exam);
+  const GuidePoints reference = read_guide_points(contours, 0);
+  const auto& endo = reference.surface[static_cast<int>(HeartSurface::lv_endocardium)];
+  double ours = 0, theirs = 0;
+  int compared = 0;
+  for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
+  {
+    const SliceGeometry& g = exam.short_axis[k].geometry;
+    std::vector<Vec3> on_slice;
+    for (const Vec3& x : endo)
+      if (std::abs(g.pixel(x)[2]) < 1)
+        on_slice.push_back(x);
+    const double area = pools.short_axis[k].lv_area_mm2[0];
+    if (on_slice.size() < 3)
+    {
+      // No contour above the base: no LV pool there either.
+      EXPECT_EQ(area, 0) << "short-axis slice " << k;
+      continue;
+    }
+    const double analyst = contour_area(g, on_slice);
+    EXPECT_NEAR(area, analyst, 0.12 * analyst) << "short-axis slice " << k;
+    ours += area, theirs += analyst, ++compared;
+  }
+  EXPECT_EQ(compared, 5);
+  // The summed areas are the disc-summation end-diastolic volume.
+  EXPECT_NEAR(ours, theirs, 0.06 * theirs);
+}
