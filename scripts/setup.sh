@@ -10,6 +10,7 @@ packages=(build-essential cmake pkg-config git
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   libpugixml-dev libgtest-dev python3-matplotlib python3-h5py python3-numpy time
   libopenblas0-pthread
+  libinsighttoolkit5-dev # the images: DICOM, NIfTI, segmentation
   paraview python3-paraview xvfb xauth) # pvbatch under a virtual X server: tests, pictures
 missing=()
 for p in "${packages[@]}"; do
