@@ -29,7 +29,7 @@ find_library(GMSH_LIBRARY gmsh REQUIRED)
 # displacement degree (a line "DEGREE = 1") are compiled once per degree, as
 # NAME_p1 and NAME_p2.
 set(FFCX_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter with FFCx")
-set(FORMS laplace fibres)
+set(FORMS laplace fibres deformable_model)
 set(DEGREE_FORMS cavity_volume mechanics)
 set(FORM_DIR ${CMAKE_BINARY_DIR}/forms)
 file(MAKE_DIRECTORY ${FORM_DIR})

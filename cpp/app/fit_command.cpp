@@ -1,5 +1,7 @@
 #include "app/commands.h"
+#include "fitting/deformable_fit.h"
 #include "geometry/cavity_volumes.h"
+#include "geometry/fibres.h"
 #include "geometry/generic_anatomy.h"
 #include "geometry/mapped_heart.h"
 #include "geometry/mesh_quality.h"
@@ -110,12 +112,31 @@ void run_fit(const Config& config, const std::filesystem::path& dicom,
   const QualityStatistics before = mesh_quality(*model.mesh);
   map_heart_model(model, placement.map, config.real("fibres.endo_deg"),
                   config.real("fibres.epi_deg"));
+  const auto all_surfaces = [&model]
+  {
+    std::array<std::vector<Triangle>, 4> surfaces;
+    for (HeartSurface s : heart_surfaces)
+      surfaces[static_cast<int>(s)] = surface_triangles(model, s);
+    return surfaces;
+  };
+  const std::array<std::vector<Triangle>, 4> placed = all_surfaces();
+
+  const DeformableFitOptions options = DeformableFitOptions::from_config(config);
+  nlohmann::json deformable = {{"iterations", options.iterations}};
+  if (options.iterations > 0)
+  {
+    spdlog::info("deformable model: {} iterations towards the edges of phase {}",
+                 options.iterations, end_diastole);
+    DeformableFit deform(model, options);
+    const std::vector<FitIteration> history = deform.fit(exam, end_diastole);
+    deformable["nodes_on_edges"] = {history.front().nodes_on_edges, history.back().nodes_on_edges};
+    deformable["edge_distance_mm"]
+        = {history.front().mean_edge_distance_mm, history.back().mean_edge_distance_mm};
+    compute_fibres_by_segment(model, config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
+  }
   const QualityStatistics after = mesh_quality(*model.mesh);
   const Volumes v = measure_volumes(model);
-
-  std::array<std::vector<Triangle>, 4> surfaces;
-  for (HeartSurface s : heart_surfaces)
-    surfaces[static_cast<int>(s)] = surface_triangles(model, s);
+  const std::array<std::vector<Triangle>, 4> surfaces = all_surfaces();
 
   nlohmann::json slices = nlohmann::json::array();
   for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
@@ -125,7 +146,8 @@ void run_fit(const Config& config, const std::filesystem::path& dicom,
   const IntensityMixture& m = pools.mixture;
   using units::ml;
   nlohmann::json summary = {
-      {"stage", "placement"},
+      {"stage", options.iterations > 0 ? "deformable" : "placement"},
+      {"deformable", deformable},
       {"images",
        {{"short_axis", exam.short_axis.size()},
         {"long_axis", exam.long_axis.size()},
@@ -153,18 +175,22 @@ void run_fit(const Config& config, const std::filesystem::path& dicom,
                v.lv_cavity / ml, v.rv_cavity / ml, v.myocardium / ml, after.mean, after.min);
   if (reference)
   {
-    nlohmann::json distances;
+    nlohmann::json distances, placement_distances;
     for (HeartSurface s : heart_surfaces)
     {
       const int i = static_cast<int>(s);
+      placement_distances[name(s)] = distance_json(reference->surface[i], placed[i]);
       distances[name(s)] = distance_json(reference->surface[i], surfaces[i]);
       if (distances[name(s)].contains("mean"))
-        spdlog::info("{}: {:.2f} mm mean, {:.2f} median, {:.2f} p95 from {} reference points",
+        spdlog::info("{}: {:.2f} mm mean, {:.2f} median, {:.2f} p95 from {} reference points "
+                     "({:.2f} mm mean after the placement)",
                      name(s), distances[name(s)]["mean"].get<double>(),
                      distances[name(s)]["median"].get<double>(),
-                     distances[name(s)]["p95"].get<double>(), reference->surface[i].size());
+                     distances[name(s)]["p95"].get<double>(), reference->surface[i].size(),
+                     placement_distances[name(s)]["mean"].get<double>());
     }
     summary["distance_mm"] = distances;
+    summary["placement_distance_mm"] = placement_distances;
   }
 
   {

@@ -230,6 +230,21 @@ const std::vector<ConfigKey>& config_schema()
        "preconditioned by Newton's kept factorisation) or 'lu' (a fresh factorisation, "
        "which Newton then keeps)",
        {}, {}, false, {"krylov", "lu"}},
+      {"fit.iterations", std::int64_t(40), "",
+       "iterations of the deformable model towards the image edges (0: placement only)", 0.0,
+       10000.0},
+      {"fit.stiffness_kpa", 1.0, "kPa", "Young's modulus of the deformable model", 0.0, {}, true},
+      {"fit.poisson", 0.3, "", "Poisson's ratio of the deformable model", 0.0, 0.49},
+      {"fit.edge_force_kpa_per_mm", 0.1, "kPa/mm",
+       "image force on the surfaces per mm between a surface node and its edge", 0.0, {}},
+      {"fit.inertia_kpa_per_mm2", 0.05, "kPa/mm^2",
+       "rho / dt^2 of Houbolt's scheme: how far one iteration may move", 0.0, {}, true},
+      {"fit.search_mm", 8.0, "mm", "reach of the edge search either side of a surface node",
+       0.0, {}, true},
+      {"fit.slice_reach_mm", 3.0, "mm",
+       "a surface node takes the edges of the slices within this distance of it", 0.0, {}, true},
+      {"fit.smoothing_mm", 1.5, "mm", "Gaussian smoothing of the images before the edge search",
+       0.0, {}, true},
   };
   return schema;
 }

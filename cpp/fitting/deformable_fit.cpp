@@ -1,0 +1,231 @@
+#include "fitting/deformable_fit.h"
+#include "geometry/boundary_tags.h"
+#include "imaging/slice_edges.h"
+#include "io/errors.h"
+#include "io/units.h"
+#include "mechanics/newton_solver.h"
+
+#include <deformable_model.h>
+#include <dolfinx/common/IndexMap.h>
+#include <dolfinx/fem/assembler.h>
+#include <dolfinx/fem/petsc.h>
+#include <dolfinx/fem/utils.h>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+namespace heart
+{
+using namespace dolfinx;
+
+DeformableFitOptions DeformableFitOptions::from_config(const Config& config)
+{
+  return {static_cast<int>(config.integer("fit.iterations")), config.real("fit.stiffness_kpa"),
+          config.real("fit.poisson"),        config.real("fit.edge_force_kpa_per_mm"),
+          config.real("fit.inertia_kpa_per_mm2"), config.real("fit.search_mm"),
+          config.real("fit.slice_reach_mm"), config.real("fit.smoothing_mm")};
+}
+
+namespace
+{
+std::shared_ptr<const fem::Constant<double>> constant(double value)
+{
+  return std::make_shared<const fem::Constant<double>>(value);
+}
+
+/// Signed volumes of the local cells of a mesh with node coordinates x.
+std::vector<double> signed_volumes(const mesh::Mesh& mesh, const std::vector<double>& x)
+{
+  const auto& dofmap = mesh.geometry().dofmap();
+  const std::int32_t cells = mesh.topology().index_map(3)->size_local();
+  std::vector<double> v(cells);
+  for (std::int32_t c = 0; c < cells; ++c)
+  {
+    const auto n = dofmap.links(c);
+    const auto p = [&](int k) { return Vec3{x[3 * n[k]], x[3 * n[k] + 1], x[3 * n[k] + 2]}; };
+    v[c] = dot(p(1) - p(0), cross(p(2) - p(0), p(3) - p(0))) / 6;
+  }
+  return v;
+}
+} // namespace
+
+DeformableFit::DeformableFit(HeartModel& model, const DeformableFitOptions& options)
+    : _model(model), _options(options)
+{
+  auto mesh = model.mesh;
+  _V = std::make_shared<fem::FunctionSpace>(
+      fem::create_functionspace(functionspace_form_deformable_model_a, "u", mesh));
+  _u = std::make_shared<fem::Function<double>>(_V);
+  _force = std::make_shared<fem::Function<double>>(_V);
+  _history = std::make_shared<fem::Function<double>>(_V);
+  // SI: Pa, and Pa / m^2 for rho / dt^2.
+  const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> constants
+      = {{"stiffness", constant(options.stiffness_kpa * units::kpa)},
+         {"poisson", constant(options.poisson)},
+         {"inertia", constant(options.inertia_kpa_per_mm2 * units::kpa / (units::mm * units::mm))}};
+  const std::map<fem::IntegralType, const mesh::MeshTags<int>*> surfaces
+      = {{fem::IntegralType::exterior_facet, model.boundary.get()}};
+  _a = std::make_shared<fem::Form<double>>(
+      fem::create_form<double>(*form_deformable_model_a, {_V, _V}, {}, constants, {}));
+  _L = std::make_shared<fem::Form<double>>(fem::create_form<double>(
+      *form_deformable_model_L, {_V}, {{"force", _force}, {"history", _history}}, constants, {}));
+
+  const ufcx_form* normal_forms[3] = {form_deformable_model_normal_1, form_deformable_model_normal_2,
+                                      form_deformable_model_normal_3};
+  for (int t = 0; t < 3; ++t)
+  {
+    const fem::Form<double> form = fem::create_form<double>(
+        *normal_forms[t], {_V}, std::map<std::string, std::shared_ptr<const fem::Function<double>>>{},
+        std::map<std::string, std::shared_ptr<const fem::Constant<double>>>{}, surfaces);
+    _normals[t] = std::make_shared<fem::Function<double>>(_V);
+    la::Vector<double>& n = *_normals[t]->x();
+    fem::assemble_vector(n.mutable_array(), form);
+    n.scatter_rev(std::plus<double>());
+    n.scatter_fwd();
+  }
+
+  _A = std::make_unique<la::petsc::Matrix>(fem::petsc::create_matrix(*_a), false);
+  fem::assemble_matrix(la::petsc::Matrix::set_block_fn(_A->mat(), ADD_VALUES), *_a, {});
+  MatAssemblyBegin(_A->mat(), MAT_FINAL_ASSEMBLY);
+  MatAssemblyEnd(_A->mat(), MAT_FINAL_ASSEMBLY);
+  _solver = std::make_unique<la::petsc::KrylovSolver>(mesh->comm());
+  _solver->set_options_prefix("fit_");
+  la::petsc::options::set("fit_ksp_type", "preonly");
+  la::petsc::options::set("fit_pc_type", "lu");
+  la::petsc::options::set("fit_pc_factor_mat_solver_type", "mumps");
+  _solver->set_from_options();
+  _solver->set_operator(_A->mat());
+
+  const auto x = mesh->geometry().x();
+  _reference.assign(x.begin(), x.end());
+  const auto& map = _V->dofmap()->index_map;
+  _node_of_dof.assign(map->size_local() + map->num_ghosts(), -1);
+  const auto& geometry_dofs = mesh->geometry().dofmap();
+  const std::int32_t cells = mesh->topology().index_map(3)->size_local()
+                             + mesh->topology().index_map(3)->num_ghosts();
+  // P1 dofs and geometry nodes follow the same reference vertex order.
+  for (std::int32_t c = 0; c < cells; ++c)
+  {
+    const auto nodes = geometry_dofs.links(c);
+    const auto dofs = _V->dofmap()->cell_dofs(c);
+    for (std::size_t k = 0; k < dofs.size(); ++k)
+      _node_of_dof[dofs[k]] = nodes[k];
+  }
+}
+
+FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges)
+{
+  const std::int32_t owned = _V->dofmap()->index_map->size_local();
+  const auto u = _u->x()->array();
+  auto force = _force->x()->mutable_array();
+  std::fill(force.begin(), force.end(), 0.0);
+  const double k = _options.edge_force_kpa_per_mm * units::kpa; // Pa per mm of distance
+  // Along the solid's outward normal, an endocardium goes from the darker
+  // wall into bright blood; an epicardium meets fat (brighter) or lung.
+  const EdgeKind kinds[3] = {EdgeKind::rising, EdgeKind::rising, EdgeKind::either};
+  double found[2] = {0, 0}; // nodes on an edge, sum of their distances (mm)
+  for (std::int32_t d = 0; d < owned; ++d)
+  {
+    const std::int32_t node = _node_of_dof[d];
+    Vec3 x;
+    for (int i = 0; i < 3; ++i)
+      x[i] = (_reference[3 * node + i] + u[3 * d + i]) / units::mm;
+    Vec3 f{0, 0, 0};
+    int pulls = 0;
+    for (int t = 0; t < 3; ++t)
+    {
+      const auto n_values = _normals[t]->x()->array();
+      const Vec3 area_normal = {n_values[3 * d], n_values[3 * d + 1], n_values[3 * d + 2]};
+      if (norm(area_normal) == 0)
+        continue;
+      const Vec3 n = normalised(area_normal);
+      for (const SliceEdges& e : edges)
+      {
+        const SliceGeometry& g = e.geometry();
+        if (std::abs(g.pixel(x)[2]) > _options.slice_reach_mm)
+          continue;
+        // The search runs in the plane; a surface nearly parallel to the
+        // plane has no edge across it there.
+        const Vec3 in_plane = n - dot(n, g.normal) * g.normal;
+        if (norm(in_plane) < 0.5)
+          continue;
+        const Vec3 direction = normalised(in_plane);
+        if (const auto edge = e.find(x, direction, _options.search_mm, kinds[t]))
+        {
+          f = f + (k * edge->offset_mm) * direction;
+          found[0] += 1, found[1] += std::abs(edge->offset_mm);
+          ++pulls;
+        }
+      }
+    }
+    for (int i = 0; i < 3 && pulls > 0; ++i)
+      force[3 * d + i] = f[i] / pulls;
+  }
+  _force->x()->scatter_fwd();
+  MPI_Allreduce(MPI_IN_PLACE, found, 2, MPI_DOUBLE, MPI_SUM, _model.mesh->comm());
+  return {static_cast<int>(found[0]), found[0] > 0 ? found[1] / found[0] : 0.0};
+}
+
+void DeformableFit::move_mesh()
+{
+  auto x = _model.mesh->geometry().x();
+  const auto u = _u->x()->array();
+  std::copy(_reference.begin(), _reference.end(), x.begin());
+  for (std::size_t d = 0; d < _node_of_dof.size(); ++d)
+    for (int i = 0; i < 3; ++i)
+      x[3 * _node_of_dof[d] + i] += u[3 * d + i];
+}
+
+std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam, int phase)
+{
+  std::vector<SliceEdges> edges;
+  for (const auto* slices : {&exam.short_axis, &exam.long_axis})
+    for (const CineSlice& s : *slices)
+      edges.emplace_back(s, phase, _options.smoothing_mm);
+
+  // The forms are integrated on the reference shape (total Lagrangian).
+  auto x = _model.mesh->geometry().x();
+  std::copy(_reference.begin(), _reference.end(), x.begin());
+  const std::vector<double> volumes = signed_volumes(*_model.mesh, _reference);
+
+  // Houbolt's history starts at rest where the last fit ended.
+  la::Vector<double>& u = *_u->x();
+  std::vector<double> u1(u.array().begin(), u.array().end()), u2 = u1;
+  la::Vector<double> b(_V->dofmap()->index_map, 3);
+  la::petsc::Vector b_petsc(la::petsc::create_vector_wrap(b), false);
+  la::petsc::Vector u_petsc(la::petsc::create_vector_wrap(u), false);
+  std::vector<FitIteration> iterations;
+  for (int it = 0; it < _options.iterations; ++it)
+  {
+    iterations.push_back(image_forces(edges));
+    auto h = _history->x()->mutable_array();
+    const auto un = u.array();
+    for (std::size_t i = 0; i < h.size(); ++i)
+      h[i] = 5 * un[i] - 4 * u1[i] + u2[i];
+    std::fill(b.mutable_array().begin(), b.mutable_array().end(), 0.0);
+    fem::assemble_vector(b.mutable_array(), *_L);
+    b.scatter_rev(std::plus<double>());
+    u2 = u1;
+    u1.assign(un.begin(), un.end());
+    solve_checked(_solver->ksp(), b_petsc.vec(), u_petsc.vec(), "the deformable model");
+    u.scatter_fwd();
+    if (it % 10 == 0 || it + 1 == _options.iterations)
+      spdlog::info("  phase {} iteration {}: {} surface nodes on edges, {:.2f} mm from them",
+                   phase, it, iterations.back().nodes_on_edges,
+                   iterations.back().mean_edge_distance_mm);
+  }
+  move_mesh();
+
+  const std::vector<double> moved = signed_volumes(
+      *_model.mesh, std::vector<double>(x.begin(), x.end()));
+  std::int64_t inverted = 0;
+  for (std::size_t c = 0; c < moved.size(); ++c)
+    inverted += (moved[c] > 0) != (volumes[c] > 0);
+  MPI_Allreduce(MPI_IN_PLACE, &inverted, 1, MPI_INT64_T, MPI_SUM, _model.mesh->comm());
+  if (inverted > 0)
+    throw ComputationError(fmt::format(
+        "the deformable fit of phase {} turned {} elements inside out; lower "
+        "fit.edge_force_kpa_per_mm or raise fit.stiffness_kpa",
+        phase, inverted));
+  return iterations;
+}
+} // namespace heart

@@ -1,0 +1,66 @@
+#pragma once
+// The deformable model of the fit (paper section 4.4): the mesh as a linear
+// elastic body (forms/deformable_model.py) whose surface nodes are pulled
+// along their normals towards the image edges found on the slices they lie
+// on, advanced by Houbolt's scheme. The mesh keeps its topology, labels and
+// quality; only its nodes move.
+#include "geometry/heart_model.h"
+#include "imaging/cine_examination.h"
+#include "imaging/slice_edges.h"
+#include "io/config.h"
+#include <dolfinx/fem/Form.h>
+#include <dolfinx/la/petsc.h>
+
+namespace heart
+{
+struct DeformableFitOptions
+{
+  int iterations;
+  double stiffness_kpa, poisson, edge_force_kpa_per_mm, inertia_kpa_per_mm2;
+  double search_mm, slice_reach_mm, smoothing_mm;
+
+  /// The [fit] keys.
+  static DeformableFitOptions from_config(const Config& config);
+};
+
+/// One iteration's state: the surface nodes that found an edge and their
+/// mean distance to it.
+struct FitIteration
+{
+  int nodes_on_edges;
+  double mean_edge_distance_mm;
+};
+
+class DeformableFit
+{
+public:
+  /// The elastic model on the model's current mesh (its reference shape).
+  DeformableFit(HeartModel& model, const DeformableFitOptions& options);
+
+  /// Moves the mesh's nodes towards the edges of `phase`, starting from where
+  /// the last call left them. An element turned inside out is a
+  /// ComputationError. Collective.
+  std::vector<FitIteration> fit(const CineExamination& exam, int phase);
+
+  /// The displacement of the nodes from the reference shape (m).
+  const dolfinx::fem::Function<double>& displacement() const { return *_u; }
+
+private:
+  /// The image forces at the nodes reference + u; returns the iteration's
+  /// figures.
+  FitIteration image_forces(const std::vector<SliceEdges>& edges);
+  /// Moves the mesh's nodes to reference + u.
+  void move_mesh();
+
+  HeartModel& _model;
+  DeformableFitOptions _options;
+  std::shared_ptr<dolfinx::fem::FunctionSpace> _V;
+  std::shared_ptr<dolfinx::fem::Function<double>> _u, _force, _history;
+  std::array<std::shared_ptr<dolfinx::fem::Function<double>>, 3> _normals; ///< per surface tag
+  std::shared_ptr<dolfinx::fem::Form<double>> _a, _L;
+  std::unique_ptr<dolfinx::la::petsc::Matrix> _A;
+  std::unique_ptr<dolfinx::la::petsc::KrylovSolver> _solver;
+  std::vector<double> _reference; ///< node coordinates of the reference shape
+  std::vector<std::int32_t> _node_of_dof; ///< geometry node of each (local) dof block
+};
+} // namespace heart

@@ -1,0 +1,59 @@
+#include "imaging/slice_edges.h"
+#include "imaging/itk_images.h"
+
+#include <itkSmoothingRecursiveGaussianImageFilter.h>
+
+#include <cmath>
+
+namespace heart
+{
+using namespace itk_images;
+
+SliceEdges::SliceEdges(const CineSlice& slice, int phase, double sigma_mm)
+    : _geometry(slice.geometry)
+{
+  auto filter = itk::SmoothingRecursiveGaussianImageFilter<FloatImage, FloatImage>::New();
+  auto image = make<FloatImage>(_geometry.size, slice.frames[phase]);
+  FloatImage::SpacingType spacing;
+  spacing[0] = _geometry.spacing[0], spacing[1] = _geometry.spacing[1];
+  image->SetSpacing(spacing);
+  filter->SetInput(image);
+  filter->SetSigma(sigma_mm);
+  filter->Update();
+  _smoothed = pixels<float>(*filter->GetOutput());
+}
+
+std::optional<double> SliceEdges::intensity(const Vec3& x) const
+{
+  const auto p = _geometry.pixel(x);
+  const int i = static_cast<int>(std::floor(p[0])), j = static_cast<int>(std::floor(p[1]));
+  if (i < 0 || j < 0 || i + 1 >= _geometry.size[0] || j + 1 >= _geometry.size[1])
+    return std::nullopt;
+  const double s = p[0] - i, t = p[1] - j;
+  const auto at = [this](int a, int b) { return double(_smoothed[a + b * _geometry.size[0]]); };
+  return (1 - t) * ((1 - s) * at(i, j) + s * at(i + 1, j))
+         + t * ((1 - s) * at(i, j + 1) + s * at(i + 1, j + 1));
+}
+
+std::optional<SliceEdges::Edge> SliceEdges::find(const Vec3& x, const Vec3& direction,
+                                                 double reach_mm, EdgeKind kind) const
+{
+  // Central differences at a quarter-pixel step along the search line.
+  const double step = 0.25 * std::min(_geometry.spacing[0], _geometry.spacing[1]);
+  std::optional<Edge> best;
+  for (double s = -reach_mm; s <= reach_mm; s += step)
+  {
+    const auto before = intensity(x + (s - step) * direction);
+    const auto after = intensity(x + (s + step) * direction);
+    if (!before || !after)
+      continue;
+    const double slope = (*after - *before) / (2 * step);
+    const double strength = kind == EdgeKind::rising    ? slope
+                            : kind == EdgeKind::falling ? -slope
+                                                        : std::abs(slope);
+    if (strength > 0 && (!best || strength > best->strength))
+      best = Edge{s, strength};
+  }
+  return best;
+}
+} // namespace heart
