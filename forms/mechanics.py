@@ -4,7 +4,11 @@
 #   R(u; v) = int P : grad v dX
 #           + sum over cavities p_c int_endo_c v . (J F^-T N) dA   (follower pressure)
 #           + k_epi int_epi u . v dA                                (pericardium)
-#           + k_base int_base (u - (u.n_b) n_b) . v dA              (in-plane base springs)
+#           + int_base K_base u . v dA                              (base springs)
+#
+# K_base = k_base (I - n_b (x) n_b) + k_base_normal n_b (x) n_b: springs in the
+# basal plane and along its normal n_b. The sliding base holds u.n_b by a
+# Dirichlet condition (k_base_normal = 0), the Robin base by the normal spring.
 #
 # P = dW/dF + F (T_a f0 (x) f0): a passive law plus the active fibre tension
 # T_a in the second Piola-Kirchhoff stress. Every law has the volumetric
@@ -45,7 +49,7 @@ a, b, a_f, b_f, a_s, b_s, a_fs, b_fs = (Constant(domain) for _ in range(8))
 kappa = Constant(domain)
 # Loads and springs.
 lv_pressure, rv_pressure = Constant(domain), Constant(domain)
-epi_spring, base_spring = Constant(domain), Constant(domain)
+epi_spring, base_spring, base_normal_spring = Constant(domain), Constant(domain), Constant(domain)
 base_normal = Constant(domain, shape=(3,))
 
 # Facet tags (cpp/geometry/boundary_tags.h).
@@ -87,16 +91,23 @@ def first_piola(W):
     return diff(W, F) + F * (active_tension * outer(f0, f0))
 
 
+def base_stiffness(in_plane, normal):
+    """Tensor of springs (or dampers) on the base: `in_plane` in the basal
+    plane, `normal` along the base normal."""
+    along = outer(base_normal, base_normal)
+    return in_plane * (I - along) + normal * along
+
+
 def residual(P):
     N = FacetNormal(domain)
     metadata = {"quadrature_degree": QUADRATURE}
     follower = J * inv(F).T * N
-    in_plane = u - inner(u, base_normal) * base_normal
     return (inner(P, grad(v)) * dx(metadata={"quadrature_degree": STRESS_QUADRATURE})
             + lv_pressure * inner(follower, v) * ds(LV_ENDOCARDIUM, metadata=metadata)
             + rv_pressure * inner(follower, v) * ds(RV_ENDOCARDIUM, metadata=metadata)
             + epi_spring * inner(u, v) * ds(EPICARDIUM, metadata=metadata)
-            + base_spring * inner(in_plane, v) * ds(BASE, metadata=metadata))
+            + inner(base_stiffness(base_spring, base_normal_spring) * u, v)
+            * ds(BASE, metadata=metadata))
 
 
 # Bestel-Clement-Sorine active law in a Hill-Maxwell arrangement (paper
@@ -145,7 +156,7 @@ law_update = as_vector([kc_new, tauc_new, ec_new, sigma_1D])
 #   velocity = (u - u_prev)/dt, acceleration = (velocity - v_prev)/dt.
 u_prev, v_prev = Coefficient(V), Coefficient(V)
 rho, eta = Constant(domain), Constant(domain)
-epi_damping, base_damping = Constant(domain), Constant(domain)
+epi_damping, base_damping, base_normal_damping = Constant(domain), Constant(domain), Constant(domain)
 
 
 def dynamic_residual(W, fibre_stress=sigma_1D):
@@ -154,10 +165,10 @@ def dynamic_residual(W, fibre_stress=sigma_1D):
     velocity = (u - u_prev) / dt
     P = diff(W + kappa / 2 * (J - 1)**2, F) + F * (eta * E_rate + fibre_stress * outer(f0, f0))
     metadata = {"quadrature_degree": QUADRATURE}
-    in_plane = velocity - inner(velocity, base_normal) * base_normal
     return (residual(P) + rho * inner((velocity - v_prev) / dt, v) * dx(metadata=metadata)
             + epi_damping * inner(velocity, v) * ds(EPICARDIUM, metadata=metadata)
-            + base_damping * inner(in_plane, v) * ds(BASE, metadata=metadata))
+            + inner(base_stiffness(base_damping, base_normal_damping) * velocity, v)
+            * ds(BASE, metadata=metadata))
 
 
 def pressure_load(tag):
@@ -168,12 +179,12 @@ def pressure_load(tag):
 def mechanical_energy(W):
     """Elastic (passive law, penalty, springs) plus kinetic energy of the
     displacement u moving with velocity v_state (J)."""
-    in_plane = u - inner(u, base_normal) * base_normal
     metadata = {"quadrature_degree": QUADRATURE}
     return ((W + kappa / 2 * (J - 1)**2) * dx(metadata={"quadrature_degree": STRESS_QUADRATURE})
             + rho / 2 * inner(v_state, v_state) * dx(metadata=metadata)
             + epi_spring / 2 * inner(u, u) * ds(EPICARDIUM, metadata=metadata)
-            + base_spring / 2 * inner(in_plane, in_plane) * ds(BASE, metadata=metadata))
+            + inner(base_stiffness(base_spring, base_normal_spring) * u, u) / 2
+            * ds(BASE, metadata=metadata))
 
 
 v_state = Coefficient(V)

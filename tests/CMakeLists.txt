@@ -48,6 +48,10 @@ add_test(NAME simulate_serial_vs_mpi2
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serial_vs_mpi.py
                  $<TARGET_FILE:heart> simulate --set geometry.kind=lv --set mesh.size_mm=9
                  --set time.period_ms=400 --set time.beats=2)
+# A read mesh moved as a rigid body (base plane not normal to z) beats the
+# same with the Robin base; the sliding base is refused there.
+add_test(NAME rotated_mesh
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/rotated_mesh.py $<TARGET_FILE:heart>)
 add_test(NAME estimation_cli
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/estimation_cli.py $<TARGET_FILE:heart>)
 # Every field file opened with ParaView (pvbatch), serially and on two ranks;
@@ -55,6 +59,7 @@ add_test(NAME estimation_cli
 add_test(NAME paraview_views
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paraview_views.py $<TARGET_FILE:heart>)
 set_tests_properties(paraview_views PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(rotated_mesh PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 set_tests_properties(heart_model_mpi2 mechanics_mpi2 heart_beat_mpi2 beat_tangent_mpi2
                      estimation_cli paraview_views mesh_serial_vs_mpi2
                      inflate_serial_vs_mpi2 simulate_serial_vs_mpi2 PROPERTIES

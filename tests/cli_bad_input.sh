@@ -43,6 +43,11 @@ expect_error corrupt_config 2 "not valid TOML" mesh --config "$work/corrupt.toml
 expect_error malformed_set 2 "malformed" mesh --set geometry.kind
 expect_error wrong_type 2 "must be a number" mesh --set mesh.size_mm=fine
 expect_error wrong_choice 2 "biv, lv" mesh --set geometry.kind=atrium
+expect_error negative_base_normal_spring 2 "boundary.base_normal_spring_kpa_per_mm" simulate \
+  --set boundary.base=robin --set boundary.base_normal_spring_kpa_per_mm=-1
+expect_error negative_base_normal_damping 2 "boundary.base_normal_damping_kpa_s_per_mm" simulate \
+  --set boundary.base_normal_damping_kpa_s_per_mm=-0.1
+expect_error unknown_base_condition 2 "fixed, sliding, robin" simulate --set boundary.base=clamped
 expect_error negative_constant 2 "material.c1_kpa" inflate --set material.c1_kpa=-1
 expect_error non_finite_pressure 2 "'load.lv_pressure_kpa' is nan; it must be a finite number" \
   inflate --set load.lv_pressure_kpa=nan

@@ -21,15 +21,18 @@ using namespace heart;
 
 namespace
 {
-Config beat_config(const std::string& alpha, const std::string& tangent_solver = "krylov")
+Config beat_config(const std::string& alpha, const std::string& tangent_solver = "krylov",
+                   const std::vector<std::string>& more = {})
 {
   // Newton to the floor of round-off, so that finite differences see the
   // discrete map and not its tolerance.
-  return Config::load(std::nullopt,
-                      {"geometry.kind=lv", "mesh.size_mm=9", "time.period_ms=400",
-                       "active.alpha=" + alpha, "estimation.tangent_solver=" + tangent_solver,
-                       "solver.atol=4e-13", "solver.rtol=1e-15", "solver.max_iterations=60",
-                       "estimation.groups=[[1, 2, 3, 4, 5, 6], [7, 8, 9, 10, 11, 12], [13, 14, 15, 16, 17]]"});
+  std::vector<std::string> settings
+      = {"geometry.kind=lv", "mesh.size_mm=9", "time.period_ms=400",
+         "active.alpha=" + alpha, "estimation.tangent_solver=" + tangent_solver,
+         "solver.atol=4e-13", "solver.rtol=1e-15", "solver.max_iterations=60",
+         "estimation.groups=[[1, 2, 3, 4, 5, 6], [7, 8, 9, 10, 11, 12], [13, 14, 15, 16, 17]]"};
+  settings.insert(settings.end(), more.begin(), more.end());
+  return Config::load(std::nullopt, settings);
 }
 
 const std::vector<double> theta = {120, 80, 60}; // kPa
@@ -125,6 +128,21 @@ HeartModel coarse_lv(const Config& config)
 {
   return build_heart_model(MPI_COMM_WORLD, GenericAnatomy::from_config(config), 9, 70, -70);
 }
+
+/// The tangent of parameter j against central differences with h = 0.4,
+/// 0.1 and 0.025 kPa: second order, each quartering of h divides the error
+/// by 16.
+void expect_second_order(ObservedBeat& beat, const Figures& base, std::size_t j)
+{
+  const auto coarse = errors(beat, base, j, 0.4), medium = errors(beat, base, j, 0.1),
+             fine = errors(beat, base, j, 0.025);
+  for (int q = 0; q < 4; ++q)
+  {
+    EXPECT_LT(fine[q], 1e-6) << "group " << j + 1 << ", quantity " << q;
+    EXPECT_NEAR(coarse[q] / medium[q], 16, 3) << "group " << j + 1 << ", quantity " << q;
+    EXPECT_NEAR(medium[q] / fine[q], 16, 3) << "group " << j + 1 << ", quantity " << q;
+  }
+}
 } // namespace
 
 TEST(BeatTangent, MatchesCentralDifferencesOfWholeBeatsFallingAsHSquared)
@@ -138,17 +156,20 @@ TEST(BeatTangent, MatchesCentralDifferencesOfWholeBeatsFallingAsHSquared)
     ASSERT_NE(std::find(base.phases.begin(), base.phases.end(), int(p)), base.phases.end())
         << phase_name(p);
   for (std::size_t j = 0; j < theta.size(); ++j)
-  {
-    const auto coarse = errors(beat, base, j, 0.4), medium = errors(beat, base, j, 0.1),
-               fine = errors(beat, base, j, 0.025);
-    for (int q = 0; q < 4; ++q)
-    {
-      // Second order: each quartering of h divides the error by 16.
-      EXPECT_LT(fine[q], 1e-6) << "group " << j + 1 << ", quantity " << q;
-      EXPECT_NEAR(coarse[q] / medium[q], 16, 3) << "group " << j + 1 << ", quantity " << q;
-      EXPECT_NEAR(medium[q] / fine[q], 16, 3) << "group " << j + 1 << ", quantity " << q;
-    }
-  }
+    expect_second_order(beat, base, j);
+}
+
+// The Robin base (springs and dampers in all directions, no Dirichlet
+// condition) enters the tangent through ufl.derivative of the same residual;
+// one group keeps the test short.
+TEST(BeatTangent, WithARobinBaseMatchesCentralDifferencesFallingAsHSquared)
+{
+  const Config config = beat_config("0", "krylov",
+                                    {"boundary.base=robin", "boundary.base_damping_kpa_s_per_mm=0.01",
+                                     "boundary.base_normal_damping_kpa_s_per_mm=0.1"});
+  const HeartModel model = coarse_lv(config);
+  ObservedBeat beat(model, config, observed_points());
+  expect_second_order(beat, run(beat, theta, true), 0);
 }
 
 TEST(BeatTangent, WithTheStrainRateKinksMatchesCentralDifferencesAlmostEverywhere)

@@ -415,3 +415,114 @@ TEST(ActiveLaw, SeriesElementCarriesTheContractileStress)
   EXPECT_GT(sigma, 0);
   EXPECT_NEAR(sigma / (Es * (0 - ec)), 1, 1e-9);
 }
+
+namespace
+{
+/// The net forces on the heart of the base springs (-K u over each base facet
+/// of the reference configuration, u from the nodes) and of the LV pressure
+/// (-p times the vector area of the deformed endocardium, normals out of the
+/// myocardium into the cavity), both from the mesh geometry alone (N). P1.
+std::array<std::array<double, 3>, 2> net_base_and_pressure_forces(const MechanicsProblem& problem,
+                                                                   double pressure,
+                                                                   double k_in_plane,
+                                                                   double k_normal)
+{
+  const HeartModel& m = problem.model();
+  const mesh::Topology& topology = m.mesh->topology();
+  const auto f_to_c = topology.connectivity(2, 3);
+  const auto c_to_f = topology.connectivity(3, 2);
+  const auto x = m.mesh->geometry().x();
+  const auto u = problem.u->x()->array();
+  const auto& n = m.base_normal;
+  const std::int32_t owned = topology.index_map(2)->size_local();
+  const auto cross = [](const Diagonal& a, const Diagonal& b)
+  { return Diagonal{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; };
+  std::array<double, 6> sum = {0, 0, 0, 0, 0, 0};
+  for (int tag : {tags::base, tags::lv_endocardium})
+    for (std::int32_t f : m.boundary->find(tag))
+    {
+      if (f >= owned)
+        continue;
+      // Local facet i of a tetrahedron is opposite its local vertex i; the
+      // P1 dofs and the geometry nodes of a cell are in the same local order.
+      const std::int32_t c = f_to_c->links(f)[0];
+      const auto facets = c_to_f->links(c);
+      const int opposite = std::find(facets.begin(), facets.end(), f) - facets.begin();
+      std::array<Diagonal, 4> X, U;
+      for (int i = 0; i < 4; ++i)
+        for (int k = 0; k < 3; ++k)
+        {
+          X[i][k] = x[3 * m.mesh->geometry().dofmap().links(c)[i] + k];
+          U[i][k] = u[3 * problem.space()->dofmap()->cell_dofs(c)[i] + k];
+        }
+      std::vector<int> v;
+      for (int i = 0; i < 4; ++i)
+        if (i != opposite)
+          v.push_back(i);
+      const auto edge = [](const Diagonal& a, const Diagonal& b)
+      { return Diagonal{b[0] - a[0], b[1] - a[1], b[2] - a[2]}; };
+      if (tag == tags::base)
+      {
+        const Diagonal a = cross(edge(X[v[0]], X[v[1]]), edge(X[v[0]], X[v[2]]));
+        const double area = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) / 2;
+        Diagonal mean;
+        for (int k = 0; k < 3; ++k)
+          mean[k] = (U[v[0]][k] + U[v[1]][k] + U[v[2]][k]) / 3;
+        const double normal = mean[0] * n[0] + mean[1] * n[1] + mean[2] * n[2];
+        for (int k = 0; k < 3; ++k)
+          sum[k] -= area * (k_in_plane * (mean[k] - normal * n[k]) + k_normal * normal * n[k]);
+      }
+      else
+      {
+        std::array<Diagonal, 4> y;
+        for (int i = 0; i < 4; ++i)
+          for (int k = 0; k < 3; ++k)
+            y[i][k] = X[i][k] + U[i][k];
+        Diagonal a = cross(edge(y[v[0]], y[v[1]]), edge(y[v[0]], y[v[2]]));
+        const Diagonal inward = edge(y[v[0]], y[opposite]);
+        const double sign = a[0] * inward[0] + a[1] * inward[1] + a[2] * inward[2] > 0 ? -1 : 1;
+        for (int k = 0; k < 3; ++k)
+          sum[3 + k] -= pressure * sign * a[k] / 2;
+      }
+    }
+  MPI_Allreduce(MPI_IN_PLACE, sum.data(), 6, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  return {Diagonal{sum[0], sum[1], sum[2]}, Diagonal{sum[3], sum[4], sum[5]}};
+}
+} // namespace
+
+// Held by the Robin base springs alone (no epicardial springs, no Dirichlet
+// condition), the inflated LV is in equilibrium only if the net spring force
+// balances the net pressure force: a constant test function removes the
+// internal stresses, so int_base K u dA = -p int_endo n da, and the vector
+// area of the endocardium is that of the deformed cavity's opening.
+TEST(LvInflation, RobinBaseSpringsBalanceTheNetPressureForce)
+{
+  const HeartModel m = coarse_lv(9);
+  const double k_in_plane = 0.5e6, k_normal = 10e6, pressure = 2 * kpa; // Pa/m, Pa
+  const Config config = Config::load(std::nullopt, {"boundary.base=robin",
+                                                    "boundary.base_spring_kpa_per_mm=0.5",
+                                                    "boundary.base_normal_spring_kpa_per_mm=10",
+                                                    "boundary.epi_spring_kpa_per_mm=0"});
+  MechanicsProblem problem(m, MechanicsParameters::from_config(config));
+  problem.set_bcs(base_condition(problem, "robin"));
+  ASSERT_TRUE(problem.bcs().empty());
+  NewtonSolver newton(problem, NewtonSettings{});
+  ramp_loads(problem, newton, {pressure, 0, 0}, 4, 1.0 / 64, [](const ConvergedStep&) {});
+  const auto [springs, pressure_force] = net_base_and_pressure_forces(problem, pressure, k_in_plane, k_normal);
+  const double scale = std::hypot(pressure_force[0], pressure_force[1], pressure_force[2]);
+  int rank;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank == 0)
+    std::printf("net forces (N): base springs %.6e %.6e %.6e, LV pressure %.6e %.6e %.6e\n",
+                springs[0], springs[1], springs[2], pressure_force[0], pressure_force[1],
+                pressure_force[2]);
+  // The opening of a cup pushed from inside: towards the apex, about p times
+  // the area of the unloaded basal ring (r = 25 sqrt(1 - (15/65)^2) mm: 3.7 N
+  // at 2 kPa; the ring widens under the load).
+  const double along = pressure_force[0] * m.base_normal[0] + pressure_force[1] * m.base_normal[1]
+                       + pressure_force[2] * m.base_normal[2];
+  EXPECT_LT(along, 0);
+  EXPECT_NEAR(-along / (pressure * M_PI * std::pow(25e-3, 2) * (1 - std::pow(15.0 / 65, 2))), 1, 0.25);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(springs[k] + pressure_force[k], 0, 1e-6 * scale) << "component " << k;
+}

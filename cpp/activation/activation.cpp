@@ -67,10 +67,14 @@ Activation::Activation(const Config& c, const HeartModel& model)
   const std::vector<double> x = cell_centroids(*model.mesh);
   if (kind == "plane_wave")
   {
-    const double apex_z = lowest_point(model, tags::epicardium)[2];
+    // t_a = the distance from the apex along the long axis over the speed.
+    const std::array<double, 3> apex = lowest_point(model, tags::epicardium);
+    const auto& axis = model.base_normal;
     const double speed = c.real("activation.speed_m_per_s");
-    for (std::size_t k = 2; k < x.size(); k += 3)
-      _times.push_back((x[k] - apex_z) / speed);
+    for (std::size_t k = 0; k < x.size(); k += 3)
+      _times.push_back(((x[k] - apex[0]) * axis[0] + (x[k + 1] - apex[1]) * axis[1]
+                        + (x[k + 2] - apex[2]) * axis[2])
+                       / speed);
   }
   else if (kind == "times_file")
   {

@@ -1,8 +1,9 @@
 #pragma once
 // Electrical input u(x, t) of the active law (paper section 5.1), per cell,
 // from one of the sources of [activation] kind:
-//   plane_wave   u = h [U(t - t_a(x)) - U_lim], t_a = (z - z_apex) / v: a
-//                plane wave from apex to base, U a transmembrane potential;
+//   plane_wave   u = h [U(t - t_a(x)) - U_lim], t_a = (x - x_apex).n_b / v: a
+//                plane wave from apex to base along the long axis (the base
+//                normal n_b), U a transmembrane potential;
 //   times_file   the same with the activation times t_a read from a file;
 //   input_file   one u(t) for the whole heart (verification).
 // t is the time within the beat: the pattern repeats every beat.

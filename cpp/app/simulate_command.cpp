@@ -1,5 +1,7 @@
 #include "app/commands.h"
 #include "io/units.h"
+#include "geometry/boundary_tags.h"
+#include "geometry/landmarks.h"
 #include "io/heart_model_file.h"
 #include "io/result_directory.h"
 #include "mechanics/heart_beat.h"
@@ -48,6 +50,43 @@ nlohmann::json ventricle_summary(const std::vector<std::array<CavityState, 2>>& 
   return summary;
 }
 
+/// The largest displacement magnitude of the LV endocardial and the
+/// epicardial apex (lowest along the long axis) over the states shown.
+class ApexMotion
+{
+public:
+  ApexMotion(const HeartModel& model, const fem::FunctionSpace& V)
+      : _bs(V.dofmap()->index_map_bs()), _comm(model.mesh->comm())
+  {
+    for (int k = 0; k < 2; ++k)
+      _dof[k] = owned_dof_at(V, lowest_point(model, k == 0 ? tags::lv_endocardium : tags::epicardium));
+  }
+
+  void record(const BeatState& state)
+  {
+    for (int k = 0; k < 2; ++k)
+      if (_dof[k] >= 0)
+      {
+        const double* u = &state.u[_bs * _dof[k]];
+        _largest[k] = std::max(_largest[k], std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+      }
+  }
+
+  /// {"endo", "epi"} in mm. Collective.
+  nlohmann::json summary() const
+  {
+    double largest[2];
+    MPI_Allreduce(_largest, largest, 2, MPI_DOUBLE, MPI_MAX, _comm);
+    return {{"endo", largest[0] / units::mm}, {"epi", largest[1] / units::mm}};
+  }
+
+private:
+  int _bs;
+  MPI_Comm _comm;
+  std::int32_t _dof[2];
+  double _largest[2] = {0, 0};
+};
+
 /// A pressure for the CSV: empty where there is no artery.
 std::string kpa_field(double p) { return std::isfinite(p) ? fmt::format("{}", p / kpa) : ""; }
 } // namespace
@@ -77,6 +116,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   csv << "t_s,v_lv_ml,v_rv_ml,p_lv_kpa,p_rv_kpa,p_ar_sys_kpa,p_ar_pul_kpa,q_lv_ml_per_s,"
          "q_rv_ml_per_s,phase_lv,phase_rv\n";
   std::vector<std::array<CavityState, 2>> last_beat;
+  ApexMotion apex(model, *beat.problem().space());
   std::int64_t newton = 0;
   double output_time = 0;
   const auto steps_start = std::chrono::steady_clock::now();
@@ -90,7 +130,10 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
         << kpa_field(rv.arterial_pressure) << "," << lv.outflow / ml << "," << rv.outflow / ml
         << "," << phase_name(lv.phase) << "," << phase_name(rv.phase) << "\n";
     if ((n - 1) / steps_per_beat == beats - 1)
+    {
       last_beat.push_back(state.cavity);
+      apex.record(state);
+    }
     spdlog::info("t {:.3f} s  LV {} {:.1f} ml {:.2f} kPa  RV {} {:.1f} ml {:.2f} kPa  ({} Newton)",
                  state.t, phase_name(lv.phase), lv.volume / ml, lv.pressure / kpa,
                  phase_name(rv.phase), rv.volume / ml, rv.pressure / kpa, state.newton_iterations);
@@ -117,6 +160,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
       {"newton_iterations", newton},
       {"factorisations", split.factorisations},
       {"lv", ventricle_summary(last_beat, 0, dt, artery)},
+      {"apex_displacement_mm", apex.summary()},
       {"time_split_s",
        {{"time_steps", steps_time},
         {"assembly", split.assembly},

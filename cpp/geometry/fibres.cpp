@@ -39,13 +39,12 @@ void compute_fibres(HeartModel& model, const std::vector<std::int32_t>& in_rv_wa
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c
       = {{"endo_angle", radians(endo_deg)},
          {"epi_angle", radians(epi_deg)},
-         {"long_axis", std::make_shared<const fem::Constant<double>>(
-                           std::vector<double>{0, 0, 1})}};
+         {"long_axis", std::make_shared<const fem::Constant<double>>(std::vector<double>(
+                           model.base_normal.begin(), model.base_normal.end()))}};
   auto DG0v = dg0_space(model.mesh, 3);
   model.f0 = evaluate(*expression_fibres_f0, DG0v, w, c, "f0");
   model.s0 = evaluate(*expression_fibres_s0, DG0v, w, c, "s0");
   model.n0 = evaluate(*expression_fibres_n0, DG0v, w, c, "n0");
   model.depth = evaluate(*expression_fibres_depth, DG0, w, c, "depth");
-
 }
 } // namespace heart

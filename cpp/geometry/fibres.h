@@ -6,7 +6,8 @@
 namespace heart
 {
 /// Fills model.f0, s0, n0 and depth from the two transmural Laplace fields of
-/// model.boundary. `in_rv_wall[c]` is 1 for the local cells of the RV free wall.
+/// model.boundary, about the long axis model.base_normal (apex to base), which
+/// must be set. `in_rv_wall[c]` is 1 for the local cells of the RV free wall.
 void compute_fibres(HeartModel& model, const std::vector<std::int32_t>& in_rv_wall,
                     double endo_deg, double epi_deg);
 

@@ -162,6 +162,8 @@ const std::vector<ConfigKey>& config_schema()
        "conductance K of an open valve (regularised contact)", 0.0, {}, true},
       {"boundary.epi_damping_kpa_s_per_mm", 0.0, "kPa s/mm", "damping of the epicardial springs", 0.0, {}},
       {"boundary.base_damping_kpa_s_per_mm", 0.0, "kPa s/mm", "damping of the in-plane base springs", 0.0, {}},
+      {"boundary.base_normal_damping_kpa_s_per_mm", 0.0, "kPa s/mm",
+       "damping of the normal base springs (robin base)", 0.0, {}},
       {"load.lv_pressure_kpa", 2.0, "kPa", "LV cavity pressure (follower load)",
        {}, {}},
       {"load.rv_pressure_kpa", 0.5, "kPa", "RV cavity pressure (follower load)",
@@ -169,12 +171,21 @@ const std::vector<ConfigKey>& config_schema()
       {"load.steps", std::int64_t(10), "", "load steps from zero to the pressures",
        1.0, 10000.0},
       {"boundary.base", std::string("sliding"), "",
-       "base condition: 'fixed' (no motion) or 'sliding' (no motion along the "
-       "base normal; in-plane rigid motions held by boundary.base_spring)",
-       {}, {}, false, {"fixed", "sliding"}},
+       "base condition: 'fixed' (no motion), 'sliding' (no motion along the "
+       "base normal, which must be z; in-plane rigid motions held by "
+       "boundary.base_spring) or 'robin' (springs in all directions, any base "
+       "plane: boundary.base_spring in the plane, boundary.base_normal_spring "
+       "along the normal)",
+       {}, {}, false, {"fixed", "sliding", "robin"}},
       {"boundary.base_spring_kpa_per_mm", 0.01, "kPa/mm",
-       "in-plane springs on the base for the sliding condition (weak: they "
-       "only remove the in-plane rigid motions)",
+       "in-plane springs on the base for the sliding and robin conditions "
+       "(weak: they only remove the in-plane rigid motions)",
+       0.0, {}},
+      {"boundary.base_normal_spring_kpa_per_mm", 100.0, "kPa/mm",
+       "springs along the base normal for the robin condition (about 10 times "
+       "the wall's stiffness per area: the base moves 0.2 mm along its normal "
+       "at the peak LV pressure of the coarse LV, nearly as the sliding "
+       "condition holds it)",
        0.0, {}},
       {"boundary.epi_spring_kpa_per_mm", 0.0, "kPa/mm",
        "Robin springs on the epicardium (pericardium)", 0.0, {}},

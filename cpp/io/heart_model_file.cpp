@@ -81,7 +81,22 @@ void check_mesh_file(const std::filesystem::path& path)
                                    file, grid));
 }
 
-/// The basal plane from the base facets: mean point and mean unit normal.
+/// The mean of the owned mesh nodes: a point on the apex side of the base.
+std::array<double, 3> mean_node(const mesh::Mesh& mesh)
+{
+  const std::int32_t owned = mesh.geometry().index_map()->size_local();
+  const auto x = mesh.geometry().x();
+  double sum[4] = {0, 0, 0, double(owned)};
+  for (std::int32_t i = 0; i < owned; ++i)
+    for (int k = 0; k < 3; ++k)
+      sum[k] += x[3 * i + k];
+  MPI_Allreduce(MPI_IN_PLACE, sum, 4, MPI_DOUBLE, MPI_SUM, mesh.comm());
+  return {sum[0] / sum[3], sum[1] / sum[3], sum[2] / sum[3]};
+}
+
+/// The basal plane from the base facets: mean point and mean unit normal,
+/// the normal pointing from the apex to the base (the mesh lies on one side
+/// of its base, so away from the mean node).
 void find_base_plane(HeartModel& model)
 {
   const auto& mesh = *model.mesh;
@@ -89,6 +104,7 @@ void find_base_plane(HeartModel& model)
   const std::int32_t owned = mesh.topology().index_map(2)->size_local();
   const auto nodes = mesh::entities_to_geometry(mesh, 2, base, false);
   const auto x = mesh.geometry().x();
+  const std::array<double, 3> inside = mean_node(mesh);
   double sum[7] = {0, 0, 0, 0, 0, 0, 0}; // point, normal, count
   for (std::size_t f = 0; f < base.size(); ++f)
   {
@@ -99,12 +115,18 @@ void find_base_plane(HeartModel& model)
     const double b[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
     double n[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
     const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    // Facet orientations are arbitrary: count each with its normal towards
-    // +z, away from the apex (the long axis of the generic anatomy).
-    const double sign = (n[2] < 0 ? -1 : 1);
+    // Facet orientations are arbitrary: count each with its normal away from
+    // the mesh's inside.
+    double centre[3], away = 0;
     for (int k = 0; k < 3; ++k)
     {
-      sum[k] += (p[0][k] + p[1][k] + p[2][k]) / 3;
+      centre[k] = (p[0][k] + p[1][k] + p[2][k]) / 3;
+      away += n[k] * (centre[k] - inside[k]);
+    }
+    const double sign = away < 0 ? -1 : 1;
+    for (int k = 0; k < 3; ++k)
+    {
+      sum[k] += centre[k];
       sum[3 + k] += sign * n[k] / len;
     }
     sum[6] += 1;

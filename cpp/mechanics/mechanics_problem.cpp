@@ -71,12 +71,19 @@ MechanicsParameters MechanicsParameters::from_config(const Config& c)
     p.constants[name] = c.real(key);
   p.constants["epi_spring"] = c.real("boundary.epi_spring_kpa_per_mm") * kpa * per_mm;
   p.constants["epi_damping"] = c.real("boundary.epi_damping_kpa_s_per_mm") * kpa * per_mm;
-  p.constants["base_damping"] = c.real("boundary.base_damping_kpa_s_per_mm") * kpa * per_mm;
   p.constants["rho"] = c.real("material.density_kg_per_m3");
   p.constants["eta"] = c.real("material.eta_kpa_s") * kpa;
-  p.constants["base_spring"] = c.string("boundary.base") == "sliding"
-                                   ? c.real("boundary.base_spring_kpa_per_mm") * kpa * per_mm
-                                   : 0.0;
+  // The springs act where the base condition leaves the base free: in the
+  // plane for sliding and robin, along the normal for robin alone.
+  const std::string& base = c.string("boundary.base");
+  const bool in_plane = base != "fixed", normal = base == "robin";
+  const auto per_area = [&](bool active, const char* key)
+  { return active ? c.real(key) * kpa * per_mm : 0.0; };
+  p.constants["base_spring"] = per_area(in_plane, "boundary.base_spring_kpa_per_mm");
+  p.constants["base_damping"] = per_area(in_plane, "boundary.base_damping_kpa_s_per_mm");
+  p.constants["base_normal_spring"] = per_area(normal, "boundary.base_normal_spring_kpa_per_mm");
+  p.constants["base_normal_damping"]
+      = per_area(normal, "boundary.base_normal_damping_kpa_s_per_mm");
   return p;
 }
 
@@ -211,8 +218,16 @@ base_condition(const MechanicsProblem& problem, const std::string& kind)
   if (kind == "fixed")
     return {std::make_shared<const fem::DirichletBC<double>>(
         std::vector<double>{0, 0, 0}, fem::locate_dofs_topological(*V, 2, base), V)};
-  if (std::abs(model.base_normal[2]) < 1 - 1e-12)
-    throw InputError("boundary.base = \"sliding\" needs a base plane normal to z");
+  if (kind == "robin")
+    return {};
+  // Sliding holds the z component of the base dofs: a condition on u . n
+  // for any other normal would couple the components of a node.
+  const auto& n = model.base_normal;
+  if (std::abs(n[2]) < 1 - 1e-12)
+    throw InputError(fmt::format(
+        "boundary.base = \"sliding\" holds the base along z, but this mesh's base normal is "
+        "({:.4f}, {:.4f}, {:.4f}): use boundary.base = \"robin\" (springs in all directions)",
+        n[0], n[1], n[2]));
   auto Vz = V->sub({2});
   return {std::make_shared<const fem::DirichletBC<double>>(
       0.0, fem::locate_dofs_topological(*Vz, 2, base), Vz)};

@@ -100,8 +100,9 @@ private:
 std::shared_ptr<dolfinx::fem::FunctionSpace> displacement_space(const HeartModel& model,
                                                                 int degree);
 
-/// The base condition of [boundary] base: "fixed" (all components) or
-/// "sliding" (the component along the base normal, which must be z).
+/// The Dirichlet conditions of [boundary] base: "fixed" (all components),
+/// "sliding" (the component along the base normal, which must be z) or
+/// "robin" (none: the base springs hold it).
 std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<double>>>
 base_condition(const MechanicsProblem& problem, const std::string& kind);
 } // namespace heart
