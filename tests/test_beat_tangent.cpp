@@ -165,7 +165,8 @@ TEST(BeatTangent, MatchesCentralDifferencesOfWholeBeatsFallingAsHSquared)
 TEST(BeatTangent, WithARobinBaseMatchesCentralDifferencesFallingAsHSquared)
 {
   const Config config = beat_config("0", "krylov",
-                                    {"boundary.base=robin", "boundary.base_damping_kpa_s_per_mm=0.01",
+                                    {"boundary.base=robin",
+                                     "boundary.base_damping_kpa_s_per_mm=0.01",
                                      "boundary.base_normal_damping_kpa_s_per_mm=0.1"});
   const HeartModel model = coarse_lv(config);
   ObservedBeat beat(model, config, observed_points());

@@ -436,7 +436,10 @@ std::array<std::array<double, 3>, 2> net_base_and_pressure_forces(const Mechanic
   const auto& n = m.base_normal;
   const std::int32_t owned = topology.index_map(2)->size_local();
   const auto cross = [](const Diagonal& a, const Diagonal& b)
-  { return Diagonal{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; };
+  {
+    return Diagonal{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                    a[0] * b[1] - a[1] * b[0]};
+  };
   std::array<double, 6> sum = {0, 0, 0, 0, 0, 0};
   for (int tag : {tags::base, tags::lv_endocardium})
     for (std::int32_t f : m.boundary->find(tag))
@@ -508,7 +511,8 @@ TEST(LvInflation, RobinBaseSpringsBalanceTheNetPressureForce)
   ASSERT_TRUE(problem.bcs().empty());
   NewtonSolver newton(problem, NewtonSettings{});
   ramp_loads(problem, newton, {pressure, 0, 0}, 4, 1.0 / 64, [](const ConvergedStep&) {});
-  const auto [springs, pressure_force] = net_base_and_pressure_forces(problem, pressure, k_in_plane, k_normal);
+  const auto [springs, pressure_force]
+      = net_base_and_pressure_forces(problem, pressure, k_in_plane, k_normal);
   const double scale = std::hypot(pressure_force[0], pressure_force[1], pressure_force[2]);
   int rank;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -522,7 +526,8 @@ TEST(LvInflation, RobinBaseSpringsBalanceTheNetPressureForce)
   const double along = pressure_force[0] * m.base_normal[0] + pressure_force[1] * m.base_normal[1]
                        + pressure_force[2] * m.base_normal[2];
   EXPECT_LT(along, 0);
-  EXPECT_NEAR(-along / (pressure * M_PI * std::pow(25e-3, 2) * (1 - std::pow(15.0 / 65, 2))), 1, 0.25);
+  const double ring_area = M_PI * std::pow(25e-3, 2) * (1 - std::pow(15.0 / 65, 2));
+  EXPECT_NEAR(-along / (pressure * ring_area), 1, 0.25);
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(springs[k] + pressure_force[k], 0, 1e-6 * scale) << "component " << k;
 }

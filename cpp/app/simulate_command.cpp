@@ -59,7 +59,8 @@ public:
       : _bs(V.dofmap()->index_map_bs()), _comm(model.mesh->comm())
   {
     for (int k = 0; k < 2; ++k)
-      _dof[k] = owned_dof_at(V, lowest_point(model, k == 0 ? tags::lv_endocardium : tags::epicardium));
+      _dof[k] = owned_dof_at(
+          V, lowest_point(model, k == 0 ? tags::lv_endocardium : tags::epicardium));
   }
 
   void record(const BeatState& state)
