@@ -1,10 +1,12 @@
 """heart fit on the shared cine examination, measured against its analyst's
 contours, and its bad inputs.
 
-- the placed heart: mesh quality mean >= 0.65 and min >= 0.1 (the issue's
-  bound for a fitted mesh), its LV endocardium within 4 mm (mean) of the
-  analyst's end-diastolic contour points, an overlay per slice, and a beat
-  runs on the fitted mesh;
+- the fitted heart: mesh quality mean >= 0.65 and min >= 0.1 (the issue's
+  bound for a fitted mesh), its LV endocardium within 2.5 mm (mean) of the
+  analyst's end-diastolic contour points, every surface closer to them than
+  after the placement alone, an overlay per slice;
+- the tracking: 25 phases, observations of the surface nodes from rest;
+- the same figures on two ranks (to 1e-6), and a beat on the fitted mesh;
 - a missing folder, a folder without DICOM, a corrupt .dcm file and a series
   of one phase: exit code 2, a message naming the file or folder, no result.
 
@@ -23,7 +25,8 @@ import tempfile
 
 from check_tally import check, report
 
-SIZE = ["--set", "mesh.size_mm=8"]
+SIZE = ["--set", "mesh.size_mm=8"]  # bad inputs stop before the mesh anyway
+MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2"]
 
 
 def run(*args):
@@ -55,22 +58,57 @@ def bad_inputs(work, dicom):
         expect_input_error(work, "one_phase", "one phase only", "--dicom", f"{work}/one_phase")
 
 
-def patient_fit(work, dicom, contours):
-    out = f"{work}/fit"
-    result = run("fit", *SIZE, "--dicom", dicom, "--reference", contours, "--out", out)
-    check(result.returncode == 0, f"fit failed: {result.stderr}")
+def fit(work, name, dicom, contours, launcher=()):
+    out = f"{work}/{name}"
+    result = subprocess.run([*launcher, HEART, "fit", "--dicom", dicom, "--reference",
+                             contours, "--out", out], capture_output=True, text=True)
+    check(result.returncode == 0, f"{name} failed: {result.stderr}")
     if result.returncode:
-        return
+        return None
     with open(f"{out}/summary.json") as f:
-        summary = json.load(f)
+        return json.load(f)
+
+
+def patient_fit(work, dicom, contours):
+    summary = fit(work, "fit", dicom, contours)
+    if summary is None:
+        return
+    out = f"{work}/fit"
     q = summary["quality"]["after"]
     check(q["mean"] >= 0.65 and q["min"] >= 0.1, f"fitted mesh quality {q}")
-    lv = summary["distance_mm"]["lv_endocardium"]
-    check(lv["points"] > 300 and lv["mean"] < 4.0, f"LV endocardium {lv}")
+    placed, fitted = summary["placement_distance_mm"], summary["distance_mm"]
+    lv = fitted["lv_endocardium"]
+    check(lv["points"] > 300 and lv["mean"] < 2.5, f"LV endocardium {lv}")
+    # The deformable model brings every surface closer to the analyst's contours.
+    for surface in ("lv_endocardium", "lv_epicardium", "rv_endocardium", "rv_epicardium"):
+        check(fitted[surface]["mean"] < placed[surface]["mean"],
+              f"{surface}: {fitted[surface]['mean']:.2f} mm after the deformable model, "
+              f"{placed[surface]['mean']:.2f} after the placement")
     overlays = glob.glob(f"{out}/overlay_*_ed.png")
     check(len(overlays) == 11, f"{len(overlays)} overlays for 11 slices")
+
+    # Tracking: 25 phases, the first at rest, in the observations format.
+    volumes = summary["volumes_ml"]
+    check(len(volumes["lv_cavity"]) == 25, f"{len(volumes['lv_cavity'])} tracked phases")
+    with open(f"{out}/observations.csv") as f:
+        rows = [line.split(",") for line in f.read().splitlines()[1:]]
+    first = [r for r in rows if float(r[0]) == 0]
+    check(len(rows) == 25 * len(first) and len(first) > 1000,
+          f"{len(rows)} observation rows, {len(first)} per phase")
+    check(all(float(v) == 0 for r in first for v in r[4:]), "phase 0 is not at rest")
+
+    # The same fit on two ranks.
+    parallel = fit(work, "fit_np2", dicom, contours, launcher=MPI)
+    if parallel is not None:
+        for surface, d in fitted.items():
+            p = parallel["distance_mm"][surface]["mean"]
+            check(abs(p - d["mean"]) <= 1e-6 * d["mean"], f"{surface}: {d['mean']} serially, {p} on 2 ranks")
+        a, b = summary["ef_percent"]["lv"], parallel["ef_percent"]["lv"]
+        check(abs(a - b) <= 1e-6 * a, f"LV EF {a} serially, {b} on 2 ranks")
+
+    # A beat on the fitted mesh, whose base is not normal to z.
     beat = subprocess.run([HEART, "simulate", "--mesh", f"{out}/mesh.xdmf", "--set",
-                           "boundary.base=fixed", "--set", "time.period_ms=400", "--out",
+                           "boundary.base=robin", "--set", "time.period_ms=400", "--out",
                            f"{work}/beat"], capture_output=True, text=True)
     check(beat.returncode == 0, f"a beat on the fitted mesh failed: {beat.stderr}")
     if beat.returncode == 0:

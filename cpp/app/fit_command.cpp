@@ -1,5 +1,6 @@
 #include "app/commands.h"
 #include "fitting/deformable_fit.h"
+#include "fitting/motion_tracking.h"
 #include "geometry/cavity_volumes.h"
 #include "geometry/fibres.h"
 #include "geometry/generic_anatomy.h"
@@ -123,15 +124,17 @@ void run_fit(const Config& config, const std::filesystem::path& dicom,
 
   const DeformableFitOptions options = DeformableFitOptions::from_config(config);
   nlohmann::json deformable = {{"iterations", options.iterations}};
+  std::optional<DeformableFit> deform;
   if (options.iterations > 0)
   {
     spdlog::info("deformable model: {} iterations towards the edges of phase {}",
                  options.iterations, end_diastole);
-    DeformableFit deform(model, options);
-    const std::vector<FitIteration> history = deform.fit(exam, end_diastole);
-    deformable["nodes_on_edges"] = {history.front().nodes_on_edges, history.back().nodes_on_edges};
+    deform.emplace(model, options);
+    const std::vector<FitIteration> progress
+        = deform->fit(exam, pools.mixture, end_diastole, options.iterations);
+    deformable["nodes_on_edges"] = {progress.front().nodes_on_edges, progress.back().nodes_on_edges};
     deformable["edge_distance_mm"]
-        = {history.front().mean_edge_distance_mm, history.back().mean_edge_distance_mm};
+        = {progress.front().mean_edge_distance_mm, progress.back().mean_edge_distance_mm};
     compute_fibres_by_segment(model, config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
   }
   const QualityStatistics after = mesh_quality(*model.mesh);
@@ -166,9 +169,6 @@ void run_fit(const Config& config, const std::filesystem::path& dicom,
         {"section_area_rms_mm2", placement.area_rms_mm2}}},
       {"nodes", model.mesh->geometry().index_map()->size_global()},
       {"quality", {{"before", quality_json(before)}, {"after", quality_json(after)}}},
-      {"volumes_ml",
-       {{"lv_cavity", v.lv_cavity / ml}, {"rv_cavity", v.rv_cavity / ml},
-        {"myocardium", v.myocardium / ml}}},
   };
   spdlog::info("fitted heart: LV cavity {:.1f} ml, RV cavity {:.1f} ml, myocardium {:.1f} ml; "
                "quality mean {:.3f} min {:.3f}",
@@ -198,6 +198,49 @@ void run_fit(const Config& config, const std::filesystem::path& dicom,
     write_heart_model(file, model);
   }
   results.write_paraview_view("mesh.xdmf", "mesh_paraview.xdmf", "boundary_paraview.xdmf");
+
+  // The volumes of every phase, by tracking when there is a deformable model.
+  std::vector<double> t_ms = {0};
+  std::vector<Volumes> volumes = {v};
+  if (deform && options.track_iterations > 0)
+  {
+    spdlog::info("tracking {} phases, {} iterations each", exam.phases() - 1,
+                 options.track_iterations);
+    dolfinx::io::XDMFFile motion(comm, results.file("motion.xdmf", {"motion.h5"}), "w");
+    write_heart_model(motion, model);
+    const TrackedMotion tracked
+        = track_motion(*deform, model, exam, pools.mixture, options.track_iterations, motion);
+    motion.close();
+    results.write_paraview_view("motion.xdmf", "motion_paraview.xdmf");
+    results.write_text("observations.csv", tracked.observations.displacement_csv());
+    results.write_text("volumes.csv", tracked.observations.volume_csv());
+    t_ms = tracked.t_ms;
+    volumes = tracked.volumes;
+  }
+  nlohmann::json per_phase = {{"t_ms", t_ms}};
+  for (const auto& [key, member] : {std::pair{"lv_cavity", &Volumes::lv_cavity},
+                                    std::pair{"rv_cavity", &Volumes::rv_cavity},
+                                    std::pair{"myocardium", &Volumes::myocardium}})
+  {
+    std::vector<double> ml_values;
+    for (const Volumes& phase : volumes)
+      ml_values.push_back(phase.*member / ml);
+    per_phase[key] = ml_values;
+  }
+  summary["volumes_ml"] = per_phase;
+  if (volumes.size() > 1)
+  {
+    const auto ef = [&](double Volumes::*member)
+    {
+      double most = 0, least = 1e300;
+      for (const Volumes& phase : volumes)
+        most = std::max(most, phase.*member), least = std::min(least, phase.*member);
+      return 100 * (most - least) / most;
+    };
+    summary["ef_percent"] = {{"lv", ef(&Volumes::lv_cavity)}, {"rv", ef(&Volumes::rv_cavity)}};
+    spdlog::info("from the tracked volumes: LV EF {:.1f} %, RV EF {:.1f} %",
+                 ef(&Volumes::lv_cavity), ef(&Volumes::rv_cavity));
+  }
   int rank;
   MPI_Comm_rank(comm, &rank);
   if (rank == 0)

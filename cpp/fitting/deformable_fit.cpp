@@ -19,7 +19,8 @@ using namespace dolfinx;
 
 DeformableFitOptions DeformableFitOptions::from_config(const Config& config)
 {
-  return {static_cast<int>(config.integer("fit.iterations")), config.real("fit.stiffness_kpa"),
+  return {static_cast<int>(config.integer("fit.iterations")),
+          static_cast<int>(config.integer("fit.track_iterations")), config.real("fit.stiffness_kpa"),
           config.real("fit.poisson"),        config.real("fit.edge_force_kpa_per_mm"),
           config.real("fit.inertia_kpa_per_mm2"), config.real("fit.search_mm"),
           config.real("fit.slice_reach_mm"), config.real("fit.smoothing_mm")};
@@ -112,16 +113,19 @@ DeformableFit::DeformableFit(HeartModel& model, const DeformableFitOptions& opti
   }
 }
 
-FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges)
+FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges,
+                                         const IntensityMixture& classes)
 {
   const std::int32_t owned = _V->dofmap()->index_map->size_local();
   const auto u = _u->x()->array();
   auto force = _force->x()->mutable_array();
   std::fill(force.begin(), force.end(), 0.0);
   const double k = _options.edge_force_kpa_per_mm * units::kpa; // Pa per mm of distance
-  // Along the solid's outward normal, an endocardium goes from the darker
-  // wall into bright blood; an epicardium meets fat (brighter) or lung.
-  const EdgeKind kinds[3] = {EdgeKind::rising, EdgeKind::rising, EdgeKind::either};
+  // Along the solid's outward normal, an endocardium passes from the wall
+  // into brighter blood; the epicardium from the wall into darker lung or
+  // brighter fat, whichever is nearer.
+  const double blood = classes.blood_threshold;
+  const double dark = 0.5 * (classes.mean[0] + classes.mean[1]);
   double found[2] = {0, 0}; // nodes on an edge, sum of their distances (mm)
   for (std::int32_t d = 0; d < owned; ++d)
   {
@@ -149,10 +153,17 @@ FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges)
         if (norm(in_plane) < 0.5)
           continue;
         const Vec3 direction = normalised(in_plane);
-        if (const auto edge = e.find(x, direction, _options.search_mm, kinds[t]))
+        std::optional<double> edge = e.crossing(x, direction, _options.search_mm, blood, true);
+        if (t == tags::epicardium - 1)
         {
-          f = f + (k * edge->offset_mm) * direction;
-          found[0] += 1, found[1] += std::abs(edge->offset_mm);
+          const auto lung = e.crossing(x, direction, _options.search_mm, dark, false);
+          if (lung && (!edge || std::abs(*lung) < std::abs(*edge)))
+            edge = lung;
+        }
+        if (edge)
+        {
+          f = f + (k * *edge) * direction;
+          found[0] += 1, found[1] += std::abs(*edge);
           ++pulls;
         }
       }
@@ -175,7 +186,9 @@ void DeformableFit::move_mesh()
       x[3 * _node_of_dof[d] + i] += u[3 * d + i];
 }
 
-std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam, int phase)
+std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam,
+                                             const IntensityMixture& classes, int phase,
+                                             int iterations)
 {
   std::vector<SliceEdges> edges;
   for (const auto* slices : {&exam.short_axis, &exam.long_axis})
@@ -193,10 +206,10 @@ std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam, int ph
   la::Vector<double> b(_V->dofmap()->index_map, 3);
   la::petsc::Vector b_petsc(la::petsc::create_vector_wrap(b), false);
   la::petsc::Vector u_petsc(la::petsc::create_vector_wrap(u), false);
-  std::vector<FitIteration> iterations;
-  for (int it = 0; it < _options.iterations; ++it)
+  std::vector<FitIteration> progress;
+  for (int it = 0; it < iterations; ++it)
   {
-    iterations.push_back(image_forces(edges));
+    progress.push_back(image_forces(edges, classes));
     auto h = _history->x()->mutable_array();
     const auto un = u.array();
     for (std::size_t i = 0; i < h.size(); ++i)
@@ -208,10 +221,10 @@ std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam, int ph
     u1.assign(un.begin(), un.end());
     solve_checked(_solver->ksp(), b_petsc.vec(), u_petsc.vec(), "the deformable model");
     u.scatter_fwd();
-    if (it % 10 == 0 || it + 1 == _options.iterations)
+    if (phase == 0 && (it % 10 == 0 || it + 1 == iterations))
       spdlog::info("  phase {} iteration {}: {} surface nodes on edges, {:.2f} mm from them",
-                   phase, it, iterations.back().nodes_on_edges,
-                   iterations.back().mean_edge_distance_mm);
+                   phase, it, progress.back().nodes_on_edges,
+                   progress.back().mean_edge_distance_mm);
   }
   move_mesh();
 
@@ -226,6 +239,6 @@ std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam, int ph
         "the deformable fit of phase {} turned {} elements inside out; lower "
         "fit.edge_force_kpa_per_mm or raise fit.stiffness_kpa",
         phase, inverted));
-  return iterations;
+  return progress;
 }
 } // namespace heart

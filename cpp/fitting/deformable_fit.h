@@ -2,10 +2,11 @@
 // The deformable model of the fit (paper section 4.4): the mesh as a linear
 // elastic body (forms/deformable_model.py) whose surface nodes are pulled
 // along their normals towards the image edges found on the slices they lie
-// on, advanced by Houbolt's scheme. The mesh keeps its topology, labels and
+// on (where the intensity passes from the wall's class to the blood's, or to
+// what lies outside), advanced by Houbolt's scheme. The mesh keeps its topology, labels and
 // quality; only its nodes move.
 #include "geometry/heart_model.h"
-#include "imaging/cine_examination.h"
+#include "imaging/blood_pools.h"
 #include "imaging/slice_edges.h"
 #include "io/config.h"
 #include <dolfinx/fem/Form.h>
@@ -15,7 +16,7 @@ namespace heart
 {
 struct DeformableFitOptions
 {
-  int iterations;
+  int iterations, track_iterations; ///< for the first phase, for each later one
   double stiffness_kpa, poisson, edge_force_kpa_per_mm, inertia_kpa_per_mm2;
   double search_mm, slice_reach_mm, smoothing_mm;
 
@@ -37,10 +38,11 @@ public:
   /// The elastic model on the model's current mesh (its reference shape).
   DeformableFit(HeartModel& model, const DeformableFitOptions& options);
 
-  /// Moves the mesh's nodes towards the edges of `phase`, starting from where
-  /// the last call left them. An element turned inside out is a
-  /// ComputationError. Collective.
-  std::vector<FitIteration> fit(const CineExamination& exam, int phase);
+  /// Moves the mesh's nodes towards the edges of `phase` in `iterations`,
+  /// starting from where the last call left them. An element turned inside
+  /// out is a ComputationError. Collective.
+  std::vector<FitIteration> fit(const CineExamination& exam, const IntensityMixture& classes,
+                                int phase, int iterations);
 
   /// The displacement of the nodes from the reference shape (m).
   const dolfinx::fem::Function<double>& displacement() const { return *_u; }
@@ -48,7 +50,7 @@ public:
 private:
   /// The image forces at the nodes reference + u; returns the iteration's
   /// figures.
-  FitIteration image_forces(const std::vector<SliceEdges>& edges);
+  FitIteration image_forces(const std::vector<SliceEdges>& edges, const IntensityMixture& classes);
   /// Moves the mesh's nodes to reference + u.
   void move_mesh();
 

@@ -35,25 +35,20 @@ std::optional<double> SliceEdges::intensity(const Vec3& x) const
          + t * ((1 - s) * at(i, j + 1) + s * at(i + 1, j + 1));
 }
 
-std::optional<SliceEdges::Edge> SliceEdges::find(const Vec3& x, const Vec3& direction,
-                                                 double reach_mm, EdgeKind kind) const
+std::optional<double> SliceEdges::crossing(const Vec3& x, const Vec3& direction, double reach_mm,
+                                           double level, bool rising) const
 {
-  // Central differences at a quarter-pixel step along the search line.
+  // Quarter-pixel steps outwards from x, either way, the nearer side first.
   const double step = 0.25 * std::min(_geometry.spacing[0], _geometry.spacing[1]);
-  std::optional<Edge> best;
-  for (double s = -reach_mm; s <= reach_mm; s += step)
-  {
-    const auto before = intensity(x + (s - step) * direction);
-    const auto after = intensity(x + (s + step) * direction);
-    if (!before || !after)
-      continue;
-    const double slope = (*after - *before) / (2 * step);
-    const double strength = kind == EdgeKind::rising    ? slope
-                            : kind == EdgeKind::falling ? -slope
-                                                        : std::abs(slope);
-    if (strength > 0 && (!best || strength > best->strength))
-      best = Edge{s, strength};
-  }
-  return best;
+  for (double s = 0; s <= reach_mm; s += step)
+    for (const double offset : {s, -s})
+    {
+      const auto before = intensity(x + (offset - step / 2) * direction);
+      const auto after = intensity(x + (offset + step / 2) * direction);
+      if (before && after && (rising ? *before < level && *after >= level
+                                     : *before >= level && *after < level))
+        return offset;
+    }
+  return std::nullopt;
 }
 } // namespace heart

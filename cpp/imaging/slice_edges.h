@@ -1,15 +1,13 @@
 #pragma once
 // The edges of one image of a slice, as the deformable model searches them
-// (paper section 4.4): along a direction in the plane, the point where the
-// smoothed intensity changes fastest.
+// (paper section 4.4): along a direction in the plane, the nearest point where
+// the smoothed intensity passes from one tissue class to the next (the level
+// between two classes of the intensity mixture).
 #include "imaging/cine_examination.h"
 #include <optional>
 
 namespace heart
 {
-/// Which way the intensity must change along the search direction.
-enum class EdgeKind { rising, falling, either };
-
 class SliceEdges
 {
 public:
@@ -23,14 +21,11 @@ public:
   std::optional<double> intensity(const Vec3& x) const;
 
   /// The signed distance (mm, along the unit in-plane `direction`) from x
-  /// to the strongest edge of `kind` within `reach_mm`, and the edge's
-  /// strength (intensity change per mm); nullopt if there is none.
-  struct Edge
-  {
-    double offset_mm, strength;
-  };
-  std::optional<Edge> find(const Vec3& x, const Vec3& direction, double reach_mm,
-                           EdgeKind kind) const;
+  /// to the nearest point within `reach_mm` where the smoothed intensity
+  /// crosses `level`, rising along `direction` if `rising`, else falling;
+  /// nullopt if it does not within reach.
+  std::optional<double> crossing(const Vec3& x, const Vec3& direction, double reach_mm,
+                                 double level, bool rising) const;
 
 private:
   SliceGeometry _geometry;

@@ -1,0 +1,105 @@
+#include "fitting/motion_tracking.h"
+#include "geometry/boundary_tags.h"
+#include "io/units.h"
+
+#include <dolfinx/common/IndexMap.h>
+#include <dolfinx/mesh/utils.h>
+#include <spdlog/spdlog.h>
+
+namespace heart
+{
+using namespace dolfinx;
+
+namespace
+{
+/// The owned geometry nodes on the endocardia and the epicardium.
+std::vector<std::int32_t> surface_nodes(const HeartModel& model)
+{
+  const auto& mesh = *model.mesh;
+  const std::int32_t owned = mesh.geometry().index_map()->size_local();
+  std::vector<std::int32_t> nodes;
+  for (int tag : {tags::lv_endocardium, tags::rv_endocardium, tags::epicardium})
+  {
+    const auto facets = model.boundary->find(tag);
+    for (std::int32_t n : mesh::entities_to_geometry(mesh, 2, facets, false))
+      if (n < owned)
+        nodes.push_back(n);
+  }
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  return nodes;
+}
+
+/// Every rank's values, concatenated on rank 0.
+std::vector<double> gather_on_root(const std::vector<double>& mine, MPI_Comm comm)
+{
+  int ranks, rank;
+  MPI_Comm_size(comm, &ranks);
+  MPI_Comm_rank(comm, &rank);
+  const int count = static_cast<int>(mine.size());
+  std::vector<int> counts(ranks), offsets(ranks, 0);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  for (int r = 1; r < ranks; ++r)
+    offsets[r] = offsets[r - 1] + counts[r - 1];
+  std::vector<double> all(rank == 0 ? offsets.back() + counts.back() : 0);
+  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(),
+              MPI_DOUBLE, 0, comm);
+  return all;
+}
+} // namespace
+
+TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineExamination& exam,
+                           const IntensityMixture& classes, int iterations,
+                           dolfinx::io::XDMFFile& motion)
+{
+  auto x = model.mesh->geometry().x();
+  const std::vector<double> first(x.begin(), x.end());
+  const std::vector<std::int32_t> nodes = surface_nodes(model);
+  const auto& u_total = deform.displacement();
+  const std::vector<double> u_first(u_total.x()->array().begin(), u_total.x()->array().end());
+  fem::Function<double> u(u_total.function_space());
+  u.name = "u";
+
+  TrackedMotion tracked;
+  for (int phase = 0; phase < exam.phases(); ++phase)
+  {
+    double t = 0;
+    int count = 0;
+    for (const auto* slices : {&exam.short_axis, &exam.long_axis})
+      for (const CineSlice& s : *slices)
+        t += s.trigger_ms[phase], ++count;
+    tracked.t_ms.push_back(t / count);
+    if (phase > 0)
+      deform.fit(exam, classes, phase, iterations);
+    tracked.volumes.push_back(measure_volumes(model));
+    tracked.observations.volumes.push_back({tracked.t_ms.back(),
+                                            tracked.volumes.back().lv_cavity / units::ml,
+                                            tracked.volumes.back().rv_cavity / units::ml});
+
+    // The displacement from the first phase, at every node and at the
+    // surface nodes for the observations.
+    auto values = u.x()->mutable_array();
+    const auto now = u_total.x()->array();
+    for (std::size_t i = 0; i < values.size(); ++i)
+      values[i] = now[i] - u_first[i];
+    motion.write_function(u, tracked.t_ms.back() * units::ms);
+    std::vector<double> rows; // per node: reference point, displacement (mm)
+    for (std::int32_t n : nodes)
+    {
+      for (int i = 0; i < 3; ++i)
+        rows.push_back(first[3 * n + i] / units::mm);
+      for (int i = 0; i < 3; ++i)
+        rows.push_back((x[3 * n + i] - first[3 * n + i]) / units::mm);
+    }
+    const std::vector<double> all = gather_on_root(rows, model.mesh->comm());
+    for (std::size_t r = 0; r < all.size(); r += 6)
+      tracked.observations.displacements.push_back(
+          {tracked.t_ms.back(), {all[r], all[r + 1], all[r + 2]}, {all[r + 3], all[r + 4], all[r + 5]}});
+    spdlog::info("phase {} ({:.0f} ms): LV cavity {:.1f} ml, RV cavity {:.1f} ml", phase,
+                 tracked.t_ms.back(), tracked.volumes.back().lv_cavity / units::ml,
+                 tracked.volumes.back().rv_cavity / units::ml);
+  }
+  std::copy(first.begin(), first.end(), x.begin());
+  return tracked;
+}
+} // namespace heart

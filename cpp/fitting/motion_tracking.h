@@ -1,0 +1,28 @@
+#pragma once
+// The fitted heart followed through the cardiac cycle (paper section 4.5):
+// each phase fitted by the deformable model from where the one before left
+// it, giving the cavity volumes of every phase and the motion of the surface
+// nodes, in the observations format of `heart estimate`.
+#include "assimilation/observations.h"
+#include "fitting/deformable_fit.h"
+#include "geometry/cavity_volumes.h"
+#include <dolfinx/io/XDMFFile.h>
+
+namespace heart
+{
+struct TrackedMotion
+{
+  std::vector<double> t_ms;     ///< per phase: the mean TriggerTime of the slices
+  std::vector<Volumes> volumes; ///< per phase
+  /// The surface nodes' displacements from the first phase (rows on rank 0).
+  Observations observations;
+};
+
+/// Tracks phases 1, 2, ... from the model as fitted to phase 0 (which it
+/// keeps: the mesh is back at phase 0 on return), `iterations` per phase,
+/// writing each phase's displacement from phase 0 into `motion` (which holds
+/// the mesh). Collective.
+TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineExamination& exam,
+                           const IntensityMixture& classes, int iterations,
+                           dolfinx::io::XDMFFile& motion);
+} // namespace heart
