@@ -159,3 +159,12 @@ TEST(BloodPools, EndDiastolicLvPoolsMatchTheAnalystsContours)
   // The summed areas are the disc-summation end-diastolic volume.
   EXPECT_NEAR(ours, theirs, 0.06 * theirs);
 }
+
+TEST(AffineMap, InverseUndoesTheMap)
+{
+  const AffineMap m{{{{1.2, 0.3, -0.1}, {0.0, 0.8, 0.4}, {0.2, -0.5, 1.7}}}, {3, 4, 5}};
+  const Vec3 x = {0.7, -2.0, 11.0};
+  const Vec3 y = m.inverse()(m(x));
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(y[i], x[i], 1e-13);
+}

@@ -18,6 +18,24 @@ struct AffineMap
         y[i] += matrix[i][j] * x[j];
     return y;
   }
+  AffineMap inverse() const
+  {
+    const auto& a = matrix;
+    const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+                       - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+                       + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+    AffineMap inv;
+    // Entry (i, j) of the inverse: the cofactor of a[j][i] over the determinant.
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+      {
+        const int r0 = (j + 1) % 3, r1 = (j + 2) % 3, c0 = (i + 1) % 3, c1 = (i + 2) % 3;
+        inv.matrix[i][j] = (a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0]) / det;
+      }
+    inv.offset = -1.0 * inv.linear(offset);
+    return inv;
+  }
+
   /// The image of a plane's normal: the inverse transpose applied to it
   /// (the cofactor matrix, up to the determinant's positive factor).
   Vec3 normal(const Vec3& n) const

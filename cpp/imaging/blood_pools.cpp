@@ -23,11 +23,15 @@ using namespace itk_images;
 
 namespace
 {
-/// Radius (mm) around the moving centre line in which the pools are sought.
-constexpr double roi_radius_mm = 70;
+/// Radii (mm) around the moving centre line within which the intensities are
+/// sampled for the mixture, and within which the pools are sought (the
+/// strongest motion may be at the RV free wall, far from the LV's far side).
+constexpr double mixture_radius_mm = 70, search_radius_mm = 110;
 /// Smallest pool (mm^2) and largest LV pool, and the most elongated LV
 /// section (ratio of the principal axes).
 constexpr double min_pool_mm2 = 60, max_lv_mm2 = 5000, max_lv_elongation = 2.2;
+/// Smallest and most elongated section (mm^2) that seeds the LV centre line.
+constexpr double min_lv_seed_mm2 = 200, max_seed_elongation = 1.5;
 /// Half-width (mm) of the band around the LV centre line that the LV pool
 /// of a long-axis slice covers.
 constexpr double axis_band_mm = 6;
@@ -60,7 +64,7 @@ std::vector<float> smoothed(const std::array<int, 2>& size, const std::vector<fl
 }
 
 /// The point of strongest motion in each short-axis slice, smoothed over 8 mm;
-/// their median in the plane is the centre line of the heart.
+/// their median in the plane is the centre line of the heart's moving part.
 Vec3 motion_centre(const CineExamination& exam)
 {
   std::vector<double> a, b;
@@ -82,11 +86,12 @@ Vec3 motion_centre(const CineExamination& exam)
   return g0.origin + median(a) * g0.row + median(b) * g0.column;
 }
 
-/// Pixel (i, j) of a slice within the region of interest around the line.
-bool in_roi(const SliceGeometry& g, const Vec3& centre, const Vec3& axis, int i, int j)
+/// Pixel (i, j) of a slice within `radius` of the line.
+bool near_line(const SliceGeometry& g, const Vec3& centre, const Vec3& axis, int i, int j,
+               double radius)
 {
   const Vec3 d = g.point(i, j) - centre;
-  return norm(d - dot(d, axis) * axis) < roi_radius_mm;
+  return norm(d - dot(d, axis) * axis) < radius;
 }
 
 double gaussian(double x, double mean, double sd)
@@ -108,7 +113,7 @@ IntensityMixture fit_mixture(const CineExamination& exam, const Vec3& centre)
     for (int p = 0; p < s.phases(); p += 4)
       for (int j = 0; j < s.geometry.size[1]; j += 2)
         for (int i = 0; i < s.geometry.size[0]; i += 2)
-          if (in_roi(s.geometry, centre, exam.short_axis_normal, i, j))
+          if (near_line(s.geometry, centre, exam.short_axis_normal, i, j, mixture_radius_mm))
             values.push_back(s.value(p, i, j));
   for (double v : values)
     sample->PushBack(Measurement(v));
@@ -179,7 +184,7 @@ std::vector<Region> bright_regions(const CineSlice& s, int phase, const std::vec
   for (int j = 0; j < g.size[1]; ++j)
     for (int i = 0; i < g.size[0]; ++i)
       mask[i + j * g.size[0]]
-          = s.value(phase, i, j) > threshold && in_roi(g, centre, axis, i, j);
+          = s.value(phase, i, j) > threshold && near_line(g, centre, axis, i, j, search_radius_mm);
   // An opening cuts the thin bridges between pools (valves, trabeculae).
   using Ball = itk::BinaryBallStructuringElement<unsigned char, 2>;
   Ball ball;
@@ -284,18 +289,51 @@ std::vector<int> convex_hull(const SliceGeometry& g, const std::vector<int>& reg
   return inside;
 }
 
-SlicePools segment_slice(const CineSlice& s, const IntensityMixture& mixture, const Vec3& centre,
-                         const Vec3& axis)
+/// The LV's centre line: through the median (in the plane) of the centroids
+/// of the largest round bright region of each short-axis slice's first phase
+/// (the LV is round where the RV is a crescent, and larger than the vessels).
+Vec3 round_pool_centre(const CineExamination& exam, const IntensityMixture& mixture,
+                       const Vec3& roi_centre)
+{
+  const Vec3 axis = exam.short_axis_normal;
+  std::vector<Vec3> centroids;
+  for (const CineSlice& s : exam.short_axis)
+  {
+    const Region* largest = nullptr;
+    const auto regions = bright_regions(s, 0, temporal_sd(s), mixture.blood_threshold, roi_centre, axis);
+    for (const Region& r : regions)
+      if (r.area_mm2 >= min_lv_seed_mm2 && r.area_mm2 < max_lv_mm2
+          && r.elongation < max_seed_elongation && (!largest || r.area_mm2 > largest->area_mm2))
+        largest = &r;
+    if (largest)
+      centroids.push_back(largest->centroid);
+  }
+  if (centroids.empty())
+    throw InputError("no round blood pool (an LV section) on any short-axis slice");
+  const SliceGeometry& g0 = exam.short_axis.front().geometry;
+  std::vector<double> a, b;
+  for (const Vec3& c : centroids)
+    a.push_back(dot(c - g0.origin, g0.row)), b.push_back(dot(c - g0.origin, g0.column));
+  const auto median = [](std::vector<double> v)
+  {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  return g0.origin + median(a) * g0.row + median(b) * g0.column;
+}
+
+SlicePools segment_slice(const CineSlice& s, const IntensityMixture& mixture,
+                         const Vec3& roi_centre, const Vec3& lv_centre, const Vec3& axis)
 {
   const SliceGeometry& g = s.geometry;
   const std::vector<float> motion = temporal_sd(s);
   SlicePools pools;
   // The LV seed: the centre line, then the LV of the phase before.
-  Vec3 seed = centre + dot(g.origin - centre, axis) * axis;
+  Vec3 seed = lv_centre + dot(g.origin - lv_centre, axis) * axis;
   for (int p = 0; p < s.phases(); ++p)
   {
     std::vector<std::uint8_t> labels(s.frames[p].size(), no_pool);
-    const auto regions = bright_regions(s, p, motion, mixture.blood_threshold, centre, axis);
+    const auto regions = bright_regions(s, p, motion, mixture.blood_threshold, roi_centre, axis);
     const Region* lv = nullptr;
     double best = 25; // mm: the LV lies on the centre line
     for (const Region& r : regions)
@@ -380,8 +418,9 @@ BloodPools segment_blood_pools(const CineExamination& exam)
                "{:.0f} +- {:.0f} ({:.0f} %); blood above {:.0f}",
                m.mean[0], m.sd[0], 100 * m.weight[0], m.mean[1], m.sd[1], 100 * m.weight[1],
                m.mean[2], m.sd[2], 100 * m.weight[2], m.blood_threshold);
+  const Vec3 lv_centre = round_pool_centre(exam, m, pools.centre);
   for (const CineSlice& s : exam.short_axis)
-    pools.short_axis.push_back(segment_slice(s, m, pools.centre, pools.axis));
+    pools.short_axis.push_back(segment_slice(s, m, pools.centre, lv_centre, pools.axis));
   // The LV centre line: through the area-weighted centroid of the first
   // phase's LV pools.
   Vec3 sum{0, 0, 0};

@@ -1,0 +1,95 @@
+// The fit of the generic heart to a cine phantom rendered from its own
+// ellipsoids by a known map (imaging/ellipsoid_phantom.h): the truth is exact,
+// so the fitted surfaces' distance to it is the fit's error.
+#include "fitting/deformable_fit.h"
+#include "geometry/cavity_volumes.h"
+#include "geometry/mapped_heart.h"
+#include "geometry/surface_triangles.h"
+#include "imaging/blood_pools.h"
+#include "imaging/ellipsoid_phantom.h"
+#include "imaging/heart_placement.h"
+#include "io/units.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
+
+using namespace heart;
+
+namespace
+{
+/// A rotation by 40 degrees about (1, 2, 3), a scale of 1.1 and a shift.
+constexpr double scale = 1.1;
+AffineMap patient_map()
+{
+  const Vec3 k = normalised({1, 2, 3});
+  const double c = std::cos(40 * M_PI / 180), s = std::sin(40 * M_PI / 180);
+  AffineMap m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+    {
+      // Rodrigues: c I + s [k]x + (1 - c) k k^T.
+      const double cross_ij = i == j ? 0 : ((j == (i + 1) % 3) ? -k[(i + 2) % 3] : k[(i + 1) % 3]);
+      m.matrix[i][j] = scale * ((i == j ? c : 0) + s * cross_ij + (1 - c) * k[i] * k[j]);
+    }
+  m.offset = {-40, 25, 110};
+  return m;
+}
+
+/// Distance (mm, to first order) from x to the truth's ellipsoid e.
+double distance_to(const Ellipsoid& e, const AffineMap& to_generic, const Vec3& x)
+{
+  const Vec3 p = to_generic(x);
+  Vec3 gradient;
+  for (int i = 0; i < 3; ++i)
+    gradient[i] = (p[i] - e.centre[i]) / (e.semi_axes[i] * e.semi_axes[i] * e.rho(p));
+  return scale * std::abs(e.rho(p) - 1) / norm(gradient);
+}
+
+/// Mean distance of the LV endocardium's vertices below the base to the truth.
+double lv_endocardium_error(const HeartModel& model, const GenericAnatomy& truth,
+                            const AffineMap& to_generic)
+{
+  double sum = 0;
+  int count = 0;
+  for (const Triangle& t : surface_triangles(model, HeartSurface::lv_endocardium))
+    for (const Vec3& x : t)
+      if (to_generic(x)[2] < truth.base_z - 2)
+        sum += distance_to(truth.lv_endo, to_generic, x), ++count;
+  return sum / count;
+}
+} // namespace
+
+TEST(PhantomFit, PlacementRecoversTheLvOfAKnownMapAndTheDeformableModelKeepsIt)
+{
+  const Config config;
+  const GenericAnatomy anatomy = GenericAnatomy::from_config(config);
+  PhantomOptions phantom;
+  phantom.map = patient_map();
+  const CineExamination exam = render_phantom(anatomy, phantom);
+  const BloodPools pools = segment_blood_pools(exam);
+  const HeartPlacement placement = place_heart(
+      exam, pools, 0, {anatomy.lv_endo.semi_axes[0], anatomy.lv_endo.semi_axes[2], anatomy.base_z});
+
+  HeartModel model = build_heart_model(MPI_COMM_WORLD, anatomy, 5.0, -60, 60);
+  model.mesh->topology_mutable().create_connectivity(2, 3);
+  map_heart_model(model, placement.map, -60, 60);
+  const AffineMap to_generic = phantom.map.inverse();
+  const double placed = lv_endocardium_error(model, anatomy, to_generic);
+  EXPECT_LT(placed, 0.5 * phantom.pixel_mm);
+
+  DeformableFit deform(model, DeformableFitOptions::from_config(config));
+  deform.fit(exam, pools.mixture, 0, config.integer("fit.iterations"));
+  const double fitted = lv_endocardium_error(model, anatomy, to_generic);
+  std::cout << "LV endocardium to the truth: " << placed << " mm placed, " << fitted
+            << " mm fitted\n";
+  // Within half a pixel, where the placement put it: at the edges, the image
+  // forces vanish.
+  EXPECT_LT(fitted, 0.5 * phantom.pixel_mm);
+  // The placement's LV cavity radius: the known scale.
+  EXPECT_NEAR(placement.radius, scale * anatomy.lv_endo.semi_axes[0], 0.02 * placement.radius);
+
+  const double truth_ml = anatomy.lv_cavity_volume() * std::pow(scale, 3) * 1e-3;
+  const double fitted_ml = measure_volumes(model).lv_cavity / units::ml;
+  std::cout << "LV cavity " << fitted_ml << " ml, truth " << truth_ml << " ml\n";
+  EXPECT_NEAR(fitted_ml, truth_ml, 0.03 * truth_ml);
+}
