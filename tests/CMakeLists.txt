@@ -73,7 +73,7 @@ add_test(NAME paraview_views
 set_tests_properties(paraview_views PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(rotated_mesh PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 set_tests_properties(heart_model_mpi2 mechanics_mpi2 heart_beat_mpi2 beat_tangent_mpi2
-                     estimation_cli paraview_views mesh_serial_vs_mpi2
+                     estimation_cli paraview_views fit_cli mesh_serial_vs_mpi2
                      inflate_serial_vs_mpi2 simulate_serial_vs_mpi2 PROPERTIES
                      PROCESSORS 2 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 

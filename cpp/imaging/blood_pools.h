@@ -2,8 +2,9 @@
 // The LV and RV blood pools of every phase of the short-axis stack (paper
 // section 4.1): bright blood against darker myocardium, told apart by a
 // Gaussian mixture of intensities; the heart found by its motion over the
-// cycle; each pool a connected region, the LV the one on the moving centre
-// line, the RV the largest moving region beside it.
+// cycle; each pool a connected region, the LV the largest round one (its
+// centre line through the stack), followed from phase to phase, the RV the
+// most moving region across a septum from it.
 #include "imaging/cine_examination.h"
 #include <cstdint>
 #include <vector>
