@@ -2,7 +2,7 @@
 contours, and its bad inputs.
 
 - the fitted heart: mesh quality mean >= 0.65 and min >= 0.1 (the issue's
-  bound for a fitted mesh), its LV endocardium within 2.5 mm (mean) of the
+  bound for a fitted mesh), its LV endocardium within 2 mm (mean) of the
   analyst's end-diastolic contour points, every surface closer to them than
   after the placement alone, an overlay per slice;
 - the tracking: 25 phases, observations of the surface nodes from rest;
@@ -78,7 +78,7 @@ def patient_fit(work, dicom, contours):
     check(q["mean"] >= 0.65 and q["min"] >= 0.1, f"fitted mesh quality {q}")
     placed, fitted = summary["placement_distance_mm"], summary["distance_mm"]
     lv = fitted["lv_endocardium"]
-    check(lv["points"] > 300 and lv["mean"] < 2.5, f"LV endocardium {lv}")
+    check(lv["points"] > 300 and lv["mean"] < 2.0, f"LV endocardium {lv}")
     # The deformable model brings every surface closer to the analyst's contours.
     for surface in ("lv_endocardium", "lv_epicardium", "rv_endocardium", "rv_epicardium"):
         check(fitted[surface]["mean"] < placed[surface]["mean"],

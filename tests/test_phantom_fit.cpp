@@ -59,7 +59,7 @@ double lv_endocardium_error(const HeartModel& model, const GenericAnatomy& truth
 }
 } // namespace
 
-TEST(PhantomFit, PlacementRecoversTheLvOfAKnownMapAndTheDeformableModelKeepsIt)
+TEST(PhantomFit, PlacementAndDeformableModelRecoverTheLvOfAKnownMap)
 {
   const Config config;
   const GenericAnatomy anatomy = GenericAnatomy::from_config(config);
@@ -72,24 +72,35 @@ TEST(PhantomFit, PlacementRecoversTheLvOfAKnownMapAndTheDeformableModelKeepsIt)
 
   HeartModel model = build_heart_model(MPI_COMM_WORLD, anatomy, 5.0, -60, 60);
   model.mesh->topology_mutable().create_connectivity(2, 3);
-  map_heart_model(model, placement.map, -60, 60);
   const AffineMap to_generic = phantom.map.inverse();
+  // The placement: the known scale, and the LV endocardium within half a pixel.
+  EXPECT_NEAR(placement.radius, scale * anatomy.lv_endo.semi_axes[0], 0.02 * placement.radius);
+  map_heart_model(model, placement.map, -60, 60);
   const double placed = lv_endocardium_error(model, anatomy, to_generic);
   EXPECT_LT(placed, 0.5 * phantom.pixel_mm);
 
-  DeformableFit deform(model, DeformableFitOptions::from_config(config));
-  deform.fit(exam, pools.mixture, 0, config.integer("fit.iterations"));
-  const double fitted = lv_endocardium_error(model, anatomy, to_generic);
-  std::cout << "LV endocardium to the truth: " << placed << " mm placed, " << fitted
-            << " mm fitted\n";
-  // Within half a pixel, where the placement put it: at the edges, the image
-  // forces vanish.
+  // The deformable model must correct what a placement leaves: here the
+  // placement made 8 % too narrow and moved 2 mm sideways.
+  HeartModel off = build_heart_model(MPI_COMM_WORLD, anatomy, 5.0, -60, 60);
+  off.mesh->topology_mutable().create_connectivity(2, 3);
+  AffineMap start = placement.map;
+  for (auto& row : start.matrix)
+    for (int j = 0; j < 2; ++j)
+      row[j] *= 0.92;
+  start.offset = start.offset + 2.0 * placement.rv_direction;
+  map_heart_model(off, start, -60, 60);
+  const double before = lv_endocardium_error(off, anatomy, to_generic);
+  EXPECT_GT(before, 1.5);
+  DeformableFit deform(off, DeformableFitOptions::from_config(config));
+  deform.fit(exam, pools.mixture, 0, config.integer("fit.iterations"),
+             DeformableFit::Stages::restart);
+  const double fitted = lv_endocardium_error(off, anatomy, to_generic);
+  std::cout << "LV endocardium to the truth: " << placed << " mm placed, " << before
+            << " mm off, " << fitted << " mm fitted from there\n";
   EXPECT_LT(fitted, 0.5 * phantom.pixel_mm);
-  // The placement's LV cavity radius: the known scale.
-  EXPECT_NEAR(placement.radius, scale * anatomy.lv_endo.semi_axes[0], 0.02 * placement.radius);
 
   const double truth_ml = anatomy.lv_cavity_volume() * std::pow(scale, 3) * 1e-3;
-  const double fitted_ml = measure_volumes(model).lv_cavity / units::ml;
+  const double fitted_ml = measure_volumes(off).lv_cavity / units::ml;
   std::cout << "LV cavity " << fitted_ml << " ml, truth " << truth_ml << " ml\n";
   EXPECT_NEAR(fitted_ml, truth_ml, 0.03 * truth_ml);
 }

@@ -131,7 +131,8 @@ void run_fit(const Config& config, const std::filesystem::path& dicom,
                  options.iterations, end_diastole);
     deform.emplace(model, options);
     const std::vector<FitIteration> progress
-        = deform->fit(exam, pools.mixture, end_diastole, options.iterations);
+        = deform->fit(exam, pools.mixture, end_diastole, options.iterations,
+                      DeformableFit::Stages::restart);
     deformable["nodes_on_edges"] = {progress.front().nodes_on_edges, progress.back().nodes_on_edges};
     deformable["edge_distance_mm"]
         = {progress.front().mean_edge_distance_mm, progress.back().mean_edge_distance_mm};

@@ -20,7 +20,8 @@ using namespace dolfinx;
 DeformableFitOptions DeformableFitOptions::from_config(const Config& config)
 {
   return {static_cast<int>(config.integer("fit.iterations")),
-          static_cast<int>(config.integer("fit.track_iterations")), config.real("fit.stiffness_kpa"),
+          static_cast<int>(config.integer("fit.track_iterations")),
+          static_cast<int>(config.integer("fit.iterations_per_stage")), config.real("fit.stiffness_kpa"),
           config.real("fit.poisson"),        config.real("fit.edge_force_kpa_per_mm"),
           config.real("fit.inertia_kpa_per_mm2"), config.real("fit.search_mm"),
           config.real("fit.slice_reach_mm"), config.real("fit.smoothing_mm")};
@@ -74,30 +75,22 @@ DeformableFit::DeformableFit(HeartModel& model, const DeformableFitOptions& opti
                                       form_deformable_model_normal_3};
   for (int t = 0; t < 3; ++t)
   {
-    const fem::Form<double> form = fem::create_form<double>(
+    _normal_forms[t] = std::make_shared<fem::Form<double>>(fem::create_form<double>(
         *normal_forms[t], {_V}, std::map<std::string, std::shared_ptr<const fem::Function<double>>>{},
-        std::map<std::string, std::shared_ptr<const fem::Constant<double>>>{}, surfaces);
+        std::map<std::string, std::shared_ptr<const fem::Constant<double>>>{}, surfaces));
     _normals[t] = std::make_shared<fem::Function<double>>(_V);
-    la::Vector<double>& n = *_normals[t]->x();
-    fem::assemble_vector(n.mutable_array(), form);
-    n.scatter_rev(std::plus<double>());
-    n.scatter_fwd();
   }
-
   _A = std::make_unique<la::petsc::Matrix>(fem::petsc::create_matrix(*_a), false);
-  fem::assemble_matrix(la::petsc::Matrix::set_block_fn(_A->mat(), ADD_VALUES), *_a, {});
-  MatAssemblyBegin(_A->mat(), MAT_FINAL_ASSEMBLY);
-  MatAssemblyEnd(_A->mat(), MAT_FINAL_ASSEMBLY);
   _solver = std::make_unique<la::petsc::KrylovSolver>(mesh->comm());
   _solver->set_options_prefix("fit_");
   la::petsc::options::set("fit_ksp_type", "preonly");
   la::petsc::options::set("fit_pc_type", "lu");
   la::petsc::options::set("fit_pc_factor_mat_solver_type", "mumps");
   _solver->set_from_options();
-  _solver->set_operator(_A->mat());
 
   const auto x = mesh->geometry().x();
-  _reference.assign(x.begin(), x.end());
+  _origin.assign(x.begin(), x.end());
+  _total = std::make_shared<fem::Function<double>>(_V);
   const auto& map = _V->dofmap()->index_map;
   _node_of_dof.assign(map->size_local() + map->num_ghosts(), -1);
   const auto& geometry_dofs = mesh->geometry().dofmap();
@@ -111,6 +104,37 @@ DeformableFit::DeformableFit(HeartModel& model, const DeformableFitOptions& opti
     for (std::size_t k = 0; k < dofs.size(); ++k)
       _node_of_dof[dofs[k]] = nodes[k];
   }
+  rereference();
+}
+
+void DeformableFit::rereference()
+{
+  const auto x = _model.mesh->geometry().x();
+  _reference.assign(x.begin(), x.end());
+  std::fill(_u->x()->mutable_array().begin(), _u->x()->mutable_array().end(), 0.0);
+  for (int t = 0; t < 3; ++t)
+  {
+    la::Vector<double>& n = *_normals[t]->x();
+    std::fill(n.mutable_array().begin(), n.mutable_array().end(), 0.0);
+    fem::assemble_vector(n.mutable_array(), *_normal_forms[t]);
+    n.scatter_rev(std::plus<double>());
+    n.scatter_fwd();
+  }
+  MatZeroEntries(_A->mat());
+  fem::assemble_matrix(la::petsc::Matrix::set_block_fn(_A->mat(), ADD_VALUES), *_a, {});
+  MatAssemblyBegin(_A->mat(), MAT_FINAL_ASSEMBLY);
+  MatAssemblyEnd(_A->mat(), MAT_FINAL_ASSEMBLY);
+  _solver->set_operator(_A->mat()); // a new factorisation at the next solve
+}
+
+const fem::Function<double>& DeformableFit::displacement()
+{
+  const auto x = _model.mesh->geometry().x();
+  auto total = _total->x()->mutable_array();
+  for (std::size_t d = 0; d < _node_of_dof.size(); ++d)
+    for (int i = 0; i < 3; ++i)
+      total[3 * d + i] = x[3 * _node_of_dof[d] + i] - _origin[3 * _node_of_dof[d] + i];
+  return *_total;
 }
 
 FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges,
@@ -188,19 +212,19 @@ void DeformableFit::move_mesh()
 
 std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam,
                                              const IntensityMixture& classes, int phase,
-                                             int iterations)
+                                             int iterations, Stages stages)
 {
   std::vector<SliceEdges> edges;
   for (const auto* slices : {&exam.short_axis, &exam.long_axis})
     for (const CineSlice& s : *slices)
       edges.emplace_back(s, phase, _options.smoothing_mm);
 
-  // The forms are integrated on the reference shape (total Lagrangian).
+  // The forms are integrated on the rest shape.
   auto x = _model.mesh->geometry().x();
   std::copy(_reference.begin(), _reference.end(), x.begin());
-  const std::vector<double> volumes = signed_volumes(*_model.mesh, _reference);
+  const std::vector<double> volumes = signed_volumes(*_model.mesh, _origin);
 
-  // Houbolt's history starts at rest where the last fit ended.
+  // Houbolt's history starts at rest where the last call ended.
   la::Vector<double>& u = *_u->x();
   std::vector<double> u1(u.array().begin(), u.array().end()), u2 = u1;
   la::Vector<double> b(_V->dofmap()->index_map, 3);
@@ -209,6 +233,14 @@ std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam,
   std::vector<FitIteration> progress;
   for (int it = 0; it < iterations; ++it)
   {
+    if (stages == Stages::restart && it > 0 && it % _options.iterations_per_stage == 0)
+    {
+      // A new stage: the rest shape is where the last one ended.
+      move_mesh();
+      rereference();
+      std::fill(u1.begin(), u1.end(), 0.0);
+      u2 = u1;
+    }
     progress.push_back(image_forces(edges, classes));
     auto h = _history->x()->mutable_array();
     const auto un = u.array();
@@ -227,9 +259,10 @@ std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam,
                    progress.back().mean_edge_distance_mm);
   }
   move_mesh();
+  if (stages == Stages::restart)
+    rereference();
 
-  const std::vector<double> moved = signed_volumes(
-      *_model.mesh, std::vector<double>(x.begin(), x.end()));
+  const std::vector<double> moved = signed_volumes(*_model.mesh, std::vector<double>(x.begin(), x.end()));
   std::int64_t inverted = 0;
   for (std::size_t c = 0; c < moved.size(); ++c)
     inverted += (moved[c] > 0) != (volumes[c] > 0);

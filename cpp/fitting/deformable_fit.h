@@ -17,6 +17,7 @@ namespace heart
 struct DeformableFitOptions
 {
   int iterations, track_iterations; ///< for the first phase, for each later one
+  int iterations_per_stage;         ///< before the rest shape is reset to the current one
   double stiffness_kpa, poisson, edge_force_kpa_per_mm, inertia_kpa_per_mm2;
   double search_mm, slice_reach_mm, smoothing_mm;
 
@@ -35,17 +36,25 @@ struct FitIteration
 class DeformableFit
 {
 public:
-  /// The elastic model on the model's current mesh (its reference shape).
+  /// The elastic model on the model's current mesh (its first rest shape).
   DeformableFit(HeartModel& model, const DeformableFitOptions& options);
+
+  /// How the rest shape follows the fit: `restart` takes the current shape
+  /// as the rest shape every iterations_per_stage iterations and at the end,
+  /// so that the elasticity resists only each stage's change of shape and
+  /// does not hold the surfaces back from the edges by the distance already
+  /// travelled (for the first phase); `keep` keeps it, so that the
+  /// elasticity holds the shape to it (each later phase, from the first).
+  enum class Stages { restart, keep };
 
   /// Moves the mesh's nodes towards the edges of `phase` in `iterations`,
   /// starting from where the last call left them. An element turned inside
-  /// out is a ComputationError. Collective.
+  /// out (against the first rest shape) is a ComputationError. Collective.
   std::vector<FitIteration> fit(const CineExamination& exam, const IntensityMixture& classes,
-                                int phase, int iterations);
+                                int phase, int iterations, Stages stages);
 
-  /// The displacement of the nodes from the reference shape (m).
-  const dolfinx::fem::Function<double>& displacement() const { return *_u; }
+  /// The displacement of the nodes from the first rest shape (m).
+  const dolfinx::fem::Function<double>& displacement();
 
 private:
   /// The image forces at the nodes reference + u; returns the iteration's
@@ -53,16 +62,21 @@ private:
   FitIteration image_forces(const std::vector<SliceEdges>& edges, const IntensityMixture& classes);
   /// Moves the mesh's nodes to reference + u.
   void move_mesh();
+  /// The current mesh as the rest shape: u = 0, the normals and the matrix
+  /// assembled on it.
+  void rereference();
 
   HeartModel& _model;
   DeformableFitOptions _options;
   std::shared_ptr<dolfinx::fem::FunctionSpace> _V;
   std::shared_ptr<dolfinx::fem::Function<double>> _u, _force, _history;
   std::array<std::shared_ptr<dolfinx::fem::Function<double>>, 3> _normals; ///< per surface tag
+  std::array<std::shared_ptr<dolfinx::fem::Form<double>>, 3> _normal_forms;
+  std::shared_ptr<dolfinx::fem::Function<double>> _total; ///< displacement(), filled on demand
   std::shared_ptr<dolfinx::fem::Form<double>> _a, _L;
   std::unique_ptr<dolfinx::la::petsc::Matrix> _A;
   std::unique_ptr<dolfinx::la::petsc::KrylovSolver> _solver;
-  std::vector<double> _reference; ///< node coordinates of the reference shape
+  std::vector<double> _origin, _reference; ///< node coordinates: first and current rest shape
   std::vector<std::int32_t> _node_of_dof; ///< geometry node of each (local) dof block
 };
 } // namespace heart

@@ -55,9 +55,9 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
   auto x = model.mesh->geometry().x();
   const std::vector<double> first(x.begin(), x.end());
   const std::vector<std::int32_t> nodes = surface_nodes(model);
-  const auto& u_total = deform.displacement();
-  const std::vector<double> u_first(u_total.x()->array().begin(), u_total.x()->array().end());
-  fem::Function<double> u(u_total.function_space());
+  const auto first_total = deform.displacement().x()->array();
+  const std::vector<double> u_first(first_total.begin(), first_total.end());
+  fem::Function<double> u(deform.displacement().function_space());
   u.name = "u";
 
   TrackedMotion tracked;
@@ -70,7 +70,7 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
         t += s.trigger_ms[phase], ++count;
     tracked.t_ms.push_back(t / count);
     if (phase > 0)
-      deform.fit(exam, classes, phase, iterations);
+      deform.fit(exam, classes, phase, iterations, DeformableFit::Stages::keep);
     tracked.volumes.push_back(measure_volumes(model));
     tracked.observations.volumes.push_back({tracked.t_ms.back(),
                                             tracked.volumes.back().lv_cavity / units::ml,
@@ -79,7 +79,7 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
     // The displacement from the first phase, at every node and at the
     // surface nodes for the observations.
     auto values = u.x()->mutable_array();
-    const auto now = u_total.x()->array();
+    const auto now = deform.displacement().x()->array();
     for (std::size_t i = 0; i < values.size(); ++i)
       values[i] = now[i] - u_first[i];
     motion.write_function(u, tracked.t_ms.back() * units::ms);

@@ -247,6 +247,10 @@ const std::vector<ConfigKey>& config_schema()
       {"fit.track_iterations", std::int64_t(15), "",
        "iterations for each later phase, from the phase before (0: the first phase only)", 0.0,
        10000.0},
+      {"fit.iterations_per_stage", std::int64_t(10), "",
+       "iterations before the deformable model's rest shape is reset to its current shape "
+       "(its elasticity then resists only the further change)",
+       1.0, 10000.0},
       {"fit.stiffness_kpa", 1.0, "kPa", "Young's modulus of the deformable model", 0.0, {}, true},
       {"fit.poisson", 0.3, "", "Poisson's ratio of the deformable model", 0.0, 0.49},
       {"fit.edge_force_kpa_per_mm", 0.03, "kPa/mm",
