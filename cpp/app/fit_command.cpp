@@ -92,8 +92,8 @@ void run_fit(const Config& config, const std::filesystem::path& dicom,
              const std::filesystem::path& out, MPI_Comm comm)
 {
   const auto start = std::chrono::steady_clock::now();
-  const GenericAnatomy anatomy = GenericAnatomy::from_config(config);
-  if (!anatomy.biventricular())
+  const GenericAnatomy generic = GenericAnatomy::from_config(config);
+  if (!generic.biventricular())
     throw InputError("heart fit needs the bi-ventricular anatomy (geometry.kind = \"biv\")");
   const std::optional<GuidePoints> reference
       = reference_folder ? std::optional(read_guide_points(*reference_folder, end_diastole))
@@ -104,7 +104,20 @@ void run_fit(const Config& config, const std::filesystem::path& dicom,
   const BloodPools pools = segment_blood_pools(exam);
   const HeartPlacement placement = place_heart(
       exam, pools, end_diastole,
-      {anatomy.lv_endo.semi_axes[0], anatomy.lv_endo.semi_axes[2], anatomy.base_z});
+      {generic.lv_endo.semi_axes[0], generic.lv_endo.semi_axes[2], generic.base_z});
+  // The generic LV wall made as thick, once placed, as the images show it
+  // (the apex in proportion).
+  const double wall_mm = lv_wall_thickness(exam, pools, end_diastole);
+  const double generic_wall = generic.lv_epi.semi_axes[0] - generic.lv_endo.semi_axes[0];
+  const double wall = wall_mm * generic.lv_endo.semi_axes[0] / placement.radius;
+  Config shaped = config;
+  shaped.set_text("geometry.epi_short_mm", fmt::format("{}", generic.lv_endo.semi_axes[0] + wall));
+  shaped.set_text("geometry.epi_long_mm",
+                  fmt::format("{}", generic.lv_endo.semi_axes[2]
+                                        + (generic.lv_epi.semi_axes[2] - generic.lv_endo.semi_axes[2])
+                                              * wall / generic_wall));
+  const GenericAnatomy anatomy = GenericAnatomy::from_config(shaped);
+  spdlog::info("LV wall {:.1f} mm thick in the images", wall_mm);
 
   spdlog::info("meshing the generic heart (target edge {} mm)", config.real("mesh.size_mm"));
   HeartModel model = build_heart_model(comm, anatomy, config.real("mesh.size_mm"),
@@ -167,7 +180,8 @@ void run_fit(const Config& config, const std::filesystem::path& dicom,
         {"rv_direction", vector_json(placement.rv_direction)},
         {"lv_cavity_radius_mm", placement.radius},
         {"lv_cavity_half_length_mm", placement.half_length},
-        {"section_area_rms_mm2", placement.area_rms_mm2}}},
+        {"section_area_rms_mm2", placement.area_rms_mm2},
+        {"lv_wall_mm", wall_mm}}},
       {"nodes", model.mesh->geometry().index_map()->size_global()},
       {"quality", {{"before", quality_json(before)}, {"after", quality_json(after)}}},
   };

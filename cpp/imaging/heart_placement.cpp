@@ -1,4 +1,5 @@
 #include "imaging/heart_placement.h"
+#include "imaging/slice_edges.h"
 #include "io/errors.h"
 
 #include <algorithm>
@@ -114,5 +115,54 @@ HeartPlacement place_heart(const CineExamination& exam, const BloodPools& pools,
                "to {:.0f} mm^2 RMS); scales {:.3f} radial, {:.3f} long",
                length, radius, rms, s_radial, s_long);
   return placement;
+}
+
+double lv_wall_thickness(const CineExamination& exam, const BloodPools& pools, int phase)
+{
+  constexpr double longest_mm = 25, smoothing_mm = 1.5;
+  const double dark = 0.5 * (pools.mixture.mean[0] + pools.mixture.mean[1]);
+  const double blood = pools.mixture.blood_threshold;
+  std::vector<double> thickness;
+  for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
+  {
+    const SliceGeometry& g = exam.short_axis[k].geometry;
+    const auto& labels = pools.short_axis[k].labels[phase];
+    if (pools.short_axis[k].lv_area_mm2[phase] == 0)
+      continue;
+    const SliceEdges image(exam.short_axis[k], phase, smoothing_mm);
+    const Vec3 c = centroid(g, labels, lv_pool);
+    const double step = 0.5 * g.spacing[0];
+    const auto label_at = [&](const Vec3& x)
+    {
+      const auto p = g.pixel(x);
+      const long i = std::lround(p[0]), j = std::lround(p[1]);
+      return i >= 0 && j >= 0 && i < g.size[0] && j < g.size[1] ? labels[i + j * g.size[0]]
+                                                                 : std::uint8_t(no_pool);
+    };
+    for (int degree = 0; degree < 360; degree += 10)
+    {
+      const double a = degree * M_PI / 180;
+      const Vec3 d = std::cos(a) * g.row + std::sin(a) * g.column;
+      double r = 0;
+      while (label_at(c + r * d) == lv_pool && r < 200)
+        r += step;
+      for (double w = 0; w <= longest_mm; w += step)
+      {
+        const auto value = image.intensity(c + (r + w) * d);
+        if (!value)
+          break;
+        if (*value < dark || *value > blood)
+        {
+          if (w > 0)
+            thickness.push_back(w);
+          break;
+        }
+      }
+    }
+  }
+  if (thickness.empty())
+    throw InputError("no LV wall found around the LV blood pools");
+  std::nth_element(thickness.begin(), thickness.begin() + thickness.size() / 2, thickness.end());
+  return thickness[thickness.size() / 2];
 }
 } // namespace heart

@@ -36,4 +36,10 @@ struct HeartPlacement
 /// RV pool, or no long-axis slice the LV.
 HeartPlacement place_heart(const CineExamination& exam, const BloodPools& pools, int phase,
                            const GenericCavity& generic);
+/// The LV wall's thickness (mm) at `phase`: the median, over rays from each
+/// short-axis LV pool's centroid every 10 degrees, of the distance from the
+/// pool's edge to where the smoothed intensity leaves the wall's class (below
+/// the dark level or above the blood's). Rays that find no wall end within
+/// 25 mm are left out; none at all is an InputError.
+double lv_wall_thickness(const CineExamination& exam, const BloodPools& pools, int phase);
 } // namespace heart
