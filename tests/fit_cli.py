@@ -8,7 +8,8 @@ contours, and its bad inputs.
 - the tracking: 25 phases, observations of the surface nodes from rest;
 - the same figures on two ranks (to 1e-6), and a beat on the fitted mesh;
 - a missing folder, a folder without DICOM, a corrupt .dcm file and a series
-  of one phase: exit code 2, a message naming the file or folder, no result.
+  of one phase: exit code 2, a message naming the file or folder, no result;
+  image forces that turn elements inside out: exit code 1, no result.
 
 The examination is read from DATA_FOLDER/cine-patient1 (CMake's
 HEART_TEST_DATA); the checks that need it are skipped, with a message, where it
@@ -25,7 +26,7 @@ import tempfile
 
 from check_tally import check, report
 
-SIZE = ["--set", "mesh.size_mm=8"]  # bad inputs stop before the mesh anyway
+SIZE = ["--set", "mesh.size_mm=8"]  # for the bad inputs
 MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2"]
 
 
@@ -33,29 +34,32 @@ def run(*args):
     return subprocess.run([HEART, *args], capture_output=True, text=True)
 
 
-def expect_input_error(work, name, message_part, *args):
+def expect_error(work, name, message_part, *args, code=2):
     out = f"{work}/{name}"
     result = run("fit", *SIZE, *args, "--out", out)
-    check(result.returncode == 2, f"{name}: exit code {result.returncode}, expected 2")
+    check(result.returncode == code, f"{name}: exit code {result.returncode}, expected {code}")
     check(message_part in result.stderr, f"{name}: message {result.stderr!r} lacks {message_part!r}")
     check(not os.path.exists(f"{out}/summary.json"), f"{name}: left a summary.json")
 
 
 def bad_inputs(work, dicom):
-    expect_input_error(work, "missing", "does not exist", "--dicom", f"{work}/nowhere")
+    expect_error(work, "missing", "does not exist", "--dicom", f"{work}/nowhere")
     os.makedirs(f"{work}/empty")
     with open(f"{work}/empty/notes.txt", "w") as f:
         f.write("not an image\n")
-    expect_input_error(work, "no_dicom", f"no DICOM image under '{work}/empty'", "--dicom",
+    expect_error(work, "no_dicom", f"no DICOM image under '{work}/empty'", "--dicom",
                        f"{work}/empty")
     os.makedirs(f"{work}/corrupt")
     with open(f"{work}/corrupt/broken.dcm", "wb") as f:
         f.write(b"\0" * 128 + b"DICM" + os.urandom(300))
-    expect_input_error(work, "corrupt", "broken.dcm", "--dicom", f"{work}/corrupt")
+    expect_error(work, "corrupt", "broken.dcm", "--dicom", f"{work}/corrupt")
     if dicom:
         os.makedirs(f"{work}/one_phase")
         shutil.copy(sorted(glob.glob(f"{dicom}/Se1/*.dcm"))[0], f"{work}/one_phase/")
-        expect_input_error(work, "one_phase", "one phase only", "--dicom", f"{work}/one_phase")
+        expect_error(work, "one_phase", "one phase only", "--dicom", f"{work}/one_phase")
+        # Image forces far too strong for the model: a computation that fails.
+        expect_error(work, "inverted", "elements inside out", "--dicom", dicom, "--set",
+                           "fit.edge_force_kpa_per_mm=1", code=1)
 
 
 def fit(work, name, dicom, contours, launcher=()):
