@@ -229,7 +229,9 @@ void run_fit(const Config& config, const std::filesystem::path& dicom,
     results.write_paraview_view("motion.xdmf", "motion_paraview.xdmf");
     results.write_text("observations.csv", tracked.observations.displacement_csv());
     results.write_text("volumes.csv", tracked.observations.volume_csv());
-    t_ms = tracked.t_ms;
+    t_ms.clear();
+    for (const Observations::Volumes& phase : tracked.observations.volumes)
+      t_ms.push_back(phase.t_ms);
     volumes = tracked.volumes;
   }
   nlohmann::json per_phase = {{"t_ms", t_ms}};

@@ -35,7 +35,7 @@ std::shared_ptr<const fem::Constant<double>> constant(double value)
 }
 
 /// Signed volumes of the local cells of a mesh with node coordinates x.
-std::vector<double> signed_volumes(const mesh::Mesh& mesh, const std::vector<double>& x)
+std::vector<double> signed_volumes(const mesh::Mesh& mesh, std::span<const double> x)
 {
   const auto& dofmap = mesh.geometry().dofmap();
   const std::int32_t cells = mesh.topology().index_map(3)->size_local();
@@ -88,9 +88,7 @@ DeformableFit::DeformableFit(HeartModel& model, const DeformableFitOptions& opti
   la::petsc::options::set("fit_pc_factor_mat_solver_type", "mumps");
   _solver->set_from_options();
 
-  const auto x = mesh->geometry().x();
-  _origin.assign(x.begin(), x.end());
-  _total = std::make_shared<fem::Function<double>>(_V);
+  _origin_volumes = signed_volumes(*mesh, mesh->geometry().x());
   const auto& map = _V->dofmap()->index_map;
   _node_of_dof.assign(map->size_local() + map->num_ghosts(), -1);
   const auto& geometry_dofs = mesh->geometry().dofmap();
@@ -127,14 +125,14 @@ void DeformableFit::rereference()
   _solver->set_operator(_A->mat()); // a new factorisation at the next solve
 }
 
-const fem::Function<double>& DeformableFit::displacement()
+void DeformableFit::displacement_since(std::span<const double> positions,
+                                       fem::Function<double>& u) const
 {
   const auto x = _model.mesh->geometry().x();
-  auto total = _total->x()->mutable_array();
+  auto values = u.x()->mutable_array();
   for (std::size_t d = 0; d < _node_of_dof.size(); ++d)
     for (int i = 0; i < 3; ++i)
-      total[3 * d + i] = x[3 * _node_of_dof[d] + i] - _origin[3 * _node_of_dof[d] + i];
-  return *_total;
+      values[3 * d + i] = x[3 * _node_of_dof[d] + i] - positions[3 * _node_of_dof[d] + i];
 }
 
 FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges,
@@ -222,7 +220,6 @@ std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam,
   // The forms are integrated on the rest shape.
   auto x = _model.mesh->geometry().x();
   std::copy(_reference.begin(), _reference.end(), x.begin());
-  const std::vector<double> volumes = signed_volumes(*_model.mesh, _origin);
 
   // Houbolt's history starts at rest where the last call ended.
   la::Vector<double>& u = *_u->x();
@@ -262,10 +259,10 @@ std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam,
   if (stages == Stages::restart)
     rereference();
 
-  const std::vector<double> moved = signed_volumes(*_model.mesh, std::vector<double>(x.begin(), x.end()));
+  const std::vector<double> moved = signed_volumes(*_model.mesh, x);
   std::int64_t inverted = 0;
   for (std::size_t c = 0; c < moved.size(); ++c)
-    inverted += (moved[c] > 0) != (volumes[c] > 0);
+    inverted += (moved[c] > 0) != (_origin_volumes[c] > 0);
   MPI_Allreduce(MPI_IN_PLACE, &inverted, 1, MPI_INT64_T, MPI_SUM, _model.mesh->comm());
   if (inverted > 0)
     throw ComputationError(fmt::format(

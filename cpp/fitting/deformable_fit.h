@@ -11,6 +11,7 @@
 #include "io/config.h"
 #include <dolfinx/fem/Form.h>
 #include <dolfinx/la/petsc.h>
+#include <span>
 
 namespace heart
 {
@@ -53,8 +54,12 @@ public:
   std::vector<FitIteration> fit(const CineExamination& exam, const IntensityMixture& classes,
                                 int phase, int iterations, Stages stages);
 
-  /// The displacement of the nodes from the first rest shape (m).
-  const dolfinx::fem::Function<double>& displacement();
+  /// The space of the model's displacements (P1 vectors).
+  std::shared_ptr<const dolfinx::fem::FunctionSpace> space() const { return _V; }
+
+  /// u = the mesh's nodes now less `positions` (earlier coordinates of the
+  /// mesh's geometry), m; u in space().
+  void displacement_since(std::span<const double> positions, dolfinx::fem::Function<double>& u) const;
 
 private:
   /// The image forces at the nodes reference + u; returns the iteration's
@@ -72,11 +77,11 @@ private:
   std::shared_ptr<dolfinx::fem::Function<double>> _u, _force, _history;
   std::array<std::shared_ptr<dolfinx::fem::Function<double>>, 3> _normals; ///< per surface tag
   std::array<std::shared_ptr<dolfinx::fem::Form<double>>, 3> _normal_forms;
-  std::shared_ptr<dolfinx::fem::Function<double>> _total; ///< displacement(), filled on demand
   std::shared_ptr<dolfinx::fem::Form<double>> _a, _L;
   std::unique_ptr<dolfinx::la::petsc::Matrix> _A;
   std::unique_ptr<dolfinx::la::petsc::KrylovSolver> _solver;
-  std::vector<double> _origin, _reference; ///< node coordinates: first and current rest shape
+  std::vector<double> _reference;      ///< node coordinates of the rest shape
+  std::vector<double> _origin_volumes; ///< signed cell volumes of the first rest shape
   std::vector<std::int32_t> _node_of_dof; ///< geometry node of each (local) dof block
 };
 } // namespace heart

@@ -55,9 +55,7 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
   auto x = model.mesh->geometry().x();
   const std::vector<double> first(x.begin(), x.end());
   const std::vector<std::int32_t> nodes = surface_nodes(model);
-  const auto first_total = deform.displacement().x()->array();
-  const std::vector<double> u_first(first_total.begin(), first_total.end());
-  fem::Function<double> u(deform.displacement().function_space());
+  fem::Function<double> u(deform.space());
   u.name = "u";
 
   TrackedMotion tracked;
@@ -68,21 +66,16 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
     for (const auto* slices : {&exam.short_axis, &exam.long_axis})
       for (const CineSlice& s : *slices)
         t += s.trigger_ms[phase], ++count;
-    tracked.t_ms.push_back(t / count);
+    t /= count;
     if (phase > 0)
       deform.fit(exam, classes, phase, iterations, DeformableFit::Stages::keep);
-    tracked.volumes.push_back(measure_volumes(model));
-    tracked.observations.volumes.push_back({tracked.t_ms.back(),
-                                            tracked.volumes.back().lv_cavity / units::ml,
-                                            tracked.volumes.back().rv_cavity / units::ml});
+    const Volumes& v = tracked.volumes.emplace_back(measure_volumes(model));
+    tracked.observations.volumes.push_back({t, v.lv_cavity / units::ml, v.rv_cavity / units::ml});
 
     // The displacement from the first phase, at every node and at the
     // surface nodes for the observations.
-    auto values = u.x()->mutable_array();
-    const auto now = deform.displacement().x()->array();
-    for (std::size_t i = 0; i < values.size(); ++i)
-      values[i] = now[i] - u_first[i];
-    motion.write_function(u, tracked.t_ms.back() * units::ms);
+    deform.displacement_since(first, u);
+    motion.write_function(u, t * units::ms);
     std::vector<double> rows; // per node: reference point, displacement (mm)
     for (std::int32_t n : nodes)
     {
@@ -94,10 +87,9 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
     const std::vector<double> all = gather_on_root(rows, model.mesh->comm());
     for (std::size_t r = 0; r < all.size(); r += 6)
       tracked.observations.displacements.push_back(
-          {tracked.t_ms.back(), {all[r], all[r + 1], all[r + 2]}, {all[r + 3], all[r + 4], all[r + 5]}});
-    spdlog::info("phase {} ({:.0f} ms): LV cavity {:.1f} ml, RV cavity {:.1f} ml", phase,
-                 tracked.t_ms.back(), tracked.volumes.back().lv_cavity / units::ml,
-                 tracked.volumes.back().rv_cavity / units::ml);
+          {t, {all[r], all[r + 1], all[r + 2]}, {all[r + 3], all[r + 4], all[r + 5]}});
+    spdlog::info("phase {} ({:.0f} ms): LV cavity {:.1f} ml, RV cavity {:.1f} ml", phase, t,
+                 v.lv_cavity / units::ml, v.rv_cavity / units::ml);
   }
   std::copy(first.begin(), first.end(), x.begin());
   return tracked;

@@ -12,9 +12,9 @@ namespace heart
 {
 struct TrackedMotion
 {
-  std::vector<double> t_ms;     ///< per phase: the mean TriggerTime of the slices
   std::vector<Volumes> volumes; ///< per phase
-  /// The surface nodes' displacements from the first phase (rows on rank 0).
+  /// Per phase at the slices' mean TriggerTime: the cavity volumes, and the
+  /// surface nodes' displacements from the first phase (rows on rank 0).
   Observations observations;
 };
 

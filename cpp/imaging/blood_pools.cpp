@@ -1,5 +1,6 @@
 #include "imaging/blood_pools.h"
 #include "imaging/itk_images.h"
+#include "imaging/median.h"
 #include "io/errors.h"
 
 #include <itkBinaryBallStructuringElement.h>
@@ -14,7 +15,6 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
-#include <numeric>
 #include <spdlog/spdlog.h>
 
 namespace heart
@@ -63,35 +63,43 @@ std::vector<float> smoothed(const std::array<int, 2>& size, const std::vector<fl
   return itk_images::pixels<float>(*filter->GetOutput());
 }
 
+double in_plane_distance(const Vec3& a, const Vec3& b, const Vec3& axis)
+{
+  const Vec3 d = a - b;
+  return norm(d - dot(d, axis) * axis);
+}
+
+/// The point of the first slice's plane at the median, along its row and
+/// its column, of the points (one per short-axis slice).
+Vec3 median_in_plane(const CineExamination& exam, const std::vector<Vec3>& points)
+{
+  const SliceGeometry& g0 = exam.short_axis.front().geometry;
+  std::vector<double> a, b;
+  for (const Vec3& x : points)
+    a.push_back(dot(x - g0.origin, g0.row)), b.push_back(dot(x - g0.origin, g0.column));
+  return g0.origin + median(a) * g0.row + median(b) * g0.column;
+}
+
 /// The point of strongest motion in each short-axis slice, smoothed over 8 mm;
 /// their median in the plane is the centre line of the heart's moving part.
-Vec3 motion_centre(const CineExamination& exam)
+Vec3 motion_centre(const CineExamination& exam, const std::vector<std::vector<float>>& motion)
 {
-  std::vector<double> a, b;
-  const SliceGeometry& g0 = exam.short_axis.front().geometry;
-  for (const CineSlice& s : exam.short_axis)
+  std::vector<Vec3> strongest;
+  for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
   {
-    const SliceGeometry& g = s.geometry;
-    const auto sd = smoothed(g.size, temporal_sd(s), 8 / g.spacing[0]);
-    const auto k = std::distance(sd.begin(), std::max_element(sd.begin(), sd.end()));
-    const Vec3 x = g.point(k % g.size[0], k / g.size[0]);
-    a.push_back(dot(x - g0.origin, g0.row));
-    b.push_back(dot(x - g0.origin, g0.column));
+    const SliceGeometry& g = exam.short_axis[k].geometry;
+    const auto sd = smoothed(g.size, motion[k], 8 / g.spacing[0]);
+    const auto q = std::distance(sd.begin(), std::max_element(sd.begin(), sd.end()));
+    strongest.push_back(g.point(q % g.size[0], q / g.size[0]));
   }
-  const auto median = [](std::vector<double> v)
-  {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
-  return g0.origin + median(a) * g0.row + median(b) * g0.column;
+  return median_in_plane(exam, strongest);
 }
 
 /// Pixel (i, j) of a slice within `radius` of the line.
 bool near_line(const SliceGeometry& g, const Vec3& centre, const Vec3& axis, int i, int j,
                double radius)
 {
-  const Vec3 d = g.point(i, j) - centre;
-  return norm(d - dot(d, axis) * axis) < radius;
+  return in_plane_distance(g.point(i, j), centre, axis) < radius;
 }
 
 double gaussian(double x, double mean, double sd)
@@ -140,21 +148,18 @@ IntensityMixture fit_mixture(const CineExamination& exam, const Vec3& centre)
     estimator->AddComponent(components.back());
   }
   estimator->Update();
+  // The classes by increasing mean.
+  std::array<int, 3> order{0, 1, 2};
+  const auto mean = [&components](int k) { return components[k]->GetFullParameters()[0]; };
+  std::sort(order.begin(), order.end(), [&mean](int a, int b) { return mean(a) < mean(b); });
   IntensityMixture m;
   for (int k = 0; k < 3; ++k)
   {
-    const auto parameters = components[k]->GetFullParameters();
+    const auto parameters = components[order[k]]->GetFullParameters();
     m.mean[k] = parameters[0];
     m.sd[k] = std::sqrt(parameters[1]);
-    m.weight[k] = estimator->GetProportions()[k];
+    m.weight[k] = estimator->GetProportions()[order[k]];
   }
-  std::array<int, 3> order{0, 1, 2};
-  std::sort(order.begin(), order.end(), [&m](int a, int b) { return m.mean[a] < m.mean[b]; });
-  IntensityMixture sorted_m = m;
-  for (int k = 0; k < 3; ++k)
-    sorted_m.mean[k] = m.mean[order[k]], sorted_m.sd[k] = m.sd[order[k]],
-    sorted_m.weight[k] = m.weight[order[k]];
-  m = sorted_m;
   // Blood where the bright class is the more probable of the upper two.
   double lo = m.mean[1], hi = m.mean[2];
   const auto excess = [&m](double x)
@@ -228,12 +233,6 @@ std::vector<Region> bright_regions(const CineSlice& s, int phase, const std::vec
   return kept;
 }
 
-double in_plane_distance(const Vec3& a, const Vec3& b, const Vec3& axis)
-{
-  const Vec3 d = a - b;
-  return norm(d - dot(d, axis) * axis);
-}
-
 /// The smallest distance (mm) between pixels of two regions of a slice.
 double gap_mm(const SliceGeometry& g, const std::vector<int>& a, const std::vector<int>& b)
 {
@@ -292,15 +291,16 @@ std::vector<int> convex_hull(const SliceGeometry& g, const std::vector<int>& reg
 /// The LV's centre line: through the median (in the plane) of the centroids
 /// of the largest round bright region of each short-axis slice's first phase
 /// (the LV is round where the RV is a crescent, and larger than the vessels).
-Vec3 round_pool_centre(const CineExamination& exam, const IntensityMixture& mixture,
-                       const Vec3& roi_centre)
+Vec3 round_pool_centre(const CineExamination& exam, const std::vector<std::vector<float>>& motion,
+                       const IntensityMixture& mixture, const Vec3& roi_centre)
 {
   const Vec3 axis = exam.short_axis_normal;
   std::vector<Vec3> centroids;
-  for (const CineSlice& s : exam.short_axis)
+  for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
   {
     const Region* largest = nullptr;
-    const auto regions = bright_regions(s, 0, temporal_sd(s), mixture.blood_threshold, roi_centre, axis);
+    const auto regions = bright_regions(exam.short_axis[k], 0, motion[k], mixture.blood_threshold,
+                                        roi_centre, axis);
     for (const Region& r : regions)
       if (r.area_mm2 >= min_lv_seed_mm2 && r.area_mm2 < max_lv_mm2
           && r.elongation < max_seed_elongation && (!largest || r.area_mm2 > largest->area_mm2))
@@ -310,23 +310,14 @@ Vec3 round_pool_centre(const CineExamination& exam, const IntensityMixture& mixt
   }
   if (centroids.empty())
     throw InputError("no round blood pool (an LV section) on any short-axis slice");
-  const SliceGeometry& g0 = exam.short_axis.front().geometry;
-  std::vector<double> a, b;
-  for (const Vec3& c : centroids)
-    a.push_back(dot(c - g0.origin, g0.row)), b.push_back(dot(c - g0.origin, g0.column));
-  const auto median = [](std::vector<double> v)
-  {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
-  return g0.origin + median(a) * g0.row + median(b) * g0.column;
+  return median_in_plane(exam, centroids);
 }
 
-SlicePools segment_slice(const CineSlice& s, const IntensityMixture& mixture,
-                         const Vec3& roi_centre, const Vec3& lv_centre, const Vec3& axis)
+SlicePools segment_slice(const CineSlice& s, const std::vector<float>& motion,
+                         const IntensityMixture& mixture, const Vec3& roi_centre,
+                         const Vec3& lv_centre, const Vec3& axis)
 {
   const SliceGeometry& g = s.geometry;
-  const std::vector<float> motion = temporal_sd(s);
   SlicePools pools;
   // The LV seed: the centre line, then the LV of the phase before.
   Vec3 seed = lv_centre + dot(g.origin - lv_centre, axis) * axis;
@@ -409,33 +400,44 @@ LongAxisPool long_axis_lv_pool(const CineSlice& slice, const BloodPools& pools, 
 
 BloodPools segment_blood_pools(const CineExamination& exam)
 {
+  std::vector<std::vector<float>> motion;
+  for (const CineSlice& s : exam.short_axis)
+    motion.push_back(temporal_sd(s));
   BloodPools pools;
   pools.axis = exam.short_axis_normal;
-  pools.centre = motion_centre(exam);
+  pools.centre = motion_centre(exam, motion);
   pools.mixture = fit_mixture(exam, pools.centre);
   const IntensityMixture& m = pools.mixture;
   spdlog::info("intensity classes: {:.0f} +- {:.0f} ({:.0f} %), {:.0f} +- {:.0f} ({:.0f} %), "
                "{:.0f} +- {:.0f} ({:.0f} %); blood above {:.0f}",
                m.mean[0], m.sd[0], 100 * m.weight[0], m.mean[1], m.sd[1], 100 * m.weight[1],
                m.mean[2], m.sd[2], 100 * m.weight[2], m.blood_threshold);
-  const Vec3 lv_centre = round_pool_centre(exam, m, pools.centre);
-  for (const CineSlice& s : exam.short_axis)
-    pools.short_axis.push_back(segment_slice(s, m, pools.centre, lv_centre, pools.axis));
+  const Vec3 lv_centre = round_pool_centre(exam, motion, m, pools.centre);
+  for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
+    pools.short_axis.push_back(
+        segment_slice(exam.short_axis[k], motion[k], m, pools.centre, lv_centre, pools.axis));
   // The LV centre line: through the area-weighted centroid of the first
   // phase's LV pools.
   Vec3 sum{0, 0, 0};
   double area = 0;
   for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
-  {
-    const SliceGeometry& g = exam.short_axis[k].geometry;
-    const auto& labels = pools.short_axis[k].labels.front();
-    for (std::size_t q = 0; q < labels.size(); ++q)
-      if (labels[q] == lv_pool)
-        sum = sum + g.point(q % g.size[0], q / g.size[0]), area += 1;
-  }
+    if (const double a = pools.short_axis[k].lv_area_mm2.front(); a > 0)
+    {
+      sum = sum + a * pool_centroid(exam.short_axis[k].geometry, pools.short_axis[k].labels.front(), lv_pool);
+      area += a;
+    }
   if (area == 0)
     throw InputError("no LV blood pool found on any short-axis slice");
   pools.centre = (1 / area) * sum;
   return pools;
+}
+
+Vec3 pool_centroid(const SliceGeometry& g, const std::vector<std::uint8_t>& labels, PoolLabel label)
+{
+  double si = 0, sj = 0, n = 0;
+  for (std::size_t k = 0; k < labels.size(); ++k)
+    if (labels[k] == label)
+      si += k % g.size[0], sj += k / g.size[0], n += 1;
+  return g.point(si / n, sj / n);
 }
 } // namespace heart

@@ -38,6 +38,9 @@ struct BloodPools
 
 BloodPools segment_blood_pools(const CineExamination& exam);
 
+/// The centroid of the pixels with `label` in one image of a slice.
+Vec3 pool_centroid(const SliceGeometry& g, const std::vector<std::uint8_t>& labels, PoolLabel label);
+
 /// The extent of the LV blood pool along the centre line on a long-axis
 /// slice: the heights (mm along `pools.axis`) of its lowest and highest
 /// pixels, and its pixels. Empty when the slice does not cross the LV.

@@ -1,4 +1,5 @@
 #include "imaging/heart_placement.h"
+#include "imaging/median.h"
 #include "imaging/slice_edges.h"
 #include "io/errors.h"
 
@@ -12,16 +13,6 @@ namespace heart
 {
 namespace
 {
-/// Area-weighted centroid of the pixels with `label` in one image.
-Vec3 centroid(const SliceGeometry& g, const std::vector<std::uint8_t>& labels, PoolLabel label)
-{
-  double si = 0, sj = 0, n = 0;
-  for (std::size_t k = 0; k < labels.size(); ++k)
-    if (labels[k] == label)
-      si += k % g.size[0], sj += k / g.size[0], n += 1;
-  return g.point(si / n, sj / n);
-}
-
 struct Section
 {
   double height, area; // along the axis (mm), mm^2
@@ -58,11 +49,11 @@ HeartPlacement place_heart(const CineExamination& exam, const BloodPools& pools,
     if (lv == 0)
       continue;
     sections.push_back({dot(g.origin, n), lv});
-    const Vec3 c_lv = centroid(g, p.labels[phase], lv_pool);
+    const Vec3 c_lv = pool_centroid(g, p.labels[phase], lv_pool);
     lv_sum = lv_sum + lv * c_lv;
     lv_weight += lv;
     if (rv > 0)
-      rv_sum = rv_sum + rv * (centroid(g, p.labels[phase], rv_pool) - c_lv);
+      rv_sum = rv_sum + rv * (pool_centroid(g, p.labels[phase], rv_pool) - c_lv);
   }
   if (sections.size() < 3)
     throw InputError(fmt::format("the LV blood pool is found on {} short-axis slices at phase "
@@ -82,8 +73,7 @@ HeartPlacement place_heart(const CineExamination& exam, const BloodPools& pools,
       apex.push_back(dot(pools.centre, n) + pool.lowest);
   if (apex.empty())
     throw InputError("no long-axis slice crosses the LV blood pool: the apex cannot be placed");
-  std::nth_element(apex.begin(), apex.begin() + apex.size() / 2, apex.end());
-  const double apex_h = apex[apex.size() / 2];
+  const double apex_h = median(apex);
   const auto [lowest, highest] = std::minmax_element(
       sections.begin(), sections.end(),
       [](const Section& a, const Section& b) { return a.height < b.height; });
@@ -130,7 +120,7 @@ double lv_wall_thickness(const CineExamination& exam, const BloodPools& pools, i
     if (pools.short_axis[k].lv_area_mm2[phase] == 0)
       continue;
     const SliceEdges image(exam.short_axis[k], phase, smoothing_mm);
-    const Vec3 c = centroid(g, labels, lv_pool);
+    const Vec3 c = pool_centroid(g, labels, lv_pool);
     const double step = 0.5 * g.spacing[0];
     const auto label_at = [&](const Vec3& x)
     {
@@ -162,7 +152,6 @@ double lv_wall_thickness(const CineExamination& exam, const BloodPools& pools, i
   }
   if (thickness.empty())
     throw InputError("no LV wall found around the LV blood pools");
-  std::nth_element(thickness.begin(), thickness.begin() + thickness.size() / 2, thickness.end());
-  return thickness[thickness.size() / 2];
+  return median(thickness);
 }
 } // namespace heart
