@@ -27,10 +27,11 @@ find_library(GMSH_LIBRARY gmsh REQUIRED)
 # UFL forms -> C kernels with FFCx, at build time. Debian's FFCx lives in the
 # system interpreter, which may not be the python3 first on PATH. Forms with a
 # displacement degree (a line "DEGREE = 1") are compiled once per degree, as
-# NAME_p1 and NAME_p2.
+# NAME_p1 and NAME_p2. forms/material_points.py is a module the forms import.
 set(FFCX_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter with FFCx")
-set(FORMS laplace fibres deformable_model)
-set(DEGREE_FORMS cavity_volume mechanics)
+set(FORMS laplace deformable_model)
+set(DEGREE_FORMS cavity_volume fibres mechanics)
+set(FORM_MODULES ${CMAKE_SOURCE_DIR}/forms/material_points.py)
 set(FORM_DIR ${CMAKE_BINARY_DIR}/forms)
 file(MAKE_DIRECTORY ${FORM_DIR})
 set(FORM_FILES)
@@ -55,8 +56,9 @@ foreach(file ${FORM_FILES})
   get_filename_component(name ${file} NAME_WE)
   add_custom_command(
     OUTPUT ${FORM_DIR}/${name}.c ${FORM_DIR}/${name}.h
-    COMMAND ${FFCX_PYTHON} -m ffcx ${file} -o ${FORM_DIR}
-    DEPENDS ${file}
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_SOURCE_DIR}/forms
+            ${FFCX_PYTHON} -m ffcx ${file} -o ${FORM_DIR}
+    DEPENDS ${file} ${FORM_MODULES}
     COMMENT "FFCx: ${name}" VERBATIM)
   list(APPEND FORM_SOURCES ${FORM_DIR}/${name}.c)
 endforeach()

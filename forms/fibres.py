@@ -12,9 +12,17 @@
 # axis projected on the wall (apex to base), e_c = e_l x e_t (circumferential).
 # Fibre at helix angle alpha(d) = endo + (epi - endo) d:
 #   f0 = cos(alpha) e_c + sin(alpha) e_l,  s0 = e_t,  n0 = f0 x s0.
+#
+# The rule is evaluated at the material points of a displacement degree
+# (material_points.py): those of P1 are the cells' centroids (the fibres of
+# the mesh), those of P2 the points where its stress is integrated. The
+# build compiles this file once per degree (DEGREE = 1, 2).
+import material_points
 from ufl import (Coefficient, Constant, FiniteElement, FunctionSpace, Mesh,
                  VectorElement, as_vector, conditional, cos, cross, gt, grad,
                  inner, sin, sqrt, tetrahedron)
+
+DEGREE = 1
 
 domain = Mesh(VectorElement("Lagrange", tetrahedron, 1))
 P1 = FunctionSpace(domain, FiniteElement("Lagrange", tetrahedron, 1))
@@ -49,5 +57,5 @@ f0 = cos(alpha) * e_c + sin(alpha) * e_l
 s0 = e_t
 n0 = cross(f0, s0)
 
-centroid = [[0.25, 0.25, 0.25]]
-expressions = [(f0, centroid), (s0, centroid), (n0, centroid), (depth, centroid)]
+points = material_points.points(DEGREE)
+expressions = [(f0, points), (s0, points), (n0, points), (depth, points)]

@@ -15,32 +15,36 @@
 # penalty kappa/2 (J - 1)^2 for near-incompressibility. The Jacobian is
 # ufl.derivative of the residual. Constants are SI (Pa, Pa/m).
 #
+# The fibres, the active tension and the active law's state are fields of
+# the material points (material_points.py: the points of the stress rule).
+#
 # The build compiles this file once per displacement degree (DEGREE = 1, 2).
-from ufl import (CellVolume, Coefficient, Constant, as_vector, FacetNormal, FiniteElement,
+import material_points
+from ufl import (Coefficient, Constant, as_vector, FacetNormal,
                  FunctionSpace, Identity, Mesh, TestFunction, TrialFunction,
                  VectorElement, conditional, derivative, det, diff, ds, dx,
                  exp, grad, gt, inner, inv, outer, tetrahedron, tr, variable)
 
 DEGREE = 1
-# Quadrature degrees. With P1 displacements and DG0 fibres and active state,
-# the stress is constant in a cell, so one point integrates the stress terms
-# exactly; mass, spring and facet terms are products of two fields of the
-# displacement's degree.
-STRESS_QUADRATURE = 1 if DEGREE == 1 else 2 * DEGREE
+# Quadrature degrees: the stress terms at the material points (every integral
+# that reads a field of the material points must use their rule); mass,
+# spring and facet terms are products of two fields of the displacement's
+# degree.
+STRESS_QUADRATURE = material_points.quadrature_degree(DEGREE)
 QUADRATURE = 2 * DEGREE
 
 domain = Mesh(VectorElement("Lagrange", tetrahedron, 1))
 V = FunctionSpace(domain, VectorElement("Lagrange", tetrahedron, DEGREE))
-Q0 = FunctionSpace(domain, FiniteElement("Discontinuous Lagrange", tetrahedron, 0))
-Q0v = FunctionSpace(domain, VectorElement("Discontinuous Lagrange", tetrahedron, 0))
+Qp = FunctionSpace(domain, material_points.element(DEGREE))
+Qp_vector = FunctionSpace(domain, material_points.element(DEGREE, 3))
 
 u = Coefficient(V)
 v = TestFunction(V)
 du = TrialFunction(V)
-f0 = Coefficient(Q0v)
-s0 = Coefficient(Q0v)
-n0 = Coefficient(Q0v)
-active_tension = Coefficient(Q0)
+f0 = Coefficient(Qp_vector)
+s0 = Coefficient(Qp_vector)
+n0 = Coefficient(Qp_vector)
+active_tension = Coefficient(Qp)
 
 # Mooney-Rivlin; Guccione; Holzapfel-Ogden; volumetric penalty.
 c1, c2 = Constant(domain), Constant(domain)
@@ -111,7 +115,7 @@ def residual(P):
 
 
 # Bestel-Clement-Sorine active law in a Hill-Maxwell arrangement (paper
-# eq. 1, DESIGN 4.1), per cell. With |u|+ = max(u, 0):
+# eq. 1, DESIGN 4.1), per material point. With |u|+ = max(u, 0):
 #   dk_c/dt   = -(alpha |de_c/dt| + |u|) k_c   + k_0 |u|+
 #   dtau_c/dt =  k_c de_c/dt - (alpha |de_c/dt| + |u|) tau_c + sigma_0 |u|+
 #   sigma_c   =  tau_c + mu de_c/dt + k_c xi_0,   e_1D = f0.E f0 = e_c + e_s,
@@ -121,11 +125,11 @@ def residual(P):
 # an expression of the current u, the previous state and sigma_0 (whose
 # derivative UFL takes). series_compliance = 1/E_s; 0 removes the series
 # element (e_c = e_1D).
-activation = Coefficient(Q0)      # electrical input u (1/s)
-sigma0 = Coefficient(Q0)          # contractility (Pa)
-k0 = Coefficient(Q0)              # maximal active stiffness (Pa)
-kc_prev, tauc_prev = Coefficient(Q0), Coefficient(Q0)
-ec_prev, ec_rate_prev = Coefficient(Q0), Coefficient(Q0)
+activation = Coefficient(Qp)      # electrical input u (1/s)
+sigma0 = Coefficient(Qp)          # contractility (Pa)
+k0 = Coefficient(Qp)              # maximal active stiffness (Pa)
+kc_prev, tauc_prev = Coefficient(Qp), Coefficient(Qp)
+ec_prev, ec_rate_prev = Coefficient(Qp), Coefficient(Qp)
 alpha, mu_active, xi0 = Constant(domain), Constant(domain), Constant(domain)
 series_compliance, dt = Constant(domain), Constant(domain)
 
@@ -192,28 +196,31 @@ v_state = Coefficient(V)
 
 # The tangent of a time step (direct differentiation, paper eq. 11-12). A
 # step maps its inputs (the previous displacement and velocity, the law's
-# inputs per cell) to the solution u and the law's new state. Linearised:
+# inputs per material point) to the solution u and the law's new state.
+# Linearised:
 #   dR/du u' = -(dR/du_prev u_prev' + dR/dv_prev v_prev' + dR/dlaw law')
 #   state' = dstate/du u' + dstate/dlaw law'
 # with law = (k_c, tau_c, e_c, de_c/dt of the previous step, sigma_0, k_0).
 # Each derivative is a matrix assembled once per step and shared by all
 # parameters. The passive law and the penalty depend on u alone, so the
 # residual's input derivatives do not depend on the material law. The law's
-# state lives at the centroid: its derivatives are centroid values, a
-# one-point rule divided by the cell volume.
+# state lives at the material points: the rule's integral of a state times
+# the test function of a point is the state there times the volume the point
+# stands for (weight times |det J|), so that the state's derivatives are the
+# assembled rows divided by those volumes (point_volumes).
 law_inputs = (kc_prev, tauc_prev, ec_prev, ec_rate_prev, sigma0, k0)
-Q0_law = FunctionSpace(domain, VectorElement("Discontinuous Lagrange", tetrahedron, 0,
-                                             dim=len(law_inputs)))
-Q0_state = FunctionSpace(domain, VectorElement("Discontinuous Lagrange", tetrahedron, 0, dim=3))
-law_direction = TrialFunction(Q0_law)
+Qp_law = FunctionSpace(domain, material_points.element(DEGREE, len(law_inputs)))
+law_direction = TrialFunction(Qp_law)
+state_test = TestFunction(Qp_vector)
 Rdyn_any_law = dynamic_residual(mooney_rivlin())
 Rdyn_du_prev = derivative(Rdyn_any_law, u_prev, du)
 Rdyn_dv_prev = derivative(Rdyn_any_law, v_prev, du)
 Rdyn_dlaw = derivative(Rdyn_any_law, law_inputs, law_direction)
-law_state_at_centroid = (inner(as_vector([kc_new, tauc_new, ec_new]), TestFunction(Q0_state))
-                         / CellVolume(domain) * dx(metadata={"quadrature_degree": 1}))
-law_state_du = derivative(law_state_at_centroid, u, du)
-law_state_dlaw = derivative(law_state_at_centroid, law_inputs, law_direction)
+stress_dx = dx(metadata={"quadrature_degree": STRESS_QUADRATURE})
+law_state_at_points = inner(as_vector([kc_new, tauc_new, ec_new]), state_test) * stress_dx
+law_state_du = derivative(law_state_at_points, u, du)
+law_state_dlaw = derivative(law_state_at_points, law_inputs, law_direction)
+point_volumes = inner(as_vector([1.0, 1.0, 1.0]), state_test) * stress_dx
 lv_pressure_load = pressure_load(LV_ENDOCARDIUM)
 rv_pressure_load = pressure_load(RV_ENDOCARDIUM)
 
@@ -243,9 +250,9 @@ forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
          R_holzapfel_ogden, J_holzapfel_ogden,
          Rdyn_mooney_rivlin, Jdyn_mooney_rivlin, Rdyn_guccione, Jdyn_guccione,
          Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, Rdyn_du_prev, Rdyn_dv_prev, Rdyn_dlaw,
-         law_state_du, law_state_dlaw, lv_pressure_load, rv_pressure_load,
+         law_state_du, law_state_dlaw, point_volumes, lv_pressure_load, rv_pressure_load,
          energy_mooney_rivlin, energy_guccione, energy_holzapfel_ogden]
-centroid = [[0.25, 0.25, 0.25]]
-expressions = [(P_mooney_rivlin, centroid), (P_guccione, centroid),
-               (P_holzapfel_ogden, centroid), (law_update, centroid),
-               (fibre_strain, centroid)]
+points = material_points.points(DEGREE)
+expressions = [(P_mooney_rivlin, points), (P_guccione, points),
+               (P_holzapfel_ogden, points), (law_update, points),
+               (fibre_strain, points)]

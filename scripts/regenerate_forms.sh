@@ -1,22 +1,24 @@
 #!/usr/bin/env bash
 # Compiles every UFL file in forms/ with FFCx into the given folder (default
 # build/forms), as the build does: a form with a displacement degree (a line
-# "DEGREE = 1") once per degree as NAME_p1 and NAME_p2, the others as NAME.
-# To inspect the generated kernels by hand.
+# "DEGREE = 1") once per degree as NAME_p1 and NAME_p2, the others as NAME;
+# material_points.py is a module the forms import, not a form. To inspect the
+# generated kernels by hand.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 out=${1:-$root/build/forms}
 mkdir -p "$out"
 for form in "$root"/forms/*.py; do
   name=$(basename "${form%.py}")
+  [ "$name" = material_points ] && continue
   if grep -q "^DEGREE = 1\b" "$form"; then
     for degree in 1 2; do
       sed "s/^DEGREE = 1\b/DEGREE = $degree/" "$form" > "$out/${name}_p$degree.py"
-      /usr/bin/python3 -m ffcx "$out/${name}_p$degree.py" -o "$out"
+      PYTHONPATH="$root/forms" /usr/bin/python3 -m ffcx "$out/${name}_p$degree.py" -o "$out"
       echo "$form -> $out/${name}_p$degree.{c,h}"
     done
   else
-    /usr/bin/python3 -m ffcx "$form" -o "$out"
+    PYTHONPATH="$root/forms" /usr/bin/python3 -m ffcx "$form" -o "$out"
     echo "$form -> $out/$name.{c,h}"
   fi
 done

@@ -173,6 +173,17 @@ TEST(BeatTangent, WithARobinBaseMatchesCentralDifferencesFallingAsHSquared)
   expect_second_order(beat, run(beat, theta, true), 0);
 }
 
+// P2: the fibres and the law's state at the 14 material points of each cell
+// (a Quadrature space), through the same forms and linearisation.
+TEST(BeatTangent, AtTheMaterialPointsOfP2MatchesCentralDifferencesFallingAsHSquared)
+{
+  // P2 has 8 times the dofs, and its residual's round-off floor is higher.
+  const Config config = beat_config("0", "krylov", {"mechanics.degree=2", "solver.atol=1e-11"});
+  const HeartModel model = coarse_lv(config);
+  ObservedBeat beat(model, config, observed_points());
+  expect_second_order(beat, run(beat, theta, true), 0);
+}
+
 TEST(BeatTangent, WithTheStrainRateKinksMatchesCentralDifferencesAlmostEverywhere)
 {
   const Config config = beat_config("1");

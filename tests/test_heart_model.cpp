@@ -3,9 +3,12 @@
 #include "geometry/aha_segments.h"
 #include "geometry/boundary_tags.h"
 #include "geometry/cavity_volumes.h"
+#include "geometry/fibres.h"
 #include "geometry/heart_model.h"
+#include "geometry/material_points.h"
 #include "geometry/mesh_quality.h"
 
+#include <basix/quadrature.h>
 #include <cmath>
 #include <dolfinx/common/IndexMap.h>
 #include <dolfinx/mesh/utils.h>
@@ -248,4 +251,74 @@ TEST(FineLv, FibreFrameIsFiniteAndUnitInEveryCell)
       bad += !(std::abs(dot(v, v) - 1) < 1e-12); // false for NaN too
     }
   EXPECT_EQ(sum_over_ranks(bad), 0);
+}
+
+// A hemispherical shell only 1.5 cells thick (radii 30 and 40 mm, 6.7 mm
+// cells), fibres from +70 to -70 deg: at the 14 material points of P2 the
+// fibre is the rule at the point's own transmural depth, the P1 Laplace
+// field interpolated there from the cell's vertices (the reference points of
+// basix's degree-4 rule, as the forms use), in the frame of the point's
+// depth gradient: to round-off. So the points reach across the wall's range
+// of angles, which the cells' centroids do not.
+TEST(ThinShell, FibresAtTheMaterialPointsFollowTheRuleAtTheirDepth)
+{
+  const HeartModel shell = model(
+      anatomy({"geometry.kind=lv", "geometry.endo_short_mm=30", "geometry.endo_long_mm=30",
+               "geometry.epi_short_mm=40", "geometry.epi_long_mm=40", "geometry.base_z_mm=0"}),
+      10.0 / 1.5);
+  const MaterialPoints points(shell.mesh, 2);
+  const PointFibres fibres = fibres_at(shell, points);
+  const auto [X, weights] = basix::quadrature::make_quadrature(
+      basix::quadrature::type::Default, basix::cell::type::tetrahedron, 4);
+  const std::size_t n = weights.size();
+  ASSERT_EQ(int(n), points.per_cell());
+
+  const auto phi = shell.fibre_rule->phi_lv->x()->array();
+  const auto& phi_dofs = *shell.fibre_rule->phi_lv->function_space()->dofmap();
+  const auto dofs = points.point_dofs(*fibres.f0->function_space());
+  const auto f_all = fibres.f0->x()->array(), s_all = fibres.s0->x()->array(),
+             n_all = fibres.n0->x()->array();
+  const auto centroid = owned_cell_centroids(*shell.mesh);
+  double worst_angle = 0, worst_frame = 0;
+  double point_range[2] = {90, -90}, centroid_range[2] = {90, -90};
+  for (std::size_t c = 0; c < centroid.size() / 3; ++c)
+  {
+    const int level = shell.level->values()[c];
+    if (level != basal and level != mid_ventricular) // where the helix angle is defined
+      continue;
+    const auto vertex = phi_dofs.cell_dofs(c);
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      const double* x = &X[3 * q];
+      const double barycentric[4] = {1 - x[0] - x[1] - x[2], x[0], x[1], x[2]};
+      double depth = 1;
+      for (int i = 0; i < 4; ++i)
+        depth -= barycentric[i] * phi[vertex[i]];
+      const std::int32_t dof = dofs[c * n + q];
+      const auto at = [&](std::span<const double> a) -> Vec3
+      { return {a[3 * dof], a[3 * dof + 1], a[3 * dof + 2]}; };
+      const Vec3 f = at(f_all), s = at(s_all), m = at(n_all);
+      for (double e : {std::abs(dot(f, f) - 1), std::abs(dot(s, s) - 1), std::abs(dot(m, m) - 1),
+                       std::abs(dot(f, s)), std::abs(dot(f, m)), std::abs(dot(s, m))})
+        worst_frame = std::isfinite(e) ? std::max(worst_frame, e) : 1e300;
+      const double along = dot({0, 0, 1}, s);
+      const Vec3 e_l = unit({-along * s[0], -along * s[1], 1 - along * s[2]});
+      const Vec3 e_c = cross(e_l, s);
+      const double helix = std::atan2(dot(f, e_l), dot(f, e_c)) * 180 / M_PI;
+      worst_angle = std::max(worst_angle, std::abs(helix - (70 - 140 * depth)));
+      point_range[0] = std::min(point_range[0], helix);
+      point_range[1] = std::max(point_range[1], helix);
+    }
+    const double at_centroid = 70 - 140 * cell_scalar(*shell.depth, c);
+    centroid_range[0] = std::min(centroid_range[0], at_centroid);
+    centroid_range[1] = std::max(centroid_range[1], at_centroid);
+  }
+  EXPECT_LT(max_over_ranks(worst_frame), 1e-12);
+  EXPECT_LT(max_over_ranks(worst_angle), 1e-9); // deg
+  const double point_span = max_over_ranks(point_range[1]) + max_over_ranks(-point_range[0]);
+  const double centroid_span = max_over_ranks(centroid_range[1]) + max_over_ranks(-centroid_range[0]);
+  std::cout << "helix angles across the wall: " << point_span << " deg at the points, "
+            << centroid_span << " deg at the centroids\n";
+  EXPECT_GT(point_span, 0.8 * 140);
+  EXPECT_GT(point_span, centroid_span + 20);
 }

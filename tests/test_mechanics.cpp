@@ -212,7 +212,7 @@ TEST_P(JacobianTaylorTest, RemainderIsSecondOrder)
        v_prev = std::make_shared<fem::Function<double>>(W);
   u_prev->interpolate(smooth(0.0005, 0.0001, 0.08));
   v_prev->interpolate(smooth(0.01, -0.02, 0.3));
-  ActiveLaw active(m, {1.0, 200.0, 1 / 5e6, 0.02});
+  ActiveLaw active(m, parameters.degree, {1.0, 200.0, 1 / 5e6, 0.02});
   for (auto [f, value] : {std::pair{active.activation, 20.0}, {active.sigma0, 120 * kpa},
                           {active.k0, 60 * kpa}, {active.kc, 30 * kpa}, {active.tauc, 40 * kpa},
                           {active.ec, -0.01}, {active.ec_rate, 0.5}})
@@ -353,7 +353,7 @@ std::array<double, 4> active_law_run(double input, int n, double dt, double seri
 {
   const HeartModel cube = unit_cube();
   MechanicsProblem problem(cube, MechanicsParameters::from_config(Config()));
-  ActiveLaw law(cube, {1.0, 200.0, series_compliance, xi0});
+  ActiveLaw law(cube, 1, {1.0, 200.0, series_compliance, xi0});
   law.activation->x()->set(input);
   law.sigma0->x()->set(700 * kpa);
   law.k0->x()->set(350 * kpa);
@@ -418,7 +418,7 @@ std::vector<std::array<double, 4>> strained_law_run(const ActiveLawParameters& p
 {
   const HeartModel cube = unit_cube();
   MechanicsProblem problem(cube, MechanicsParameters::from_config(Config()));
-  ActiveLaw law(cube, p);
+  ActiveLaw law(cube, 1, p);
   law.activation->x()->set(input);
   law.sigma0->x()->set(700 * kpa);
   law.k0->x()->set(350 * kpa);

@@ -101,7 +101,7 @@ void Activation::fill(dolfinx::fem::Function<double>& activation, double t) cons
   }
   const double in_beat = time_in_beat(t, _period);
   for (std::size_t c = 0; c < _times.size(); ++c)
-    values[dofmap.cell_dofs(c)[0]]
-        = _gain * (_potential(in_beat - _times[c]) - _threshold_mv);
+    for (std::int32_t point : dofmap.cell_dofs(c))
+      values[point] = _gain * (_potential(in_beat - _times[c]) - _threshold_mv);
 }
 } // namespace heart

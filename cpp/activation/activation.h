@@ -32,7 +32,8 @@ public:
   /// An InputError if a file is missing or malformed.
   Activation(const Config& config, const HeartModel& model);
 
-  /// Sets u (1/s) per cell at time t (s).
+  /// Sets u (1/s) at time t (s): per cell, at every point of `activation`'s
+  /// space in the cell.
   void fill(dolfinx::fem::Function<double>& activation, double t) const;
 
 private:

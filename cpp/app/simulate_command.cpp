@@ -144,8 +144,9 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
       beat.show(state);
       u_out.interpolate(*beat.problem().u);
       motion.write_function(u_out, state.t);
-      motion.write_function(*beat.active_law().stress, state.t);
-      motion.write_function(*beat.active_law().activation, state.t);
+      const ActiveLaw& law = beat.active_law();
+      motion.write_function(*law.per_cell(*law.stress, "fibre_stress"), state.t);
+      motion.write_function(*law.per_cell(*law.activation, "electrical_input"), state.t);
       output_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
   }

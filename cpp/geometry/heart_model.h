@@ -12,6 +12,16 @@ namespace heart
 /// Transmural layer labels (thirds of the transmural depth).
 enum Layer : int { endo_layer = 1, mid_layer = 2, epi_layer = 3 };
 
+/// What the rule-based fibres (geometry/fibres.h) are computed from, so that
+/// the rule can be evaluated at any point of the mesh.
+struct FibreRule
+{
+  /// The transmural Laplace fields (P1) and the RV free wall per cell (DG0).
+  std::shared_ptr<const dolfinx::fem::Function<double>> phi_lv, phi_rv, rv_wall;
+  double endo_deg, epi_deg;
+  std::array<double, 3> long_axis; ///< apex to base
+};
+
 struct HeartModel
 {
   std::shared_ptr<dolfinx::mesh::Mesh> mesh;
@@ -26,6 +36,8 @@ struct HeartModel
   /// Per cell (DG0): fibre, sheet and sheet-normal unit vectors, and the
   /// transmural depth (0 endocardium, 1 epicardium).
   std::shared_ptr<dolfinx::fem::Function<double>> f0, s0, n0, depth;
+  /// The rule that made them; none where the fibres were given per cell.
+  std::shared_ptr<const FibreRule> fibre_rule;
 
   /// The basal plane (m): cavities are closed there, the base moves in it.
   std::array<double, 3> base_point, base_normal;

@@ -47,13 +47,14 @@ ActiveLawParameters ActiveLawParameters::from_config(const Config& c)
           c.real("active.xi0")};
 }
 
-ActiveLaw::ActiveLaw(const HeartModel& model, const ActiveLawParameters& p) : _model(model)
+ActiveLaw::ActiveLaw(const HeartModel& model, int degree, const ActiveLawParameters& p)
+    : _model(model), _points(std::make_shared<MaterialPoints>(model.mesh, degree)),
+      _fibres(fibres_at(model, *_points))
 {
-  auto Q = dg0_space(model.mesh, 1);
+  auto Q = _points->space(1);
   for (auto* f : {&activation, &sigma0, &k0, &kc, &tauc, &ec, &ec_rate, &stress})
     *f = std::make_shared<fem::Function<double>>(Q);
-  activation->name = "electrical_input";
-  stress->name = "fibre_stress";
+  _dofs = _points->point_dofs(*Q);
   _constants = {{"alpha", std::make_shared<fem::Constant<double>>(p.alpha)},
                 {"mu_active", std::make_shared<fem::Constant<double>>(p.mu)},
                 {"series_compliance", std::make_shared<fem::Constant<double>>(p.series_compliance)},
@@ -64,18 +65,22 @@ ActiveLaw::ActiveLaw(const HeartModel& model, const ActiveLawParameters& p) : _m
 std::vector<std::vector<double>>
 ActiveLaw::evaluate(int which, std::shared_ptr<const fem::Function<double>> u) const
 {
-  const int degree = lagrange_degree(*u->function_space());
+  if (lagrange_degree(*u->function_space()) != _points->degree())
+    throw std::logic_error("a displacement of another degree than the active law's");
   std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
-      = {{"u", u},           {"f0", _model.f0},        {"activation", activation},
+      = {{"u", u},           {"f0", _fibres.f0},       {"activation", activation},
          {"sigma0", sigma0}, {"k0", k0},               {"kc_prev", kc},
          {"tauc_prev", tauc}, {"ec_prev", ec},         {"ec_rate_prev", ec_rate}};
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
                                                                                _constants.end());
   const int n = components[which];
-  fem::Function<double> out(dg0_space(_model.mesh, n));
-  out.interpolate(fem::create_expression<double>(generated(degree, which), w, c, _model.mesh));
-  return split_components(out.x()->array(), n, dg0_cell_dofs(*kc->function_space()),
-                          dg0_cell_dofs(*out.function_space()));
+  const std::vector<double> values = _points->evaluate(
+      fem::create_expression<double>(generated(_points->degree(), which), w, c, _model.mesh));
+  std::vector<std::vector<double>> v(n, std::vector<double>(_dofs.size()));
+  for (std::size_t i = 0; i < _dofs.size(); ++i)
+    for (int k = 0; k < n; ++k)
+      v[k][_dofs[i]] = values[i * n + k];
+  return v;
 }
 
 ActiveState ActiveLaw::relaxed(std::shared_ptr<const fem::Function<double>> u) const
@@ -101,5 +106,14 @@ void ActiveLaw::load(const ActiveState& s)
                       std::pair{ec.get(), &s.ec}, std::pair{ec_rate.get(), &s.ec_rate},
                       std::pair{stress.get(), &s.stress}})
     copy(*v, *f);
+}
+
+std::shared_ptr<fem::Function<double>> ActiveLaw::per_cell(const fem::Function<double>& field,
+                                                           const std::string& name) const
+{
+  auto f = std::make_shared<fem::Function<double>>(dg0_space(_model.mesh, 1));
+  f->name = name;
+  _points->cell_means(_points->values(field), *f);
+  return f;
 }
 } // namespace heart

@@ -1,9 +1,11 @@
 #pragma once
-// The Bestel-Clement-Sorine active law per cell (forms/mechanics.py,
+// The Bestel-Clement-Sorine active law per material point (forms/mechanics.py,
 // bcs_law): its state (active stiffness k_c, active stress tau_c,
 // contractile strain e_c and its rate), advanced by one time step from the
 // displacement at the end of the step.
+#include "geometry/fibres.h"
 #include "geometry/heart_model.h"
+#include "geometry/material_points.h"
 #include "io/config.h"
 #include <dolfinx/fem/Constant.h>
 #include <dolfinx/fem/Function.h>
@@ -22,8 +24,8 @@ struct ActiveLawParameters
   static ActiveLawParameters from_config(const Config& config);
 };
 
-/// The law's state per cell (DG0 dof arrays, ghosts included), and the
-/// fibre stress sigma_1D (Pa) it carries.
+/// The law's state per material point (dof arrays of the points' scalar
+/// space, ghosts included), and the fibre stress sigma_1D (Pa) it carries.
 struct ActiveState
 {
   std::vector<double> kc, tauc, ec, ec_rate, stress;
@@ -36,9 +38,14 @@ std::vector<double> configured_segment_sigma0(const Config& config);
 class ActiveLaw
 {
 public:
-  ActiveLaw(const HeartModel& model, const ActiveLawParameters& parameters);
+  /// The law at the material points of the displacement degree `degree`.
+  ActiveLaw(const HeartModel& model, int degree, const ActiveLawParameters& parameters);
 
-  /// Electrical input u (1/s), contractility sigma_0 and k_0 (Pa), per cell.
+  /// Where the law lives, and the fibres there.
+  std::shared_ptr<const MaterialPoints> points() const { return _points; }
+  const PointFibres& fibres() const { return _fibres; }
+
+  /// Electrical input u (1/s), contractility sigma_0 and k_0 (Pa), per point.
   std::shared_ptr<dolfinx::fem::Function<double>> activation, sigma0, k0;
   /// The state at the start of the step (what the forms read), and its
   /// fibre stress sigma_1D (Pa).
@@ -59,6 +66,11 @@ public:
   /// Makes `state` the current one.
   void load(const ActiveState& state);
 
+  /// A field of the law's points (the fibre stress, the electrical input) as
+  /// its mean per cell: a DG0 field named `name`, for output.
+  std::shared_ptr<dolfinx::fem::Function<double>> per_cell(const dolfinx::fem::Function<double>& field,
+                                                           const std::string& name) const;
+
   /// The law's constants (alpha, mu_active, series_compliance, xi0, dt) by name,
   /// shared with the forms that use sigma_1D (read-only: set_time_step sets dt).
   const std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>>& constants() const
@@ -68,12 +80,15 @@ public:
 
 private:
   /// A generated expression of the law, per component, at the dofs of the
-  /// law's scalar space.
+  /// points' scalar space.
   std::vector<std::vector<double>>
   evaluate(int which, std::shared_ptr<const dolfinx::fem::Function<double>> u) const;
   double dt() const { return _constants.at("dt")->value[0]; }
 
   const HeartModel& _model;
+  std::shared_ptr<const MaterialPoints> _points;
+  PointFibres _fibres;
+  std::vector<std::int32_t> _dofs; ///< the scalar dof of each point
   std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>> _constants;
 };
 } // namespace heart

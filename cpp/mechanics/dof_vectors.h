@@ -20,16 +20,16 @@ inline void copy(const std::vector<double>& from, dolfinx::fem::Function<double>
   std::copy(from.begin(), from.end(), to.x()->mutable_array().begin());
 }
 
-/// The n components of a blocked DG0 array (the block of cell c at
-/// block[c]) as n arrays of a scalar DG0 space (cell c at scalar[c]).
+/// The n components of a blocked array (the block of point i at block[i])
+/// as n arrays of a scalar space (point i at scalar[i]).
 inline std::vector<std::vector<double>> split_components(std::span<const double> x, int n,
                                                          const std::vector<std::int32_t>& scalar,
                                                          const std::vector<std::int32_t>& block)
 {
   std::vector<std::vector<double>> v(n, std::vector<double>(scalar.size()));
-  for (std::size_t c = 0; c < scalar.size(); ++c)
+  for (std::size_t i = 0; i < scalar.size(); ++i)
     for (int k = 0; k < n; ++k)
-      v[k][scalar[c]] = x[n * block[c] + k];
+      v[k][scalar[i]] = x[n * block[i] + k];
   return v;
 }
 

@@ -99,8 +99,9 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
     : _model(model), _parameters(MechanicsParameters::from_config(config)),
       _activation(config, model), _newton(NewtonSettings::from_config(config))
 {
-  _law = std::make_unique<ActiveLaw>(model, ActiveLawParameters::from_config(config));
-  // sigma_0 and k_0 per cell, from the segment values.
+  _law = std::make_unique<ActiveLaw>(model, _parameters.degree,
+                                     ActiveLawParameters::from_config(config));
+  // sigma_0 and k_0 per material point, from the segment values.
   const std::vector<double> sigma_segments = configured_segment_sigma0(config);
   std::vector<double> s0, k0;
   for (int segment : segment_of_dofs())
@@ -168,7 +169,8 @@ std::vector<int> HeartBeat::segment_of_dofs() const
   const auto& dofmap = *_law->sigma0->function_space()->dofmap();
   std::vector<int> labels(_law->sigma0->x()->array().size(), 0); // 0: a cell without a tag
   for (std::size_t c = 0; c < segment.size(); ++c)
-    labels[dofmap.cell_dofs(c)[0]] = segment[c];
+    for (std::int32_t point : dofmap.cell_dofs(c))
+      labels[point] = segment[c];
   return labels;
 }
 

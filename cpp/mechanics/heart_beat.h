@@ -126,9 +126,10 @@ public:
                                  const std::vector<ContractilityDirection>& directions,
                                  double dt);
 
-  /// sigma_0 and k_0 per cell (Pa; dofs of the law's DG0 space).
+  /// sigma_0 and k_0 per material point (Pa; dofs of the law's space).
   void set_contractility(const std::vector<double>& sigma0, const std::vector<double>& k0);
-  /// The segment label of each dof of the law's DG0 space, ghosts included.
+  /// The segment label of each dof of the law's space (the segment of the
+  /// point's cell), ghosts included.
   std::vector<int> segment_of_dofs() const;
 
   /// Sets the displacement, electrical input and fibre stress fields to

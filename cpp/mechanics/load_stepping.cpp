@@ -14,9 +14,9 @@ void apply_loads(MechanicsProblem& problem, const Loads& loads, double s)
   const auto& dofmap = *problem.active_tension->function_space()->dofmap();
   const auto segment = problem.model().segment->values(); // every local cell, in order
   for (std::size_t c = 0; c < segment.size(); ++c)
-    t[dofmap.cell_dofs(c)[0]] = s * (loads.segment_tension.empty()
-                                         ? loads.active_tension
-                                         : loads.segment_tension.at(segment[c] - 1));
+    for (std::int32_t point : dofmap.cell_dofs(c))
+      t[point] = s * (loads.segment_tension.empty() ? loads.active_tension
+                                                    : loads.segment_tension.at(segment[c] - 1));
 }
 
 void ramp_loads(MechanicsProblem& problem, NewtonSolver& newton, const Loads& loads, int steps,

@@ -95,7 +95,20 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
   _V = displacement_space(model, p.degree);
   u = std::make_shared<fem::Function<double>>(_V);
   u->name = "displacement";
-  active_tension = std::make_shared<fem::Function<double>>(dg0_space(model.mesh, 1));
+  // The beat's law lives at the points of this degree with their fibres.
+  if (dynamic)
+  {
+    _points = dynamic->active_law->points();
+    _fibres = dynamic->active_law->fibres();
+  }
+  else
+  {
+    _points = std::make_shared<const MaterialPoints>(model.mesh, p.degree);
+    _fibres = fibres_at(model, *_points);
+  }
+  if (_points->degree() != p.degree)
+    throw std::logic_error("an active law of another degree than the mechanics'");
+  active_tension = std::make_shared<fem::Function<double>>(_points->space(1));
   for (const auto& [name, value] : p.constants)
     _constants[name] = std::make_shared<fem::Constant<double>>(value);
   for (const char* load : {"lv_pressure", "rv_pressure"})
@@ -103,7 +116,7 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
   _constants["base_normal"] = std::make_shared<fem::Constant<double>>(
       std::vector<double>(model.base_normal.begin(), model.base_normal.end()));
 
-  _coefficients = {{"u", u}, {"f0", model.f0}, {"s0", model.s0}, {"n0", model.n0},
+  _coefficients = {{"u", u}, {"f0", _fibres.f0}, {"s0", _fibres.s0}, {"n0", _fibres.n0},
                    {"active_tension", active_tension}};
   if (dynamic)
   {
@@ -176,12 +189,13 @@ std::shared_ptr<fem::Function<double>> MechanicsProblem::first_piola_stress() co
 {
   const GeneratedForms g = generated(_degree, _law);
   const std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
-      = {{"u", u}, {"f0", _model.f0}, {"s0", _model.s0}, {"n0", _model.n0},
+      = {{"u", u}, {"f0", _fibres.f0}, {"s0", _fibres.s0}, {"n0", _fibres.n0},
          {"active_tension", active_tension}};
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
                                                                                _constants.end());
   auto P = std::make_shared<fem::Function<double>>(dg0_space(_model.mesh, 9));
-  P->interpolate(fem::create_expression<double>(*g.P, w, c, _model.mesh));
+  _points->cell_means(_points->evaluate(fem::create_expression<double>(*g.P, w, c, _model.mesh)),
+                      *P);
   return P;
 }
 
@@ -190,7 +204,8 @@ double MechanicsProblem::mechanical_energy(std::shared_ptr<const fem::Function<d
 {
   const GeneratedForms g = generated(_degree, _law);
   const std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
-      = {{"u", displacement}, {"v_state", velocity}, {"f0", _model.f0}, {"s0", _model.s0}, {"n0", _model.n0}};
+      = {{"u", displacement}, {"v_state", velocity}, {"f0", _fibres.f0}, {"s0", _fibres.s0},
+         {"n0", _fibres.n0}};
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
                                                                                _constants.end());
   const std::map<fem::IntegralType, const mesh::MeshTags<int>*> subdomains

@@ -2,7 +2,9 @@
 // The discrete quasi-static mechanics problem of forms/mechanics.py on a heart
 // model: the displacement, the residual and its Jacobian, and the constants
 // (material, loads, springs) that parametrise them.
+#include "geometry/fibres.h"
 #include "geometry/heart_model.h"
+#include "geometry/material_points.h"
 #include "io/config.h"
 
 #include <dolfinx/fem/DirichletBC.h>
@@ -50,8 +52,11 @@ public:
 
   /// The unknown displacement (m).
   std::shared_ptr<dolfinx::fem::Function<double>> u;
-  /// Active fibre tension per cell (Pa).
+  /// Active fibre tension per material point (Pa).
   std::shared_ptr<dolfinx::fem::Function<double>> active_tension;
+
+  /// Where the stress is integrated, and the fibres there.
+  const MaterialPoints& points() const { return *_points; }
 
   /// Sets a constant of the forms (e.g. "lv_pressure", Pa).
   void set(const std::string& name, double value);
@@ -82,7 +87,8 @@ public:
   double mechanical_energy(std::shared_ptr<const dolfinx::fem::Function<double>> displacement,
                            std::shared_ptr<const dolfinx::fem::Function<double>> velocity) const;
 
-  /// First Piola-Kirchhoff stress per cell (for verification).
+  /// First Piola-Kirchhoff stress per cell, the mean over its material
+  /// points (for verification).
   std::shared_ptr<dolfinx::fem::Function<double>> first_piola_stress() const;
 
 private:
@@ -90,6 +96,8 @@ private:
   int _degree;
   std::string _law;
   std::shared_ptr<dolfinx::fem::FunctionSpace> _V;
+  std::shared_ptr<const MaterialPoints> _points;
+  PointFibres _fibres;
   std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>> _constants;
   std::map<std::string, std::shared_ptr<const dolfinx::fem::Function<double>>> _coefficients;
   std::shared_ptr<dolfinx::fem::Form<double>> _R, _J;

@@ -16,8 +16,9 @@ constexpr int law_inputs = 6, state_variables = 3;
 } // namespace
 
 StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const ActiveLaw& law)
-    : _problem(problem), _inputs(dg0_space(problem.model().mesh, law_inputs)),
-      _state(dg0_space(problem.model().mesh, state_variables)),
+    : _problem(problem), _inputs(law.points()->space(law_inputs)),
+      _state(law.points()->space(state_variables)),
+      _inverse_volumes(_state->dofmap()->index_map, state_variables),
       _law_dot(_inputs->dofmap()->index_map, law_inputs),
       _state_dot(_state->dofmap()->index_map, state_variables),
       _u_prev_dot(problem.space()->dofmap()->index_map, 3),
@@ -43,9 +44,14 @@ StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const Acti
                             std::tuple{&_state_u, _dstate_du, "aij"},
                             std::tuple{&_state_law, _dstate_dlaw, "aij"}})
     *A = std::make_unique<la::petsc::Matrix>(fem::petsc::create_matrix(*a, type), false);
-  _scalar_dof = dg0_cell_dofs(*law.kc->function_space());
-  _input_block = dg0_cell_dofs(*_inputs);
-  _state_block = dg0_cell_dofs(*_state);
+  const MaterialPoints& points = *law.points();
+  _scalar_dof = points.point_dofs(*law.kc->function_space());
+  _input_block = points.point_dofs(*_inputs);
+  _state_block = points.point_dofs(*_state);
+  auto x = _inverse_volumes.mutable_array();
+  for (std::size_t i = 0; i < _state_block.size(); ++i)
+    for (int k = 0; k < state_variables; ++k)
+      x[state_variables * _state_block[i] + k] = 1 / points.volumes()[i];
 }
 
 void StepLinearisation::assemble_into(la::petsc::Matrix& A, const fem::Form<double>& a)
@@ -62,6 +68,8 @@ void StepLinearisation::assemble(double dt)
   for (auto [A, a] : {std::pair{&_R_u_prev, _dR_du_prev}, std::pair{&_R_law, _dR_dlaw},
                       std::pair{&_state_u, _dstate_du}, std::pair{&_state_law, _dstate_dlaw}})
     assemble_into(**A, *a);
+  for (auto* A : {&_state_u, &_state_law})
+    MatDiagonalScale((*A)->mat(), wrap(_inverse_volumes).vec(), nullptr);
   if (_v_prev_dt != dt)
   {
     assemble_into(*_R_v_prev, *_dR_dv_prev);
@@ -74,9 +82,9 @@ la::Vector<double>& StepLinearisation::pack(const LawInputDirection& d)
   const std::vector<double>* inputs[law_inputs]
       = {&d.state.kc, &d.state.tauc, &d.state.ec, &d.state.ec_rate, &d.sigma0, &d.k0};
   auto x = _law_dot.mutable_array();
-  for (std::size_t c = 0; c < _scalar_dof.size(); ++c)
+  for (std::size_t p = 0; p < _scalar_dof.size(); ++p)
     for (int i = 0; i < law_inputs; ++i)
-      x[law_inputs * _input_block[c] + i] = (*inputs[i])[_scalar_dof[c]];
+      x[law_inputs * _input_block[p] + i] = (*inputs[i])[_scalar_dof[p]];
   return _law_dot;
 }
 

@@ -5,8 +5,8 @@
 // active law's inputs, and those of the law's new state in the displacement
 // and in the law's inputs. Each is a matrix assembled once per step, so that
 // the tangent of every parameter costs matrix-vector products and one
-// solve. The law's inputs per cell are, in this order, k_c, tau_c, e_c and
-// de_c/dt of the previous step, sigma_0 and k_0.
+// solve. The law's inputs per material point are, in this order, k_c, tau_c,
+// e_c and de_c/dt of the previous step, sigma_0 and k_0.
 #include "mechanics/active_law.h"
 #include "mechanics/mechanics_problem.h"
 
@@ -16,7 +16,7 @@
 namespace heart
 {
 /// The derivative of the law's inputs in a parameter: the previous state's
-/// and those of sigma_0 and k_0 (dofs of the law's DG0 space, ghosts
+/// and those of sigma_0 and k_0 (dofs of the law's space, ghosts
 /// included).
 struct LawInputDirection
 {
@@ -58,9 +58,12 @@ private:
       _dstate_dlaw;
   std::unique_ptr<dolfinx::la::petsc::Matrix> _R_u_prev, _R_v_prev, _R_law, _state_u, _state_law;
   std::optional<double> _v_prev_dt; ///< dR/dv_prev is -rho M / dt: kept while dt is
-  /// The law's space's dof of each cell, and the block of that cell in the
-  /// input and state spaces.
+  /// The law's space's dof of each material point, and the block of that
+  /// point in the input and state spaces.
   std::vector<std::int32_t> _scalar_dof, _input_block, _state_block;
+  /// 1 / the volume of each point, per dof of the state space: the
+  /// state's rows are integrals over the points.
+  dolfinx::la::Vector<double> _inverse_volumes;
   dolfinx::la::Vector<double> _law_dot, _state_dot, _u_prev_dot, _v_prev_dot;
 };
 } // namespace heart
