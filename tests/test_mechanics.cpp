@@ -149,11 +149,12 @@ double homogeneous_stress_error(const std::string& law, const Diagonal& stretch,
   return max_over_ranks(worst);
 }
 
-HeartModel coarse_lv(double size_mm)
+HeartModel coarse_lv(double size_mm, double endo_deg = 70, double epi_deg = -70)
 {
   Config c;
   c.set_text("geometry.kind", "lv");
-  return build_heart_model(MPI_COMM_WORLD, GenericAnatomy::from_config(c), size_mm, 70, -70);
+  return build_heart_model(MPI_COMM_WORLD, GenericAnatomy::from_config(c), size_mm, endo_deg,
+                           epi_deg);
 }
 } // namespace
 
@@ -288,19 +289,44 @@ TEST(LvInflation, PressureVolumeCurveIsMonotoneSmoothAndStartsAtTheAnalyticVolum
 
 namespace
 {
-/// Vertical displacement (mm) of the LV endocardial apex at 2 kPa.
-double apex_displacement(double size_mm, int degree)
+/// Vertical displacement (mm) of the LV endocardial apex at 2 kPa and an
+/// active fibre tension (Pa), fibres from endo_deg to epi_deg.
+double apex_displacement(double size_mm, int degree, double tension = 0, double endo_deg = 70,
+                         double epi_deg = -70)
 {
-  const HeartModel m = coarse_lv(size_mm);
+  const HeartModel m = coarse_lv(size_mm, endo_deg, epi_deg);
   MechanicsParameters p = MechanicsParameters::from_config(Config());
   p.degree = degree;
   MechanicsProblem problem(m, p);
   problem.set_bcs(base_condition(problem, "sliding"));
   NewtonSolver newton(problem, NewtonSettings{});
-  ramp_loads(problem, newton, {2 * kpa, 0, 0}, 4, 1.0 / 64, [](const ConvergedStep&) {});
+  ramp_loads(problem, newton, {2 * kpa, 0, tension}, 4, 1.0 / 64, [](const ConvergedStep&) {});
   return value_at_node(*problem.u, lowest_point(m, tags::lv_endocardium))[2] * 1e3;
 }
 } // namespace
+
+// A wall 1.5 cells thick (10 mm, 6.7 mm cells), fibres from +90 deg
+// (longitudinal) through circumferential mid-wall to -90 deg, an active fibre
+// tension of 20 kPa: refined, the longitudinal layers shorten the ventricle
+// and the apex rises. The centroids of such cells lie in the circumferential
+// mid-wall, and the same P1 mesh with one fibre per cell moves the apex the
+// wrong way (measured -0.4 mm against +8.1 refined). P2 with the fibres at
+// its material points sees the longitudinal layers and moves it as the
+// refined mesh does (+9.8 mm; P2 at 4 mm: +10.3).
+TEST(LvContraction, ThinWallWithFibresAtTheMaterialPointsMovesTheApexAsTheRefinedMesh)
+{
+  const double tension = 20 * kpa;
+  const double refined = apex_displacement(4, 1, tension, 90, -90),
+               coarse_p2 = apex_displacement(10.0 / 1.5, 2, tension, 90, -90),
+               coarse_p1 = apex_displacement(10.0 / 1.5, 1, tension, 90, -90);
+  int rank;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank == 0)
+    std::printf("apex displacement (mm): P1 at 4 mm %.3f; at 6.7 mm P2 %.3f, P1 %.3f\n", refined,
+                coarse_p2, coarse_p1);
+  EXPECT_GT(refined, 5);
+  EXPECT_NEAR(coarse_p2, refined, 0.3 * refined);
+}
 
 TEST(LvInflation, ApexDisplacementConvergesUnderRefinementAndFromP1ToP2)
 {
