@@ -19,7 +19,8 @@ find_package(LAPACK REQUIRED) # the posterior's eigenvalues (through PETSc's pro
 # HDF5 (and MINC, DCMTK), which clashes with DOLFINx's MPI HDF5.
 find_package(ITK REQUIRED COMPONENTS ITKIOGDCM ITKGDCM ITKIONIFTI ITKIOPNG ITKStatistics
              ITKSmoothing ITKThresholding ITKConnectedComponents ITKImageIntensity
-             ITKImageGradient ITKBinaryMathematicalMorphology ITKDistanceMap)
+             ITKImageGradient ITKBinaryMathematicalMorphology ITKDistanceMap
+             ITKRegistrationMethodsv4 ITKMetricsv4 ITKOptimizersv4)
 include(${ITK_USE_FILE}) # registers the image IO factories
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)

@@ -38,7 +38,7 @@ add_test(NAME beat_tangent_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:beat_tangent_tes
 set(HEART_TEST_DATA ${CMAKE_SOURCE_DIR}/../shared/data CACHE PATH
     "folder of the shared test data (cine-patient1)")
 add_executable(imaging_tests test_main.cpp test_imaging.cpp test_phantom_fit.cpp
-               test_synthetic_images.cpp)
+               test_synthetic_images.cpp test_affine_registration.cpp)
 target_link_libraries(imaging_tests PRIVATE heartlib GTest::gtest)
 target_compile_definitions(imaging_tests PRIVATE HEART_TEST_DATA="${HEART_TEST_DATA}")
 add_test(NAME imaging COMMAND imaging_tests)

@@ -169,10 +169,35 @@ def round_trip(work, img, truth):
             check(abs(from_nifti[surface]["mean"] - fitted[surface]["mean"]) < 0.05,
                   f"{surface}: {from_nifti[surface]['mean']:.3f} mm from NIfTI, "
                   f"{fitted[surface]['mean']:.3f} from DICOM")
+    affine_refinement(work, img)
     edv = fit["volumes_ml"]["lv_cavity"][0]
     check(abs(edv / truth["lv"]["edv_ml"] - 1) < 0.06, f"EDV {edv:.1f} ml, truth {truth['lv']['edv_ml']:.1f}")
     ef = fit["ef_percent"]["lv"]
     check(abs(ef - truth["lv"]["ef_percent"]) < 4, f"LV EF {ef:.1f} %, truth {truth['lv']['ef_percent']:.1f}")
+
+
+def affine_refinement(work, img):
+    """The affine refinement of the placement (off by default) brings the
+    placed heart closer to the truth, the same map on one rank and on two."""
+    found = {}
+    for name, launcher in (("serial", ()), ("np2", MPI)):
+        out = f"{work}/fit_affine_{name}"
+        result = run("fit", *SIZE, "--set", "fit.affine_iterations=100", "--set", "fit.iterations=0",
+                     "--dicom", f"{img}/cine", "--reference", f"{img}/reference", "--out", out,
+                     launcher=launcher)
+        check(result.returncode == 0, f"the fit with the affine refinement ({name}) failed: {result.stderr}")
+        if result.returncode:
+            return
+        found[name] = read_json(f"{out}/summary.json")
+    fit = found["serial"]
+    check(fit["transform"]["affine_refinement"]["applied"], "the affine refinement was not applied")
+    for surface in ("lv_endocardium", "rv_endocardium"):
+        placed, refined = fit["placement_distance_mm"][surface]["mean"], fit["affine_distance_mm"][surface]["mean"]
+        check(refined < 0.8 * placed, f"{surface}: {refined:.2f} mm after the affine refinement, "
+              f"{placed:.2f} after the placement")
+    a, b = (found[n]["transform"]["affine_refinement"]["matrix"] for n in ("serial", "np2"))
+    check(all(abs(x - y) < 1e-9 for ra, rb in zip(a, b) for x, y in zip(ra, rb)),
+          f"affine matrix {a} serially, {b} on 2 ranks")
 
 
 def breath_holds(work, sim):

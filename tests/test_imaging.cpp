@@ -209,3 +209,15 @@ TEST(AffineMap, InverseUndoesTheMap)
   for (int i = 0; i < 3; ++i)
     EXPECT_NEAR(y[i], x[i], 1e-13);
 }
+
+TEST(AffineMap, AfterIsTheComposition)
+{
+  const AffineMap a{{{{1.2, 0.3, -0.1}, {0.0, 0.8, 0.4}, {0.2, -0.5, 1.7}}}, {3, 4, 5}};
+  const AffineMap b{{{{0.9, -0.2, 0.0}, {0.1, 1.1, 0.3}, {0.0, 0.4, 1.0}}}, {-1, 2, 0.5}};
+  const Vec3 x = {0.7, -2.0, 11.0};
+  const Vec3 composed = a.after(b)(x), one_then_other = a(b(x));
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(composed[i], one_then_other[i], 1e-13);
+  // det(AB) = det(A) det(B), a product of closed-form 3x3 determinants.
+  EXPECT_NEAR(a.after(b).determinant(), a.determinant() * b.determinant(), 1e-13);
+}

@@ -7,6 +7,7 @@
 #include "geometry/mapped_heart.h"
 #include "geometry/mesh_quality.h"
 #include "geometry/surface_triangles.h"
+#include "imaging/affine_registration.h"
 #include "imaging/blood_pools.h"
 #include "imaging/cine_examination.h"
 #include "imaging/guide_points.h"
@@ -17,6 +18,8 @@
 #include "io/heart_model_file.h"
 #include "io/result_directory.h"
 #include "io/units.h"
+#include "synthesis/cine_volume.h"
+#include "synthesis/model_motion.h"
 
 #include <algorithm>
 #include <chrono>
@@ -118,6 +121,66 @@ GenericAnatomy with_lv_wall(const Config& config, const GenericAnatomy& generic,
   shaped.set_text("geometry.epi_long_mm",
                   fmt::format("{}", endo[2] + (epi[2] - endo[2]) * wall / (epi[0] - endo[0])));
   return GenericAnatomy::from_config(shaped);
+}
+
+/// A refinement is not applied when it changes the volume by more than this
+/// factor either way: the placement's scales come from the pools' areas, and
+/// a larger change is a registration gone astray, not a refinement.
+constexpr double largest_volume_change = 1.25;
+
+/// The affine refinement of the placement (fit.affine_*): the placed model
+/// (`model` not yet mapped, carried by `placement`) rasterised as a cine
+/// volume and registered to the slices of end-diastole. Returns the map of
+/// the model, the refinement after the placement, or the placement alone
+/// with a warning when the registration worsened the correlation or changed
+/// the volume too much; `record` gets what summary.json keeps, and
+/// `placed_surfaces` the placement's surfaces.
+AffineMap refine_placement(const Config& config, const HeartModel& model,
+                           const HeartPlacement& placement, const CineExamination& exam,
+                           nlohmann::json& record,
+                           std::array<std::vector<Triangle>, 4>& placed_surfaces)
+{
+  const AffineRegistrationOptions options{static_cast<int>(config.integer("fit.affine_iterations")),
+                                          config.real("fit.affine_smoothing_mm"),
+                                          config.real("fit.affine_step_mm"),
+                                          config.real("fit.affine_band_mm")};
+  const MeshMotion motion = carried(model_motion(model), placement.map);
+  const HeartShape placed = heart_shape(motion, 0, 0);
+  const HeartFrame frame = heart_frame(motion);
+  placed_surfaces = placed.surfaces;
+  // The grid reaches beyond the band by the room the model may move in.
+  constexpr double room_mm = 10;
+  const VolumeImage image = cine_volume(placed, config.real("fit.affine_voxel_mm"),
+                                        options.band_mm + room_mm);
+  spdlog::info("affine refinement: the placed model on {} x {} x {} voxels, {} iterations",
+               image.size[0], image.size[1], image.size[2], options.iterations);
+  const AffineRegistration r = register_affine(
+      image, exam, end_diastole, {placement.centre, frame.base_point, frame.base_normal}, options);
+  const double det = r.map.determinant();
+  std::string warning;
+  if (!(r.metric_after < r.metric_before))
+    warning = fmt::format("the correlation did not improve ({:.4f} to {:.4f})", r.metric_before,
+                          r.metric_after);
+  else if (!(det > 1 / largest_volume_change && det < largest_volume_change))
+    warning = fmt::format("its determinant {:.3f} is beyond [{:.2f}, {:.2f}]", det,
+                          1 / largest_volume_change, largest_volume_change);
+  record = {{"iterations", r.iterations},
+            {"stop", r.stop},
+            {"metric_before", r.metric_before},
+            {"metric_after", r.metric_after},
+            {"matrix", r.map.matrix},
+            {"offset_mm", vector_json(r.map.offset)},
+            {"determinant", det},
+            {"applied", warning.empty()}};
+  if (!warning.empty())
+  {
+    spdlog::warn("affine refinement not applied, the placement kept: {}", warning);
+    record["warning"] = warning;
+    return placement.map;
+  }
+  spdlog::info("affine refinement: metric {:.4f} to {:.4f} in {} iterations, determinant {:.3f}",
+               r.metric_before, r.metric_after, r.iterations, det);
+  return r.map.after(placement.map);
 }
 
 /// The distances from each surface's reference points to its triangles.
@@ -269,8 +332,13 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
                                        config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
   model.mesh->topology_mutable().create_connectivity(2, 3);
   const QualityStatistics before = mesh_quality(*model.mesh);
-  map_heart_model(model, placement.map, config.real("fibres.endo_deg"),
-                  config.real("fibres.epi_deg"));
+  nlohmann::json affine = {{"iterations", 0}, {"applied", false}};
+  std::array<std::vector<Triangle>, 4> placement_surfaces;
+  const AffineMap map = config.integer("fit.affine_iterations") > 0
+                            ? refine_placement(config, model, placement, exam, affine,
+                                               placement_surfaces)
+                            : placement.map;
+  map_heart_model(model, map, config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
   const auto all_surfaces = [&model]
   {
     std::array<std::vector<Triangle>, 4> surfaces;
@@ -279,6 +347,8 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     return surfaces;
   };
   const std::array<std::vector<Triangle>, 4> placed = all_surfaces();
+  if (placement_surfaces[0].empty())
+    placement_surfaces = placed;
 
   nlohmann::json deformable = {{"iterations", options.iterations}};
   nlohmann::json shifts = nlohmann::json::array();
@@ -338,7 +408,8 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
         {"lv_cavity_radius_mm", placement.radius},
         {"lv_cavity_half_length_mm", placement.half_length},
         {"section_area_rms_mm2", placement.area_rms_mm2},
-        {"lv_wall_mm", wall_mm}}},
+        {"lv_wall_mm", wall_mm},
+        {"affine_refinement", affine}}},
       {"nodes", model.mesh->geometry().index_map()->size_global()},
       {"quality", {{"before", quality_json(before)}, {"after", quality_json(after)}}},
   };
@@ -348,16 +419,19 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   if (reference)
   {
     const nlohmann::json distances = surface_distances(*reference, surfaces),
-                         placement_distances = surface_distances(*reference, placed);
+                         placement_distances = surface_distances(*reference, placement_surfaces),
+                         affine_distances = surface_distances(*reference, placed);
     for (HeartSurface s : heart_surfaces)
       if (const nlohmann::json& d = distances[name(s)]; d.contains("mean"))
         spdlog::info("{}: {:.2f} mm mean, {:.2f} median, {:.2f} p95 from {} reference points "
-                     "({:.2f} mm mean after the placement)",
+                     "({:.2f} mm mean after the placement, {:.2f} after the affine refinement)",
                      name(s), d["mean"].get<double>(), d["median"].get<double>(),
                      d["p95"].get<double>(), d["points"].get<std::size_t>(),
-                     placement_distances[name(s)]["mean"].get<double>());
+                     placement_distances[name(s)]["mean"].get<double>(),
+                     affine_distances[name(s)]["mean"].get<double>());
     summary["distance_mm"] = distances;
     summary["placement_distance_mm"] = placement_distances;
+    summary["affine_distance_mm"] = affine_distances;
   }
 
   {

@@ -18,12 +18,17 @@ struct AffineMap
         y[i] += matrix[i][j] * x[j];
     return y;
   }
+  double determinant() const
+  {
+    const auto& a = matrix;
+    return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+           - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+           + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+  }
   AffineMap inverse() const
   {
     const auto& a = matrix;
-    const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
-                       - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
-                       + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+    const double det = determinant();
     AffineMap inv;
     // Entry (i, j) of the inverse: the cofactor of a[j][i] over the determinant.
     for (int i = 0; i < 3; ++i)
@@ -34,6 +39,17 @@ struct AffineMap
       }
     inv.offset = -1.0 * inv.linear(offset);
     return inv;
+  }
+
+  /// This map after `first`: x -> this(first(x)).
+  AffineMap after(const AffineMap& first) const
+  {
+    AffineMap m{{}, (*this)(first.offset)};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        for (int k = 0; k < 3; ++k)
+          m.matrix[i][j] += matrix[i][k] * first.matrix[k][j];
+    return m;
   }
 
   /// The image of a plane's normal: the inverse transpose applied to it

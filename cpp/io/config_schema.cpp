@@ -241,6 +241,23 @@ const std::vector<ConfigKey>& config_schema()
        "preconditioned by Newton's kept factorisation) or 'lu' (a fresh factorisation, "
        "which Newton then keeps)",
        {}, {}, false, {"krylov", "lu"}},
+      {"fit.affine_iterations", std::int64_t(0), "",
+       "iterations of the affine refinement of the placement, by cross-correlation of an "
+       "image rasterised from the placed model with the slices (0: none, the default: on the "
+       "shared examination it moved the heart away from the analyst's contours)",
+       0.0, 10000.0},
+      {"fit.affine_voxel_mm", 1.5, "mm", "voxel of the model's image for the affine refinement",
+       0.0, {}, true},
+      {"fit.affine_band_mm", 5.0, "mm",
+       "the affine refinement compares the slice pixels within this distance of the model's "
+       "heart (what lies farther, the model does not know)",
+       0.0, {}, true},
+      {"fit.affine_smoothing_mm", 1.0, "mm",
+       "Gaussian smoothing of the model's image (the affine refinement's capture range)", 0.0,
+       {}, true},
+      {"fit.affine_step_mm", 2.0, "mm",
+       "first step of the affine refinement's gradient descent (halved at each turn back)", 0.0,
+       {}, true},
       {"fit.iterations", std::int64_t(40), "",
        "iterations of the deformable model towards the image edges (0: placement only)", 0.0,
        10000.0},

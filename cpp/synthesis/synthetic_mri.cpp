@@ -106,8 +106,7 @@ CineSlice image_slice(const std::vector<HeartShape>& frames, const std::vector<d
             = tagged ? TaggedContrast::blood * blood
                            + TaggedContrast::myocardium * c.myocardium_field[p]
                            + TaggedContrast::background * rest * modulation(g.point(i, j))
-                     : CineContrast::blood * blood + CineContrast::myocardium * c.myocardium[p]
-                           + CineContrast::background * rest;
+                     : CineContrast::signal(c.blood[p], c.myocardium[p]);
         frame[p] = static_cast<float>(std::hypot(signal + noise(random), noise(random)));
       }
     slice.frames.push_back(std::move(frame));
