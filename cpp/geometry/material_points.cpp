@@ -147,13 +147,4 @@ void MaterialPoints::cell_means(std::span<const double> values, fem::Function<do
     }
   }
 }
-
-void MaterialPoints::fill_by_cell(const std::vector<double>& per_cell, fem::Function<double>& f) const
-{
-  auto x = f.x()->mutable_array();
-  const auto& dofmap = *f.function_space()->dofmap();
-  for (std::size_t c = 0; c < _cells; ++c)
-    for (std::int32_t dof : dofmap.cell_dofs(c))
-      x[dof] = per_cell[c];
-}
 } // namespace heart

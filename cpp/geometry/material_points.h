@@ -23,8 +23,6 @@ public:
   int degree() const { return _degree; }
   /// Points per cell.
   int per_cell() const { return _per_cell; }
-  /// Cells, local then ghost.
-  std::size_t cells() const { return _cells; }
 
   /// The space of fields with 1, 3 or 6 components at the points.
   std::shared_ptr<const dolfinx::fem::FunctionSpace> space(int components) const;
@@ -53,14 +51,10 @@ public:
   /// XDMF output).
   void cell_means(std::span<const double> values, dolfinx::fem::Function<double>& dg0) const;
 
-  /// Sets f at every point of cell c to per_cell[c] (local and ghost cells;
-  /// scalar f).
-  void fill_by_cell(const std::vector<double>& per_cell, dolfinx::fem::Function<double>& f) const;
-
 private:
   std::shared_ptr<dolfinx::mesh::Mesh> _mesh;
   int _degree, _per_cell;
-  std::size_t _cells;
+  std::size_t _cells; ///< local and ghost
   std::shared_ptr<const dolfinx::fem::FunctionSpace> _spaces[3]; ///< 1, 3 and 6 components
   std::vector<double> _volumes;
 };
