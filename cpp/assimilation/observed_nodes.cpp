@@ -1,5 +1,6 @@
 #include "assimilation/observed_nodes.h"
 #include "geometry/boundary_tags.h"
+#include "io/all_gathered.h"
 
 #include <algorithm>
 #include <dolfinx/mesh/utils.h>
@@ -24,16 +25,7 @@ std::vector<Point> nodes_of(const mesh::Mesh& mesh, int dim, const std::vector<s
   std::vector<double> local;
   for (std::int32_t node : mesh::entities_to_geometry(mesh, dim, entities, false))
     local.insert(local.end(), x.begin() + 3 * node, x.begin() + 3 * node + 3);
-  int n = int(local.size()), ranks;
-  MPI_Comm comm = mesh.comm();
-  MPI_Comm_size(comm, &ranks);
-  std::vector<int> counts(ranks), offsets(ranks, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  for (int r = 1; r < ranks; ++r)
-    offsets[r] = offsets[r - 1] + counts[r - 1];
-  std::vector<double> all(offsets.back() + counts.back());
-  MPI_Allgatherv(local.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(),
-                 MPI_DOUBLE, comm);
+  const std::vector<double> all = all_gathered(local, mesh.comm());
   std::vector<Point> points;
   for (std::size_t i = 0; i < all.size(); i += 3)
     points.push_back({all[i], all[i + 1], all[i + 2]});

@@ -1,6 +1,7 @@
 #include "geometry/surface_triangles.h"
 #include "geometry/aha_segments.h"
 #include "geometry/boundary_tags.h"
+#include "io/all_gathered.h"
 #include "io/units.h"
 
 #include <algorithm>
@@ -41,16 +42,7 @@ std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface su
         mine.push_back(x[3 * nodes[3 * f + v] + k] / units::mm);
   }
   // Every rank gets every triangle.
-  const int count = static_cast<int>(mine.size());
-  int ranks;
-  MPI_Comm_size(mesh.comm(), &ranks);
-  std::vector<int> counts(ranks), displacements(ranks, 0);
-  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, mesh.comm());
-  for (int r = 1; r < ranks; ++r)
-    displacements[r] = displacements[r - 1] + counts[r - 1];
-  std::vector<double> all(displacements.back() + counts.back());
-  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displacements.data(),
-                 MPI_DOUBLE, mesh.comm());
+  const std::vector<double> all = all_gathered(mine, mesh.comm());
   std::vector<Triangle> triangles(all.size() / 9);
   for (std::size_t t = 0; t < triangles.size(); ++t)
     for (int v = 0; v < 3; ++v)

@@ -109,17 +109,8 @@ Volume::Pointer moving_image(const VolumeImage& model, double smoothing_mm)
 /// A slice's frame as a 3D image one voxel (its thickness) deep.
 Volume::Pointer fixed_image(const CineSlice& slice, int phase)
 {
-  const SliceGeometry& g = slice.geometry;
-  auto image = Volume::New();
-  Volume::RegionType region;
-  region.SetSize({static_cast<itk::SizeValueType>(g.size[0]),
-                  static_cast<itk::SizeValueType>(g.size[1]), 1});
-  image->SetRegions(region);
-  image->Allocate();
+  auto image = itk_images::slice_volume<Volume>(slice.geometry);
   std::copy(slice.frames[phase].begin(), slice.frames[phase].end(), image->GetBufferPointer());
-  const double spacing[3] = {g.spacing[0], g.spacing[1], g.thickness};
-  image->SetSpacing(spacing);
-  itk_images::set_slice_geometry(*image, g);
   return image;
 }
 

@@ -33,17 +33,7 @@ std::string vector_text(const Vec3& v)
 /// position and orientation from its origin and direction.
 Image::Pointer slice_image(const CineSlice& slice, int phase)
 {
-  const SliceGeometry& g = slice.geometry;
-  auto image = Image::New();
-  Image::RegionType region;
-  region.SetSize({static_cast<itk::SizeValueType>(g.size[0]),
-                  static_cast<itk::SizeValueType>(g.size[1]), 1});
-  image->SetRegions(region);
-  image->Allocate();
-  Image::SpacingType spacing;
-  spacing[0] = g.spacing[0], spacing[1] = g.spacing[1], spacing[2] = g.thickness;
-  image->SetSpacing(spacing);
-  itk_images::set_slice_geometry(*image, g);
+  auto image = itk_images::slice_volume<Image>(slice.geometry);
   unsigned short* out = image->GetBufferPointer();
   const std::vector<float>& in = slice.frames[phase];
   for (std::size_t p = 0; p < in.size(); ++p)

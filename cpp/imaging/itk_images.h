@@ -55,6 +55,24 @@ void set_slice_geometry(Image& image, const SliceGeometry& g)
   image.SetDirection(direction);
 }
 
+/// An empty 3D image of one slice, one voxel (its thickness) deep, with the
+/// slice's pixel spacing, position and orientation.
+template <typename Image>
+typename Image::Pointer slice_volume(const SliceGeometry& g)
+{
+  auto image = Image::New();
+  typename Image::RegionType region;
+  region.SetSize({static_cast<itk::SizeValueType>(g.size[0]),
+                  static_cast<itk::SizeValueType>(g.size[1]), 1});
+  image->SetRegions(region);
+  image->Allocate();
+  typename Image::SpacingType spacing;
+  spacing[0] = g.spacing[0], spacing[1] = g.spacing[1], spacing[2] = g.thickness;
+  image->SetSpacing(spacing);
+  set_slice_geometry(*image, g);
+  return image;
+}
+
 /// `file` read by `io`; ITK's failure is an InputError naming the file as
 /// `kind` ("DICOM file").
 template <typename Image>

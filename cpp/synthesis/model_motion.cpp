@@ -1,4 +1,5 @@
 #include "synthesis/model_motion.h"
+#include "io/all_gathered.h"
 #include "io/units.h"
 
 #include <algorithm>
@@ -8,26 +9,6 @@
 
 namespace heart
 {
-namespace
-{
-/// Every rank's values, concatenated in rank order on every rank.
-template <typename T>
-std::vector<T> gathered(const std::vector<T>& mine, MPI_Datatype type, MPI_Comm comm)
-{
-  const int count = static_cast<int>(mine.size());
-  int ranks;
-  MPI_Comm_size(comm, &ranks);
-  std::vector<int> counts(ranks), displacements(ranks, 0);
-  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  for (int r = 1; r < ranks; ++r)
-    displacements[r] = displacements[r - 1] + counts[r - 1];
-  std::vector<T> all(displacements.back() + counts.back());
-  MPI_Allgatherv(mine.data(), count, type, all.data(), counts.data(), displacements.data(), type,
-                 comm);
-  return all;
-}
-} // namespace
-
 MeshMotion model_motion(const HeartModel& model)
 {
   const auto& mesh = *model.mesh;
@@ -66,10 +47,10 @@ MeshMotion model_motion(const HeartModel& model)
     for (int k = 0; k < 3; ++k)
       node_x.push_back(x[3 * n + k] / units::mm);
   }
-  const auto all_cells = gathered(cell_nodes, MPI_INT64_T, comm);
-  const auto all_facets = gathered(facet_nodes, MPI_INT64_T, comm);
-  const auto all_index = gathered(node_index, MPI_INT64_T, comm);
-  const auto all_x = gathered(node_x, MPI_DOUBLE, comm);
+  const auto all_cells = all_gathered(cell_nodes, comm);
+  const auto all_facets = all_gathered(facet_nodes, comm);
+  const auto all_index = all_gathered(node_index, comm);
+  const auto all_x = all_gathered(node_x, comm);
 
   // Input indices to 0..n-1 in their order (a node shared by ranks once).
   std::vector<std::int64_t> ids = all_index;
@@ -91,8 +72,8 @@ MeshMotion model_motion(const HeartModel& model)
     motion.facets.push_back(
         {compact(all_facets[3 * f]), compact(all_facets[3 * f + 1]),
          compact(all_facets[3 * f + 2])});
-  motion.cell_segment = gathered(segment, MPI_INT, comm);
-  motion.facet_tag = gathered(facet_tag, MPI_INT, comm);
+  motion.cell_segment = all_gathered(segment, comm);
+  motion.facet_tag = all_gathered(facet_tag, comm);
   const auto reorder = [](auto& items, auto& labels)
   {
     std::vector<std::size_t> order(items.size());
