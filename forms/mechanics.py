@@ -198,16 +198,20 @@ v_state = Coefficient(V)
 # step maps its inputs (the previous displacement and velocity, the law's
 # inputs per material point) to the solution u and the law's new state.
 # Linearised:
-#   dR/du u' = -(dR/du_prev u_prev' + dR/dv_prev v_prev' + dR/dlaw law')
+#   dR/du u' = -(dR/du_prev u_prev' + dR/dv_prev v_prev' + dR/dsigma sigma_1D')
+#   sigma_1D' = dsigma_1D/dlaw law'  (u fixed),
 #   state' = dstate/du u' + dstate/dlaw law'
 # with law = (k_c, tau_c, e_c, de_c/dt of the previous step, sigma_0, k_0).
+# The law's inputs reach the residual only through the fibre stress of each
+# point, so dR/dlaw is the product of dR/dsigma (one column per point) and the
+# pointwise dsigma_1D/dlaw: six times fewer entries to assemble than dR/dlaw.
 # Each derivative is a matrix assembled once per step and shared by all
 # parameters. The passive law and the penalty depend on u alone, so the
 # residual's input derivatives do not depend on the material law. The law's
 # state lives at the material points: the rule's integral of a state times
 # the test function of a point is the state there times the volume the point
-# stands for (weight times |det J|), so that the state's derivatives are the
-# assembled rows divided by those volumes (point_volumes).
+# stands for (weight times |det J|), so that the pointwise derivatives are
+# the assembled rows divided by those volumes (point_volumes).
 law_inputs = (kc_prev, tauc_prev, ec_prev, ec_rate_prev, sigma0, k0)
 Qp_law = FunctionSpace(domain, material_points.element(DEGREE, len(law_inputs)))
 law_direction = TrialFunction(Qp_law)
@@ -215,11 +219,14 @@ state_test = TestFunction(Qp_vector)
 Rdyn_any_law = dynamic_residual(mooney_rivlin())
 Rdyn_du_prev = derivative(Rdyn_any_law, u_prev, du)
 Rdyn_dv_prev = derivative(Rdyn_any_law, v_prev, du)
-Rdyn_dlaw = derivative(Rdyn_any_law, law_inputs, law_direction)
+fibre_stress_at_points = Coefficient(Qp)
+Rdyn_dsigma = derivative(dynamic_residual(mooney_rivlin(), fibre_stress_at_points),
+                         fibre_stress_at_points, TrialFunction(Qp))
 stress_dx = dx(metadata={"quadrature_degree": STRESS_QUADRATURE})
 law_state_at_points = inner(as_vector([kc_new, tauc_new, ec_new]), state_test) * stress_dx
 law_state_du = derivative(law_state_at_points, u, du)
 law_state_dlaw = derivative(law_state_at_points, law_inputs, law_direction)
+fibre_stress_dlaw = derivative(sigma_1D * TestFunction(Qp) * stress_dx, law_inputs, law_direction)
 point_volumes = inner(as_vector([1.0, 1.0, 1.0]), state_test) * stress_dx
 lv_pressure_load = pressure_load(LV_ENDOCARDIUM)
 rv_pressure_load = pressure_load(RV_ENDOCARDIUM)
@@ -249,8 +256,8 @@ energy_holzapfel_ogden = mechanical_energy(holzapfel_ogden())
 forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
          R_holzapfel_ogden, J_holzapfel_ogden,
          Rdyn_mooney_rivlin, Jdyn_mooney_rivlin, Rdyn_guccione, Jdyn_guccione,
-         Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, Rdyn_du_prev, Rdyn_dv_prev, Rdyn_dlaw,
-         law_state_du, law_state_dlaw, point_volumes, lv_pressure_load, rv_pressure_load,
+         Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, Rdyn_du_prev, Rdyn_dv_prev, Rdyn_dsigma,
+         law_state_du, law_state_dlaw, fibre_stress_dlaw, point_volumes, lv_pressure_load, rv_pressure_load,
          energy_mooney_rivlin, energy_guccione, energy_holzapfel_ogden]
 points = material_points.points(DEGREE)
 expressions = [(P_mooney_rivlin, points), (P_guccione, points),

@@ -3,14 +3,15 @@
 evaluation of the Gauss-Newton residual with its Jacobian (a forward beat
 and the tangents of every parameter) against a forward beat alone, with its
 time split (forward, tangent assembly, tangent solves, optimiser), for the
-paper's 3 groups and for 17 segments, on 1 and 2 MPI ranks, and peak memory.
+paper's 3 groups and for 17 segments, on 1 and 2 MPI ranks, with each
+tangent solver (estimation.tangent_solver), and peak memory.
 
 The estimation starts at the truth with estimation.tolerance = 1, so that it
 stops after one iteration: two evaluations. The whole paper case (its
 iterations and forward beats) is in the README.
 
-usage: benchmark_estimation.py BUILD_DIR OUTPUT_FILE [RANKS [PARAMETERS]]
-       (RANKS and PARAMETERS comma-separated, default 1,2 and 3,17)"""
+usage: benchmark_estimation.py BUILD_DIR OUTPUT_FILE [RANKS [PARAMETERS [SOLVERS]]]
+       (comma-separated, default 1,2 and 3,17 and refinement,lu)"""
 import json
 import os
 import sys
@@ -28,25 +29,30 @@ def main():
     build, output = sys.argv[1:3]
     ranks_list = [int(r) for r in (sys.argv[3] if len(sys.argv) > 3 else "1,2").split(",")]
     cases = (sys.argv[4] if len(sys.argv) > 4 else "3,17").split(",")
+    solvers = (sys.argv[5] if len(sys.argv) > 5 else "refinement,lu").split(",")
     heart = os.path.join(build, "heart")
     lines = [f"# heart estimate: default heart, {os.path.basename(CONFIG)}, dt = 5 ms, one beat",
              f"machine: {machine()}; MUMPS LU, OpenBLAS 1 thread per rank", "",
-             "| parameters | ranks | forward beat (s) | evaluation (s) | evaluation / forward beat"
-             " | forward part (s) | tangent assembly (s) | tangent solves (s) | optimiser (s)"
-             " | peak memory per process (MiB) |", "|---" * 10 + "|"]
+             "| parameters | ranks | tangent solver | forward beat (s) | evaluation (s)"
+             " | evaluation / forward beat | forward part (s) | tangent assembly (s)"
+             " | tangent solves (s) | factorisations per evaluation | optimiser (s)"
+             " | peak memory per process (MiB) |", "|---" * 12 + "|"]
     with tempfile.TemporaryDirectory() as work:
         timed_run([heart, "observe", "--config", CONFIG, "--out", f"{work}/obs"], 1)
         for ranks in ranks_list:
             timed_run([heart, "simulate", "--config", CONFIG, "--out", f"{work}/sim{ranks}"], ranks)
             with open(f"{work}/sim{ranks}/summary.json") as f:
                 forward = json.load(f)["time_split_s"]["time_steps"]
-            for name, groups, start in (("3", [], [120, 69, 34]), ("17", [SEVENTEEN], TRUTH)):
+            for (name, groups, start), solver in ((c, s) for c in (("3", [], [120, 69, 34]),
+                                                                  ("17", [SEVENTEEN], TRUTH))
+                                                  for s in solvers):
                 if name not in cases:
                     continue
-                out = f"{work}/est{name}_{ranks}"
+                out = f"{work}/est{name}_{ranks}_{solver}"
                 sets = sum((["--set", s] for s in groups), [])
                 sets += ["--set", "estimation.tolerance=1",
-                         "--set", f"estimation.initial_kpa={start}"]
+                         "--set", f"estimation.initial_kpa={start}",
+                         "--set", f"estimation.tangent_solver={solver}"]
                 _, rss = timed_run([heart, "estimate", "--config", CONFIG, *sets, "--observations",
                                     f"{work}/obs/observations.csv", "--out", out], ranks)
                 with open(f"{out}/estimate.json") as f:
@@ -54,10 +60,10 @@ def main():
                 split, n = e["time_split_s"], e["forward_beats"]
                 evaluation = split["beats"] / n
                 tangent = split["tangent_assembly"] + split["tangent_solve"]
-                lines.append(f"| {name} | {ranks} | {forward:.1f} | {evaluation:.1f} | "
+                lines.append(f"| {name} | {ranks} | {solver} | {forward:.1f} | {evaluation:.1f} | "
                              f"{evaluation / forward:.2f} | {(split['beats'] - tangent) / n:.1f} | "
                              f"{split['tangent_assembly'] / n:.1f} | {split['tangent_solve'] / n:.1f}"
-                             f" | {split['optimiser']:.3f} | {rss:.0f} |")
+                             f" | {e['factorisations'] / n:.0f} | {split['optimiser']:.3f} | {rss:.0f} |")
                 print(lines[-1], flush=True)
     write_table(output, lines)
 

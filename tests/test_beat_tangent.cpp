@@ -21,7 +21,7 @@ using namespace heart;
 
 namespace
 {
-Config beat_config(const std::string& alpha, const std::string& tangent_solver = "krylov",
+Config beat_config(const std::string& alpha, const std::string& tangent_solver = "refinement",
                    const std::vector<std::string>& more = {})
 {
   // Newton to the floor of round-off, so that finite differences see the
@@ -164,7 +164,7 @@ TEST(BeatTangent, MatchesCentralDifferencesOfWholeBeatsFallingAsHSquared)
 // one group keeps the test short.
 TEST(BeatTangent, WithARobinBaseMatchesCentralDifferencesFallingAsHSquared)
 {
-  const Config config = beat_config("0", "krylov",
+  const Config config = beat_config("0", "refinement",
                                     {"boundary.base=robin",
                                      "boundary.base_damping_kpa_s_per_mm=0.01",
                                      "boundary.base_normal_damping_kpa_s_per_mm=0.1"});
@@ -178,7 +178,7 @@ TEST(BeatTangent, WithARobinBaseMatchesCentralDifferencesFallingAsHSquared)
 TEST(BeatTangent, AtTheMaterialPointsOfP2MatchesCentralDifferencesFallingAsHSquared)
 {
   // P2 has 8 times the dofs, and its residual's round-off floor is higher.
-  const Config config = beat_config("0", "krylov", {"mechanics.degree=2", "solver.atol=1e-11"});
+  const Config config = beat_config("0", "refinement", {"mechanics.degree=2", "solver.atol=1e-11"});
   const HeartModel model = coarse_lv(config);
   ObservedBeat beat(model, config, observed_points());
   expect_second_order(beat, run(beat, theta, true), 0);
@@ -194,17 +194,22 @@ TEST(BeatTangent, WithTheStrainRateKinksMatchesCentralDifferencesAlmostEverywher
     EXPECT_LT(e, 1e-4);
 }
 
-TEST(BeatTangent, KrylovAndFreshFactorisationGiveTheSameTangent)
+// The refinement serves the steps where Newton factorised (fewer
+// factorisations than "lu"), and its tangent is the fresh factorisation's.
+TEST(BeatTangent, RefinementAndFreshFactorisationGiveTheSameTangent)
 {
   std::vector<std::vector<double>> d[2];
-  const char* solvers[2] = {"krylov", "lu"};
+  long factorisations[2];
+  const char* solvers[2] = {"refinement", "lu"};
   for (int k = 0; k < 2; ++k)
   {
     const Config config = beat_config("1", solvers[k]);
     const HeartModel model = coarse_lv(config);
     ObservedBeat beat(model, config, observed_points());
     d[k] = run(beat, theta, true).d_displacement;
+    factorisations[k] = beat.beat().timings().factorisations;
   }
+  EXPECT_LT(factorisations[0], factorisations[1]);
   for (std::size_t j = 0; j < theta.size(); ++j)
   {
     double error = 0, scale = 0;

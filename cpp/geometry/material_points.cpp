@@ -35,8 +35,8 @@ MaterialPoints::MaterialPoints(std::shared_ptr<mesh::Mesh> mesh, int degree)
   const auto space = [&](const char* name)
   {
     return std::make_shared<const fem::FunctionSpace>(fem::create_functionspace(
-        degree == 1 ? functionspace_form_mechanics_p1_Rdyn_dlaw
-                    : functionspace_form_mechanics_p2_Rdyn_dlaw,
+        degree == 1 ? functionspace_form_mechanics_p1_fibre_stress_dlaw
+                    : functionspace_form_mechanics_p2_fibre_stress_dlaw,
         name, _mesh));
   };
   _spaces[0] = space("sigma0");

@@ -236,11 +236,12 @@ const std::vector<ConfigKey>& config_schema()
       {"estimation.k0_follows_sigma0", true, "",
        "k_0 = active.k0_ratio sigma_0 of the estimated value (else k_0 keeps the configured "
        "sigma_0's)"},
-      {"estimation.tangent_solver", std::string("lu"), "",
-       "the tangent's solves with the exact Jacobian of each converged step: 'krylov' (GMRES "
-       "preconditioned by Newton's kept factorisation) or 'lu' (a fresh factorisation, "
-       "which Newton then keeps)",
-       {}, {}, false, {"krylov", "lu"}},
+      {"estimation.tangent_solver", std::string("refinement"), "",
+       "the tangent's solves with the exact Jacobian of each converged step, all right-hand "
+       "sides in one block: 'refinement' (iterative refinement of Newton's kept factorisation, "
+       "a fresh one where it contracts slowly) or 'lu' (a fresh factorisation, which Newton "
+       "then keeps)",
+       {}, {}, false, {"lu", "refinement"}},
       {"fit.affine_iterations", std::int64_t(0), "",
        "iterations of the affine refinement of the placement, by cross-correlation of an "
        "image rasterised from the placed model with the slices (0: none, the default: on the "

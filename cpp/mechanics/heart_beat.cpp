@@ -3,6 +3,7 @@
 #include "geometry/boundary_tags.h"
 #include "io/csv_table.h"
 #include "io/stopwatch.h"
+#include "mechanics/block_solve.h"
 #include "mechanics/dof_vectors.h"
 #include "mechanics/load_stepping.h"
 
@@ -251,26 +252,35 @@ void HeartBeat::assemble_cavity_vectors(std::vector<la::Vector<double>>& L,
     }
 }
 
-void HeartBeat::factorise(double dt)
+void HeartBeat::factorise(double t, double dt)
 {
-  ++_timings.factorisations;
-  Mat K = _K->mat();
-  std::vector<la::Vector<double>> b(2, la::Vector<double>(_x[0].map(), 3));
+  std::vector<la::Vector<double>> L(2, la::Vector<double>(_x[0].map(), 3)), g(L);
   {
     Stopwatch watch(_timings.assembly);
-    _problem->jacobian(K);
-    assemble_cavity_vectors(b, _g);
+    _problem->jacobian(_K->mat());
+    assemble_cavity_vectors(L, g);
   }
   Stopwatch watch(_timings.linear_solve);
-  _ksp->set_operator(K);
+  keep_factorisation(_K->mat(), g, t, dt);
+  solve_block(_ksp->ksp(), L, _x, "the pressure load's response");
+}
+
+void HeartBeat::keep_factorisation(Mat K, const std::vector<la::Vector<double>>& g, double t,
+                                   double dt)
+{
+  ++_timings.factorisations;
+  if (!_K_factorised)
+  {
+    Mat A;
+    MatConvert(K, MATAIJ, MAT_INITIAL_MATRIX, &A);
+    _K_factorised = std::make_unique<la::petsc::Matrix>(A, false);
+  }
+  else
+    MatCopy(K, _K_factorised->mat(), SAME_NONZERO_PATTERN);
+  _ksp->set_operator(_K_factorised->mat());
   for (int c = 0; c < 2; ++c)
-    if (_cavities[c])
-    {
-      auto b_petsc = wrap(b[c]), x_petsc = wrap(_x[c]);
-      solve_checked(_ksp->ksp(), b_petsc.vec(), x_petsc.vec(), "the pressure load's response");
-      _x[c].scatter_fwd();
-    }
-  _factorised_dt = dt;
+    std::ranges::copy(g[c].array(), _g[c].mutable_array().begin());
+  _factorised = {t, dt};
 }
 
 CavityState HeartBeat::cavity_after(int c, const CavityState& before, double volume,
@@ -305,8 +315,8 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
   auto u0 = _problem->u->x()->mutable_array();
   for (std::size_t i = 0; i < u0.size(); ++i)
     u0[i] = s.u[i] + dt * s.v[i];
-  if (_factorised_dt != dt)
-    _factorised_dt.reset();
+  if (_factorised and _factorised->dt != dt)
+    _factorised.reset();
   const auto map = _x[0].map();
   la::Vector<double> R(map, 3), x0(map, 3);
 
@@ -351,7 +361,7 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
         u[i] -= scale * last_du[i];
       for (int c = 0; c < 2; ++c)
         p[c] -= scale * last_dp[c];
-      _factorised_dt.reset();
+      _factorised.reset();
       continue;
     }
     if (!std::isfinite(r))
@@ -381,8 +391,8 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
       break;
     // A refactorisation costs about eight iterations: worth it only when
     // the stale Jacobian contracts slowly.
-    if (!_factorised_dt or r > 0.25 * r_last)
-      factorise(dt);
+    if (!_factorised or r > 0.25 * r_last)
+      factorise(t, dt);
     r_last = r;
     {
       Stopwatch watch(_timings.linear_solve);

@@ -158,11 +158,29 @@ private:
                                                        double dt) const;
   /// The cavity pressure of a step ending at t that Newton starts from.
   double pressure_guess(int c, const CavityState& before, double t) const;
-  void factorise(double dt);
+  /// Assembles the Jacobian at the current u and keeps its factorisation,
+  /// in the step to t.
+  void factorise(double t, double dt);
+  /// Makes K (assembled, BAIJ) and g_c the Jacobian Newton keeps: its values
+  /// copied into the AIJ matrix the solver factorises (MUMPS solves a block
+  /// of right-hand sides at once only from AIJ). x_c is the caller's.
+  void keep_factorisation(Mat K, const std::vector<dolfinx::la::Vector<double>>& g, double t,
+                          double dt);
   /// dR/dp_c into L[c] and dV_c/du into g[c] at the current u, for the
   /// cavities present, zero at the Dirichlet dofs.
   void assemble_cavity_vectors(std::vector<dolfinx::la::Vector<double>>& L,
                                std::vector<dolfinx::la::Vector<double>>& g) const;
+  /// X = K^-1 B for the exact Jacobian K (in _K_exact) of the converged
+  /// step, by the tangent's solver; g_c = dV_c/du there (kept by Newton with
+  /// a fresh factorisation).
+  std::vector<dolfinx::la::Vector<double>> solve_exact(const std::vector<dolfinx::la::Vector<double>>& B,
+                                                       const std::vector<dolfinx::la::Vector<double>>& g,
+                                                       double t, double dt);
+  /// X = K^-1 B by iterative refinement of the solves of the kept
+  /// factorisation (Newton's, of this step); false when a sweep contracts
+  /// too little. Collective.
+  bool refine(const std::vector<dolfinx::la::Vector<double>>& B,
+              std::vector<dolfinx::la::Vector<double>>& X);
   CavityState cavity_after(int c, const CavityState& before, double volume, double pressure,
                            const Outflow& q, double dt) const;
 
@@ -178,19 +196,22 @@ private:
   NewtonSettings _newton;
   std::shared_ptr<dolfinx::fem::Form<double>> _pressure_load[2], _volume_derivative[2];
   std::unique_ptr<CavityVolumes> _volumes;
-  std::unique_ptr<dolfinx::la::petsc::Matrix> _K;
+  /// The Jacobian as assembled (3 x 3 blocks) and as factorised.
+  std::unique_ptr<dolfinx::la::petsc::Matrix> _K, _K_factorised;
   std::unique_ptr<dolfinx::la::petsc::KrylovSolver> _ksp;
-  /// With the factorisation: the time step it was made for, dV_c/du and
-  /// x_c = K^-1 dR/dp_c.
-  std::optional<double> _factorised_dt;
+  /// The kept factorisation: the step it was made in (its end time) and that
+  /// step's dt; with it, dV_c/du and x_c = K^-1 dR/dp_c.
+  struct Factorised
+  {
+    double t, dt;
+  };
+  std::optional<Factorised> _factorised;
   std::vector<dolfinx::la::Vector<double>> _g, _x;
-  /// The tangent: the step's linearisation in its inputs; "krylov" or "lu"
-  /// solves with the exact Jacobian (in _K_exact and _tangent_ksp for
-  /// "krylov").
+  /// The tangent: the step's linearisation in its inputs, and the exact
+  /// Jacobian of the converged step.
   std::unique_ptr<StepLinearisation> _linearisation;
-  std::string _tangent_solver;
   std::unique_ptr<dolfinx::la::petsc::Matrix> _K_exact;
-  std::unique_ptr<dolfinx::la::petsc::KrylovSolver> _tangent_ksp;
+  std::string _tangent_solver; ///< "lu" or "refinement"
   BeatTimings _timings;
 };
 } // namespace heart

@@ -15,16 +15,20 @@
 // derivatives in the step's inputs (b and the law's) are the matrices of
 // StepLinearisation, assembled once per step for all parameters.
 //
-// Newton ends on a kept, stale factorisation; the tangent needs the exact K:
-// "lu" factorises it afresh (Newton keeps it for the next step), "krylov"
-// assembles it and solves by GMRES preconditioned by the stale
-// factorisation.
+// Newton ends on a kept, stale factorisation; the tangent needs the exact K.
+// All its right-hand sides (the L_c and every parameter's b) are solved at
+// once, as one block: "lu" factorises K afresh (Newton keeps it for the next
+// step); "refinement" refines the kept factorisation's block solves against
+// K, and factorises afresh only when the kept one is too far from K for the
+// refinement to contract fast.
 #include "io/stopwatch.h"
+#include "mechanics/block_solve.h"
 #include "mechanics/dof_vectors.h"
 #include "mechanics/heart_beat.h"
 
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/petsc.h>
+#include <algorithm>
 
 namespace heart
 {
@@ -32,16 +36,24 @@ using namespace dolfinx;
 
 namespace
 {
-/// The preconditioner of the "krylov" tangent: a solve with Newton's kept
-/// factorisation.
-PetscErrorCode apply_kept_factorisation(PC pc, Vec x, Vec y)
-{
-  void* context;
-  PetscCall(PCShellGetContext(pc, &context));
-  PetscCall(KSPSolve(static_cast<KSP>(context), x, y));
-  return 0;
-}
+/// The refinement's stopping point: an estimated error below this fraction
+/// of the solution in every column (the level a fresh factorisation
+/// reaches), and the contraction a sweep must reach for the refinement to go
+/// on (a fresh factorisation costs about ten sweeps).
+constexpr double refined_to = 1e-11, least_reduction = 1e-2;
+constexpr int most_sweeps = 6;
 
+double max_relative(const std::vector<la::Vector<double>>& d, const std::vector<la::Vector<double>>& x)
+{
+  double worst = 0;
+  for (std::size_t j = 0; j < d.size(); ++j)
+  {
+    const double size = la::norm(x[j]);
+    if (size > 0)
+      worst = std::max(worst, la::norm(d[j]) / size);
+  }
+  return worst;
+}
 } // namespace
 
 BeatState zero_tangent(const BeatState& s)
@@ -68,95 +80,48 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
   _problem->set("rv_pressure", _cavities[1] ? next.cavity[1].pressure : 0);
   const auto map = _x[0].map();
 
-  // The exact linearisation at the converged step: K, x_c = K^-1 L_c, g_c.
-  std::function<void(la::Vector<double>&, la::Vector<double>&)> solve;
-  std::vector<la::Vector<double>>* g = &_g;
-  std::vector<la::Vector<double>>* x = &_x;
-  std::vector<la::Vector<double>> g_exact, x_exact;
-  if (_tangent_solver == "lu" or !_factorised_dt)
+  // The right-hand sides with the exact K of the converged step: the L_c
+  // (x_c = K^-1 L_c), then each parameter's b (y = K^-1 b), and the g_c.
+  std::vector<la::Vector<double>> B(2, la::Vector<double>(map, 3)), g(B);
   {
-    factorise(dt);
-    solve = [this](la::Vector<double>& y, la::Vector<double>& b)
-    {
-      auto y_petsc = wrap(y), b_petsc = wrap(b);
-      solve_checked(_ksp->ksp(), b_petsc.vec(), y_petsc.vec(), "the tangent");
-      y.scatter_fwd();
-    };
-  }
-  else
-  {
+    Stopwatch watch(_timings.tangent_assembly);
     if (!_K_exact)
-    {
       _K_exact = std::make_unique<la::petsc::Matrix>(_problem->create_matrix("baij"), false);
-      _tangent_ksp = std::make_unique<la::petsc::KrylovSolver>(_model.mesh->comm());
-      KSP ksp = _tangent_ksp->ksp();
-      KSPSetType(ksp, KSPGMRES);
-      KSPSetTolerances(ksp, 1e-12, 1e-300, PETSC_DEFAULT, 200);
-      PC pc;
-      KSPGetPC(ksp, &pc);
-      PCSetType(pc, PCSHELL);
-      PCShellSetApply(pc, apply_kept_factorisation);
-      PCShellSetContext(pc, _ksp->ksp());
-    }
+    _problem->jacobian(_K_exact->mat());
+    assemble_cavity_vectors(B, g);
+    if (!_linearisation) // made on first use: a forward beat needs none of it
+      _linearisation = std::make_unique<StepLinearisation>(*_problem, *_law);
+    _linearisation->assemble(dt);
+    for (std::size_t j = 0; j < ds.size(); ++j)
     {
-      Stopwatch watch(_timings.tangent_assembly);
-      _problem->jacobian(_K_exact->mat());
+      B.emplace_back(map, 3);
+      _linearisation->residual_derivative(
+          ds[j].u, ds[j].v, {ds[j].active, directions[j].sigma0, directions[j].k0}, B.back());
     }
-    _tangent_ksp->set_operator(_K_exact->mat());
-    solve = [this](la::Vector<double>& y, la::Vector<double>& b)
-    {
-      auto y_petsc = wrap(y), b_petsc = wrap(b);
-      solve_checked(_tangent_ksp->ksp(), b_petsc.vec(), y_petsc.vec(), "the tangent's GMRES");
-      y.scatter_fwd();
-    };
-    std::vector<la::Vector<double>> L(2, la::Vector<double>(map, 3));
-    g_exact = std::vector<la::Vector<double>>(2, la::Vector<double>(map, 3));
-    x_exact = std::vector<la::Vector<double>>(2, la::Vector<double>(map, 3));
-    {
-      Stopwatch watch(_timings.tangent_assembly);
-      assemble_cavity_vectors(L, g_exact);
-    }
-    Stopwatch watch(_timings.tangent_solve);
-    for (int c = 0; c < 2; ++c)
-      if (_cavities[c])
-        solve(x_exact[c], L[c]);
-    g = &g_exact;
-    x = &x_exact;
   }
+  const std::vector<la::Vector<double>> solution = solve_exact(B, g, next.t, dt);
+  const std::vector<la::Vector<double>> x(solution.begin(), solution.begin() + 2);
 
   const bool windkessel = _prescribed.empty();
   std::array<Outflow, 2> q{};
   for (int c = 0; c < 2; ++c)
     if (_cavities[c] and windkessel)
       q[c] = _circulation[c].outflow(next.cavity[c].pressure, s.cavity[c].distal_pressure, dt);
-  const auto S = pressure_system(q, *g, *x, dt);
+  const auto S = pressure_system(q, g, x, dt);
 
-  {
-    Stopwatch watch(_timings.tangent_assembly);
-    if (!_linearisation) // made on first use: a forward beat needs none of it
-      _linearisation = std::make_unique<StepLinearisation>(*_problem, *_law);
-    _linearisation->assemble(dt);
-  }
-  la::Vector<double> b(map, 3), y(map, 3), u_dot(map, 3);
+  la::Vector<double> u_dot(map, 3);
   std::vector<BeatState> dnext(ds.size());
   for (std::size_t j = 0; j < ds.size(); ++j)
   {
     const BeatState& d = ds[j];
     BeatState& dn = dnext[j];
     const LawInputDirection law_dot = {d.active, directions[j].sigma0, directions[j].k0};
-    {
-      Stopwatch watch(_timings.tangent_assembly);
-      _linearisation->residual_derivative(d.u, d.v, law_dot, b);
-    }
-    {
-      Stopwatch watch(_timings.tangent_solve);
-      solve(y, b);
-    }
+    const la::Vector<double>& y = solution[2 + j];
     std::array<double, 2> rhs = {0, 0};
     for (int c = 0; c < 2; ++c)
       if (_cavities[c] and windkessel)
         rhs[c] = d.cavity[c].volume - dt * q[c].dQ_dPd * d.cavity[c].distal_pressure
-                 + la::inner_product((*g)[c], y);
+                 + la::inner_product(g[c], y);
     const std::array<double, 2> dp = solve_2x2(S, rhs);
 
     const auto Y = y.array();
@@ -166,7 +131,7 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
       U[i] = -Y[i];
       for (int c = 0; c < 2; ++c)
         if (_cavities[c])
-          U[i] -= (*x)[c].array()[i] * dp[c];
+          U[i] -= x[c].array()[i] * dp[c];
     }
     dn.u.assign(U.begin(), U.end());
     dn.v = difference_quotient(dn.u, d.u, dt);
@@ -181,7 +146,7 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
       if (!_cavities[c])
         continue;
       CavityState& dc = dn.cavity[c];
-      dc.volume = la::inner_product((*g)[c], u_dot);
+      dc.volume = la::inner_product(g[c], u_dot);
       dc.pressure = dp[c];
       if (windkessel)
       {
@@ -198,5 +163,55 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
     }
   }
   return dnext;
+}
+
+std::vector<la::Vector<double>> HeartBeat::solve_exact(const std::vector<la::Vector<double>>& B,
+                                                       const std::vector<la::Vector<double>>& g,
+                                                       double t, double dt)
+{
+  Stopwatch watch(_timings.tangent_solve);
+  std::vector<la::Vector<double>> X(B.size(), la::Vector<double>(B.front().map(), 3));
+  // Only a factorisation Newton made in this step is near enough to K: an
+  // older one contracts by a few percent per sweep at best.
+  if (_tangent_solver == "refinement" and _factorised and _factorised->t == t
+      and _factorised->dt == dt and refine(B, X))
+    return X;
+  // A fresh factorisation of K, which Newton keeps with its g_c and x_c.
+  keep_factorisation(_K_exact->mat(), g, t, dt);
+  solve_block(_ksp->ksp(), B, X, "the tangent");
+  for (int c = 0; c < 2; ++c)
+    std::ranges::copy(X[c].array(), _x[c].mutable_array().begin());
+  return X;
+}
+
+bool HeartBeat::refine(const std::vector<la::Vector<double>>& B, std::vector<la::Vector<double>>& X)
+{
+  // X_k+1 = X_k + M^-1 (B - K X_k), M the kept factorisation: each sweep
+  // multiplies the error by I - M^-1 K.
+  std::vector<la::Vector<double>> R(B), D(X);
+  double last = 1;
+  for (int sweep = 0; sweep < most_sweeps; ++sweep)
+  {
+    solve_block(_ksp->ksp(), R, D, "the tangent's refinement");
+    for (std::size_t j = 0; j < X.size(); ++j)
+      std::ranges::transform(X[j].array(), D[j].array(), X[j].mutable_array().begin(), std::plus<>());
+    // The error left is about c / (1 - c) times the last change, for a
+    // contraction c per sweep.
+    const double change = max_relative(D, X), contraction = sweep == 0 ? 1 : change / last;
+    if (change == 0
+        or (contraction <= least_reduction and change * contraction / (1 - contraction) <= refined_to))
+      return true;
+    if (sweep > 0 and contraction > least_reduction)
+      return false;
+    last = change;
+    for (std::size_t j = 0; j < X.size(); ++j)
+    {
+      auto x = wrap(X[j]), r = wrap(R[j]);
+      MatMult(_K_exact->mat(), x.vec(), r.vec());
+      R[j].scatter_fwd();
+      std::ranges::transform(B[j].array(), R[j].array(), R[j].mutable_array().begin(), std::minus<>());
+    }
+  }
+  return false;
 }
 } // namespace heart

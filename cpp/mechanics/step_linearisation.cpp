@@ -16,10 +16,12 @@ constexpr int law_inputs = 6, state_variables = 3;
 } // namespace
 
 StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const ActiveLaw& law)
-    : _problem(problem), _inputs(law.points()->space(law_inputs)),
-      _state(law.points()->space(state_variables)),
+    : _problem(problem), _points(law.kc->function_space()),
+      _inputs(law.points()->space(law_inputs)), _state(law.points()->space(state_variables)),
       _inverse_volumes(_state->dofmap()->index_map, state_variables),
+      _inverse_point_volumes(_points->dofmap()->index_map, 1),
       _law_dot(_inputs->dofmap()->index_map, law_inputs),
+      _fibre_stress_dot(_points->dofmap()->index_map, 1),
       _state_dot(_state->dofmap()->index_map, state_variables),
       _u_prev_dot(problem.space()->dofmap()->index_map, 3),
       _v_prev_dot(problem.space()->dofmap()->index_map, 3)
@@ -30,8 +32,11 @@ StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const Acti
                              {V, V});
   _dR_dv_prev = problem.bind(p2 ? *form_mechanics_p2_Rdyn_dv_prev : *form_mechanics_p1_Rdyn_dv_prev,
                              {V, V});
-  _dR_dlaw
-      = problem.bind(p2 ? *form_mechanics_p2_Rdyn_dlaw : *form_mechanics_p1_Rdyn_dlaw, {V, _inputs});
+  _dR_dsigma = problem.bind(p2 ? *form_mechanics_p2_Rdyn_dsigma : *form_mechanics_p1_Rdyn_dsigma,
+                            {V, _points});
+  _dsigma_dlaw = problem.bind(
+      p2 ? *form_mechanics_p2_fibre_stress_dlaw : *form_mechanics_p1_fibre_stress_dlaw,
+      {_points, _inputs});
   _dstate_du = problem.bind(p2 ? *form_mechanics_p2_law_state_du : *form_mechanics_p1_law_state_du,
                             {_state, V});
   _dstate_dlaw = problem.bind(
@@ -40,7 +45,8 @@ StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const Acti
   // displacements.
   for (auto [A, a, type] : {std::tuple{&_R_u_prev, _dR_du_prev, "baij"},
                             std::tuple{&_R_v_prev, _dR_dv_prev, "baij"},
-                            std::tuple{&_R_law, _dR_dlaw, "aij"},
+                            std::tuple{&_R_sigma, _dR_dsigma, "aij"},
+                            std::tuple{&_sigma_law, _dsigma_dlaw, "aij"},
                             std::tuple{&_state_u, _dstate_du, "aij"},
                             std::tuple{&_state_law, _dstate_dlaw, "aij"}})
     *A = std::make_unique<la::petsc::Matrix>(fem::petsc::create_matrix(*a, type), false);
@@ -49,9 +55,13 @@ StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const Acti
   _input_block = points.point_dofs(*_inputs);
   _state_block = points.point_dofs(*_state);
   auto x = _inverse_volumes.mutable_array();
+  auto y = _inverse_point_volumes.mutable_array();
   for (std::size_t i = 0; i < _state_block.size(); ++i)
+  {
     for (int k = 0; k < state_variables; ++k)
       x[state_variables * _state_block[i] + k] = 1 / points.volumes()[i];
+    y[_scalar_dof[i]] = 1 / points.volumes()[i];
+  }
 }
 
 void StepLinearisation::assemble_into(la::petsc::Matrix& A, const fem::Form<double>& a)
@@ -65,11 +75,13 @@ void StepLinearisation::assemble_into(la::petsc::Matrix& A, const fem::Form<doub
 
 void StepLinearisation::assemble(double dt)
 {
-  for (auto [A, a] : {std::pair{&_R_u_prev, _dR_du_prev}, std::pair{&_R_law, _dR_dlaw},
-                      std::pair{&_state_u, _dstate_du}, std::pair{&_state_law, _dstate_dlaw}})
+  for (auto [A, a] : {std::pair{&_R_u_prev, _dR_du_prev}, std::pair{&_R_sigma, _dR_dsigma},
+                      std::pair{&_sigma_law, _dsigma_dlaw}, std::pair{&_state_u, _dstate_du},
+                      std::pair{&_state_law, _dstate_dlaw}})
     assemble_into(**A, *a);
   for (auto* A : {&_state_u, &_state_law})
     MatDiagonalScale((*A)->mat(), wrap(_inverse_volumes).vec(), nullptr);
+  MatDiagonalScale(_sigma_law->mat(), wrap(_inverse_point_volumes).vec(), nullptr);
   if (_v_prev_dt != dt)
   {
     assemble_into(*_R_v_prev, *_dR_dv_prev);
@@ -95,9 +107,11 @@ void StepLinearisation::residual_derivative(const std::vector<double>& u_prev_do
   std::copy(u_prev_dot.begin(), u_prev_dot.end(), _u_prev_dot.mutable_array().begin());
   std::copy(v_prev_dot.begin(), v_prev_dot.end(), _v_prev_dot.mutable_array().begin());
   auto u = wrap(_u_prev_dot), v = wrap(_v_prev_dot), law = wrap(pack(law_dot)), r = wrap(b);
+  auto sigma = wrap(_fibre_stress_dot);
+  MatMult(_sigma_law->mat(), law.vec(), sigma.vec());
   MatMult(_R_u_prev->mat(), u.vec(), r.vec());
   MatMultAdd(_R_v_prev->mat(), v.vec(), r.vec(), r.vec());
-  MatMultAdd(_R_law->mat(), law.vec(), r.vec(), r.vec());
+  MatMultAdd(_R_sigma->mat(), sigma.vec(), r.vec(), r.vec());
   b.scatter_fwd();
   fem::set_bc<double>(b.mutable_array(), _problem.bcs(), 0.0);
 }

@@ -1,0 +1,60 @@
+#include "mechanics/block_solve.h"
+#include "io/errors.h"
+
+#include <algorithm>
+#include <dolfinx/common/IndexMap.h>
+#include <fmt/format.h>
+#include <mpi.h>
+
+namespace heart
+{
+using namespace dolfinx;
+
+void solve_block(KSP ksp, const std::vector<la::Vector<double>>& B,
+                 std::vector<la::Vector<double>>& X, const std::string& what)
+{
+  PC pc;
+  KSPGetPC(ksp, &pc);
+  if (KSPSetUp(ksp) != 0)
+    throw ComputationError(fmt::format("{}: the factorisation failed in PETSc", what));
+  MPI_Comm comm = B.front().map()->comm();
+  PCFailedReason why;
+  PCGetFailedReasonRank(pc, &why);
+  int failed = why != PC_NOERROR;
+  MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, comm);
+  if (failed)
+    throw ComputationError(fmt::format("{}: the factorisation failed ({})", what,
+                                       why != PC_NOERROR ? PCFailedReasons[why] : "on another rank"));
+  Mat F;
+  PCFactorGetMatrix(pc, &F);
+
+  // Dense blocks of the owned rows, one column per right-hand side.
+  const auto& map = *B.front().map();
+  const PetscInt n = map.size_local() * B.front().bs(), N = map.size_global() * B.front().bs();
+  const PetscInt columns = B.size();
+  Mat b, x;
+  MatCreateDense(comm, n, PETSC_DECIDE, N, columns, nullptr, &b);
+  MatCreateDense(comm, n, PETSC_DECIDE, N, columns, nullptr, &x);
+  PetscScalar* values;
+  MatDenseGetArrayWrite(b, &values);
+  for (PetscInt j = 0; j < columns; ++j)
+    std::copy_n(B[j].array().begin(), n, values + j * n);
+  MatDenseRestoreArrayWrite(b, &values);
+  const PetscErrorCode error = MatMatSolve(F, b, x);
+  if (error == 0)
+  {
+    const PetscScalar* solution;
+    MatDenseGetArrayRead(x, &solution);
+    for (PetscInt j = 0; j < columns; ++j)
+    {
+      std::copy_n(solution + j * n, n, X[j].mutable_array().begin());
+      X[j].scatter_fwd();
+    }
+    MatDenseRestoreArrayRead(x, &solution);
+  }
+  MatDestroy(&b);
+  MatDestroy(&x);
+  if (error != 0)
+    throw ComputationError(fmt::format("{}: the linear solver failed in PETSc", what));
+}
+} // namespace heart
