@@ -37,10 +37,11 @@ using namespace dolfinx;
 namespace
 {
 /// The refinement's stopping point: an estimated error below this fraction
-/// of the solution in every column (the level a fresh factorisation
-/// reaches), and the contraction a sweep must reach for the refinement to go
-/// on (a fresh factorisation costs about ten sweeps).
-constexpr double refined_to = 1e-11, least_reduction = 1e-2;
+/// of the solution in every column (a fresh factorisation's solve reaches
+/// about 1e-14; the finite-difference checks resolve 1e-9), and the slowest
+/// contraction per sweep for which it goes on (a fresh factorisation costs
+/// about ten sweeps).
+constexpr double refined_to = 1e-11, slowest_contraction = 1e-2;
 constexpr int most_sweeps = 6;
 
 double max_relative(const std::vector<la::Vector<double>>& d, const std::vector<la::Vector<double>>& x)
@@ -199,9 +200,9 @@ bool HeartBeat::refine(const std::vector<la::Vector<double>>& B, std::vector<la:
     // contraction c per sweep.
     const double change = max_relative(D, X), contraction = sweep == 0 ? 1 : change / last;
     if (change == 0
-        or (contraction <= least_reduction and change * contraction / (1 - contraction) <= refined_to))
+        or (contraction <= slowest_contraction and change * contraction / (1 - contraction) <= refined_to))
       return true;
-    if (sweep > 0 and contraction > least_reduction)
+    if (sweep > 0 and contraction > slowest_contraction)
       return false;
     last = change;
     for (std::size_t j = 0; j < X.size(); ++j)
