@@ -12,6 +12,7 @@ iterations and forward beats) is in the README.
 
 usage: benchmark_estimation.py BUILD_DIR OUTPUT_FILE [RANKS [PARAMETERS [SOLVERS]]]
        (comma-separated, default 1,2 and 3,17 and refinement,lu)"""
+import itertools
 import json
 import os
 import sys
@@ -43,9 +44,8 @@ def main():
             timed_run([heart, "simulate", "--config", CONFIG, "--out", f"{work}/sim{ranks}"], ranks)
             with open(f"{work}/sim{ranks}/summary.json") as f:
                 forward = json.load(f)["time_split_s"]["time_steps"]
-            for (name, groups, start), solver in ((c, s) for c in (("3", [], [120, 69, 34]),
-                                                                  ("17", [SEVENTEEN], TRUTH))
-                                                  for s in solvers):
+            for (name, groups, start), solver in itertools.product(
+                    (("3", [], [120, 69, 34]), ("17", [SEVENTEEN], TRUTH)), solvers):
                 if name not in cases:
                     continue
                 out = f"{work}/est{name}_{ranks}_{solver}"

@@ -26,7 +26,6 @@
 #include "mechanics/dof_vectors.h"
 #include "mechanics/heart_beat.h"
 
-#include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/petsc.h>
 #include <algorithm>
 
