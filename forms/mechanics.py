@@ -134,14 +134,19 @@ alpha, mu_active, xi0 = Constant(domain), Constant(domain), Constant(domain)
 series_compliance, dt = Constant(domain), Constant(domain)
 
 
-def bcs_law():
-    """New (k_c, tau_c, e_c, sigma_1D) from the current displacement."""
+fibre_strain = inner(f0, E * f0)
+# The law's inputs per point besides e_1D, in this order.
+law_inputs = (kc_prev, tauc_prev, ec_prev, ec_rate_prev, sigma0, k0)
+
+
+def bcs_law(e1D, kc_prev, tauc_prev, ec_prev, ec_rate_prev, sigma0, k0):
+    """New (k_c, tau_c, e_c, sigma_1D) from the fibre strain e_1D of the
+    current displacement and the law's inputs."""
     u_plus = conditional(gt(activation, 0), activation, 0)
     D = 1 + dt * (alpha * abs(ec_rate_prev) + abs(activation))
     kc = (kc_prev + dt * k0 * u_plus) / D
     # tau_c = (tauc_prev + kc (e_c - ec_prev) + dt sigma0 u+) / D, and
     # e_1D - e_c = series_compliance (tau_c + mu (e_c - ec_prev) / dt + kc xi0):
-    e1D = inner(f0, E * f0)
     rest = ((tauc_prev - kc * ec_prev + dt * sigma0 * u_plus) / D - mu_active * ec_prev / dt
             + kc * xi0)
     ec = (e1D - series_compliance * rest) / (1 + series_compliance * (kc / D + mu_active / dt))
@@ -149,8 +154,7 @@ def bcs_law():
     return kc, tauc, ec, tauc + mu_active * (ec - ec_prev) / dt + kc * xi0
 
 
-kc_new, tauc_new, ec_new, sigma_1D = bcs_law()
-fibre_strain = inner(f0, E * f0)
+kc_new, tauc_new, ec_new, sigma_1D = bcs_law(fibre_strain, *law_inputs)
 # The law's new state in one evaluation.
 law_update = as_vector([kc_new, tauc_new, ec_new, sigma_1D])
 
@@ -163,16 +167,28 @@ rho, eta = Constant(domain), Constant(domain)
 epi_damping, base_damping, base_normal_damping = Constant(domain), Constant(domain), Constant(domain)
 
 
-def dynamic_residual(W, fibre_stress=sigma_1D):
+def viscous_residual():
+    """The viscous stress F eta dE/dt: the only term of the beat's residual
+    in which the previous displacement meets the current one."""
     F_prev = I + grad(u_prev)
     E_rate = (E - (F_prev.T * F_prev - I) / 2) / dt
+    return inner(F * eta * E_rate, grad(v)) * dx(metadata={"quadrature_degree": STRESS_QUADRATURE})
+
+
+def motion_residual():
+    """Inertia and the dampers: linear in u, u_prev and v_prev, with
+    constant coefficients."""
     velocity = (u - u_prev) / dt
-    P = diff(W + kappa / 2 * (J - 1)**2, F) + F * (eta * E_rate + fibre_stress * outer(f0, f0))
     metadata = {"quadrature_degree": QUADRATURE}
-    return (residual(P) + rho * inner((velocity - v_prev) / dt, v) * dx(metadata=metadata)
+    return (rho * inner((velocity - v_prev) / dt, v) * dx(metadata=metadata)
             + epi_damping * inner(velocity, v) * ds(EPICARDIUM, metadata=metadata)
             + inner(base_stiffness(base_damping, base_normal_damping) * velocity, v)
             * ds(BASE, metadata=metadata))
+
+
+def dynamic_residual(W, fibre_stress=sigma_1D):
+    P = diff(W + kappa / 2 * (J - 1)**2, F) + F * (fibre_stress * outer(f0, f0))
+    return residual(P) + viscous_residual() + motion_residual()
 
 
 def pressure_load(tag):
@@ -200,34 +216,35 @@ v_state = Coefficient(V)
 # Linearised:
 #   dR/du u' = -(dR/du_prev u_prev' + dR/dv_prev v_prev' + dR/dsigma sigma_1D')
 #   sigma_1D' = dsigma_1D/dlaw law'  (u fixed),
-#   state' = dstate/du u' + dstate/dlaw law'
+#   state' = dstate/de_1D e_1D'(u') + dstate/dlaw law'
 # with law = (k_c, tau_c, e_c, de_c/dt of the previous step, sigma_0, k_0).
 # The law's inputs reach the residual only through the fibre stress of each
-# point, so dR/dlaw is the product of dR/dsigma (one column per point) and the
-# pointwise dsigma_1D/dlaw: six times fewer entries to assemble than dR/dlaw.
-# Each derivative is a matrix assembled once per step and shared by all
-# parameters. The passive law and the penalty depend on u alone, so the
-# residual's input derivatives do not depend on the material law. The law's
-# state lives at the material points: the rule's integral of a state times
-# the test function of a point is the state there times the volume the point
-# stands for (weight times |det J|), so that the pointwise derivatives are
-# the assembled rows divided by those volumes (point_volumes).
-law_inputs = (kc_prev, tauc_prev, ec_prev, ec_rate_prev, sigma0, k0)
-Qp_law = FunctionSpace(domain, material_points.element(DEGREE, len(law_inputs)))
-law_direction = TrialFunction(Qp_law)
+# point, and u reaches the law only through the fibre strain e_1D, so the
+# law's linearisation is pointwise: the partial derivatives law_partials,
+# evaluated at the points. dR/dsigma (one column per point) carries both
+# couplings: the rule's integral of a field times the test function of a
+# point is its value there times the volume the point stands for (weight
+# times |det J|), and the fibre term of the stress is
+# (F f0 (x) f0) : grad v sigma_1D, with e_1D'(u') = (F f0 (x) f0) : grad u',
+# so that e_1D' = W^-1 dR/dsigma^T u', W the points' volumes
+# (point_volumes). Each matrix is assembled once per step and shared
+# by all parameters; those of the motion terms (inertia, dampers) only when
+# dt changes. The passive law and the penalty depend on u alone, so the
+# residual's input derivatives do not depend on the material law.
 state_test = TestFunction(Qp_vector)
-Rdyn_any_law = dynamic_residual(mooney_rivlin())
-Rdyn_du_prev = derivative(Rdyn_any_law, u_prev, du)
-Rdyn_dv_prev = derivative(Rdyn_any_law, v_prev, du)
+Rdyn_du_prev_viscous = derivative(viscous_residual(), u_prev, du)
+Rdyn_du_prev_motion = derivative(motion_residual(), u_prev, du)
+Rdyn_dv_prev = derivative(motion_residual(), v_prev, du)
 fibre_stress_at_points = Coefficient(Qp)
 Rdyn_dsigma = derivative(dynamic_residual(mooney_rivlin(), fibre_stress_at_points),
                          fibre_stress_at_points, TrialFunction(Qp))
-stress_dx = dx(metadata={"quadrature_degree": STRESS_QUADRATURE})
-law_state_at_points = inner(as_vector([kc_new, tauc_new, ec_new]), state_test) * stress_dx
-law_state_du = derivative(law_state_at_points, u, du)
-law_state_dlaw = derivative(law_state_at_points, law_inputs, law_direction)
-fibre_stress_dlaw = derivative(sigma_1D * TestFunction(Qp) * stress_dx, law_inputs, law_direction)
-point_volumes = inner(as_vector([1.0, 1.0, 1.0]), state_test) * stress_dx
+point_volumes = inner(as_vector([1.0, 1.0, 1.0]), state_test) * dx(
+    metadata={"quadrature_degree": STRESS_QUADRATURE})
+# d(k_c, tau_c, e_c, sigma_1D)/d(e_1D, law inputs), output-major.
+strain_variable = variable(fibre_strain)
+input_variables = [variable(x) for x in law_inputs]
+law_partials = as_vector([diff(y, x) for y in bcs_law(strain_variable, *input_variables)
+                          for x in (strain_variable, *input_variables)])
 lv_pressure_load = pressure_load(LV_ENDOCARDIUM)
 rv_pressure_load = pressure_load(RV_ENDOCARDIUM)
 
@@ -256,10 +273,10 @@ energy_holzapfel_ogden = mechanical_energy(holzapfel_ogden())
 forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
          R_holzapfel_ogden, J_holzapfel_ogden,
          Rdyn_mooney_rivlin, Jdyn_mooney_rivlin, Rdyn_guccione, Jdyn_guccione,
-         Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, Rdyn_du_prev, Rdyn_dv_prev, Rdyn_dsigma,
-         law_state_du, law_state_dlaw, fibre_stress_dlaw, point_volumes, lv_pressure_load, rv_pressure_load,
+         Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, Rdyn_du_prev_viscous, Rdyn_du_prev_motion,
+         Rdyn_dv_prev, Rdyn_dsigma, point_volumes, lv_pressure_load, rv_pressure_load,
          energy_mooney_rivlin, energy_guccione, energy_holzapfel_ogden]
 points = material_points.points(DEGREE)
 expressions = [(P_mooney_rivlin, points), (P_guccione, points),
                (P_holzapfel_ogden, points), (law_update, points),
-               (fibre_strain, points)]
+               (fibre_strain, points), (law_partials, points)]

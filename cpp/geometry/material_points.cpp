@@ -18,7 +18,6 @@ int slot(int components)
   {
   case 1: return 0;
   case 3: return 1;
-  case 6: return 2;
   }
   throw std::logic_error("no space of the material points with " + std::to_string(components)
                          + " components");
@@ -30,18 +29,16 @@ MaterialPoints::MaterialPoints(std::shared_ptr<mesh::Mesh> mesh, int degree)
 {
   if (degree != 1 and degree != 2)
     throw std::logic_error("no material points for displacement degree " + std::to_string(degree));
-  // The mechanics forms' own fields of the points: sigma_0, the fibres and
-  // the direction of the law's inputs.
+  // The mechanics forms' own fields of the points: sigma_0 and the fibres.
   const auto space = [&](const char* name)
   {
     return std::make_shared<const fem::FunctionSpace>(fem::create_functionspace(
-        degree == 1 ? functionspace_form_mechanics_p1_fibre_stress_dlaw
-                    : functionspace_form_mechanics_p2_fibre_stress_dlaw,
+        degree == 1 ? functionspace_form_mechanics_p1_Rdyn_mooney_rivlin
+                    : functionspace_form_mechanics_p2_Rdyn_mooney_rivlin,
         name, _mesh));
   };
   _spaces[0] = space("sigma0");
   _spaces[1] = space("f0");
-  _spaces[2] = space("law_direction");
   const auto cell_map = _mesh->topology().index_map(3);
   _cells = cell_map->size_local() + cell_map->num_ghosts();
   _per_cell = _spaces[0]->dofmap()->cell_dofs(0).size();

@@ -24,7 +24,7 @@ public:
   /// Points per cell.
   int per_cell() const { return _per_cell; }
 
-  /// The space of fields with 1, 3 or 6 components at the points.
+  /// The space of fields with 1 or 3 components at the points.
   std::shared_ptr<const dolfinx::fem::FunctionSpace> space(int components) const;
 
   /// The dof (block) of every point of a space of the points, cell by cell:
@@ -55,7 +55,7 @@ private:
   std::shared_ptr<dolfinx::mesh::Mesh> _mesh;
   int _degree, _per_cell;
   std::size_t _cells; ///< local and ghost
-  std::shared_ptr<const dolfinx::fem::FunctionSpace> _spaces[3]; ///< 1, 3 and 6 components
+  std::shared_ptr<const dolfinx::fem::FunctionSpace> _spaces[2]; ///< 1 and 3 components
   std::vector<double> _volumes;
 };
 } // namespace heart

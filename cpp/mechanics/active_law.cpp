@@ -15,17 +15,20 @@ namespace
 /// The law's generated expressions and their number of components.
 enum Output
 {
-  update_output,      ///< new k_c, tau_c, e_c, sigma_1D
-  fibre_strain_output ///< e_1D
+  update_output,       ///< new k_c, tau_c, e_c, sigma_1D
+  fibre_strain_output, ///< e_1D
+  partials_output      ///< d(k_c, tau_c, e_c, sigma_1D)/d(e_1D, inputs)
 };
-constexpr int components[] = {4, 1};
+constexpr int components[] = {4, 1, law_outputs * law_partial_inputs};
 
 const ufcx_expression& generated(int degree, int which)
 {
   const ufcx_expression* p1[] = {expression_mechanics_p1_law_update,
-                                 expression_mechanics_p1_fibre_strain};
+                                 expression_mechanics_p1_fibre_strain,
+                                 expression_mechanics_p1_law_partials};
   const ufcx_expression* p2[] = {expression_mechanics_p2_law_update,
-                                 expression_mechanics_p2_fibre_strain};
+                                 expression_mechanics_p2_fibre_strain,
+                                 expression_mechanics_p2_law_partials};
   return *(degree == 1 ? p1 : p2)[which];
 }
 } // namespace
@@ -98,6 +101,11 @@ ActiveState ActiveLaw::next(std::shared_ptr<const fem::Function<double>> u) cons
   ActiveState s = {std::move(v[0]), std::move(v[1]), std::move(v[2]), {}, std::move(v[3])};
   s.ec_rate = difference_quotient(s.ec, ec->x()->array(), dt());
   return s;
+}
+
+std::vector<std::vector<double>> ActiveLaw::partials(std::shared_ptr<const fem::Function<double>> u) const
+{
+  return evaluate(partials_output, u);
 }
 
 void ActiveLaw::load(const ActiveState& s)

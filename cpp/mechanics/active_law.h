@@ -35,6 +35,9 @@ struct ActiveState
 /// or the uniform active.sigma0_kpa).
 std::vector<double> configured_segment_sigma0(const Config& config);
 
+/// The law's outputs and the inputs of its partial derivatives (ActiveLaw::partials).
+constexpr int law_outputs = 4, law_partial_inputs = 7;
+
 class ActiveLaw
 {
 public:
@@ -62,6 +65,13 @@ public:
   /// The state one time step after the current one, for the displacement u
   /// (P1 or P2) at the end of the step.
   ActiveState next(std::shared_ptr<const dolfinx::fem::Function<double>> u) const;
+
+  /// The law's linearisation at the displacement u: the partial derivative
+  /// of output i (k_c, tau_c, e_c, sigma_1D of the step) in input j (e_1D,
+  /// then the inputs k_c, tau_c, e_c, de_c/dt of the current state, sigma_0
+  /// and k_0) as field i * law_partial_inputs + j, at the dofs of the
+  /// points' scalar space.
+  std::vector<std::vector<double>> partials(std::shared_ptr<const dolfinx::fem::Function<double>> u) const;
 
   /// Makes `state` the current one.
   void load(const ActiveState& state);

@@ -3,7 +3,6 @@
 #include <dolfinx/fem/Function.h>
 #include <dolfinx/la/Vector.h>
 #include <dolfinx/la/petsc.h>
-#include <span>
 #include <vector>
 
 namespace heart
@@ -18,19 +17,6 @@ inline dolfinx::la::petsc::Vector wrap(dolfinx::la::Vector<double>& v)
 inline void copy(const std::vector<double>& from, dolfinx::fem::Function<double>& to)
 {
   std::copy(from.begin(), from.end(), to.x()->mutable_array().begin());
-}
-
-/// The n components of a blocked array (the block of point i at block[i])
-/// as n arrays of a scalar space (point i at scalar[i]).
-inline std::vector<std::vector<double>> split_components(std::span<const double> x, int n,
-                                                         const std::vector<std::int32_t>& scalar,
-                                                         const std::vector<std::int32_t>& block)
-{
-  std::vector<std::vector<double>> v(n, std::vector<double>(scalar.size()));
-  for (std::size_t i = 0; i < scalar.size(); ++i)
-    for (int k = 0; k < n; ++k)
-      v[k][scalar[i]] = x[n * block[i] + k];
-  return v;
 }
 
 /// (after - before) / dt, entry by entry: a backward-Euler rate.

@@ -12,56 +12,39 @@ using namespace dolfinx;
 
 namespace
 {
-constexpr int law_inputs = 6, state_variables = 3;
+/// The rows of ActiveLaw::partials: the outputs k_c, tau_c, e_c, sigma_1D.
+constexpr int state_variables = 3, fibre_stress_output = 3;
 } // namespace
 
 StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const ActiveLaw& law)
-    : _problem(problem), _points(law.kc->function_space()),
-      _inputs(law.points()->space(law_inputs)), _state(law.points()->space(state_variables)),
-      _inverse_volumes(_state->dofmap()->index_map, state_variables),
-      _inverse_point_volumes(_points->dofmap()->index_map, 1),
-      _law_dot(_inputs->dofmap()->index_map, law_inputs),
-      _fibre_stress_dot(_points->dofmap()->index_map, 1),
-      _state_dot(_state->dofmap()->index_map, state_variables),
+    : _problem(problem), _law(law),
+      _fibre_stress_dot(law.kc->function_space()->dofmap()->index_map, 1),
+      _fibre_strain_dot(_fibre_stress_dot.map(), 1),
       _u_prev_dot(problem.space()->dofmap()->index_map, 3),
       _v_prev_dot(problem.space()->dofmap()->index_map, 3)
 {
   const bool p2 = problem.degree() == 2;
   auto V = problem.space();
-  _dR_du_prev = problem.bind(p2 ? *form_mechanics_p2_Rdyn_du_prev : *form_mechanics_p1_Rdyn_du_prev,
-                             {V, V});
+  _dR_du_prev_viscous = problem.bind(
+      p2 ? *form_mechanics_p2_Rdyn_du_prev_viscous : *form_mechanics_p1_Rdyn_du_prev_viscous, {V, V});
+  _dR_du_prev_motion = problem.bind(
+      p2 ? *form_mechanics_p2_Rdyn_du_prev_motion : *form_mechanics_p1_Rdyn_du_prev_motion, {V, V});
   _dR_dv_prev = problem.bind(p2 ? *form_mechanics_p2_Rdyn_dv_prev : *form_mechanics_p1_Rdyn_dv_prev,
                              {V, V});
   _dR_dsigma = problem.bind(p2 ? *form_mechanics_p2_Rdyn_dsigma : *form_mechanics_p1_Rdyn_dsigma,
-                            {V, _points});
-  _dsigma_dlaw = problem.bind(
-      p2 ? *form_mechanics_p2_fibre_stress_dlaw : *form_mechanics_p1_fibre_stress_dlaw,
-      {_points, _inputs});
-  _dstate_du = problem.bind(p2 ? *form_mechanics_p2_law_state_du : *form_mechanics_p1_law_state_du,
-                            {_state, V});
-  _dstate_dlaw = problem.bind(
-      p2 ? *form_mechanics_p2_law_state_dlaw : *form_mechanics_p1_law_state_dlaw, {_state, _inputs});
+                            {V, law.kc->function_space()});
   // 3 x 3 blocks (twice as fast to assemble) where rows and columns are
   // displacements.
-  for (auto [A, a, type] : {std::tuple{&_R_u_prev, _dR_du_prev, "baij"},
+  for (auto [A, a, type] : {std::tuple{&_R_u_prev_viscous, _dR_du_prev_viscous, "baij"},
+                            std::tuple{&_R_u_prev_motion, _dR_du_prev_motion, "baij"},
                             std::tuple{&_R_v_prev, _dR_dv_prev, "baij"},
-                            std::tuple{&_R_sigma, _dR_dsigma, "aij"},
-                            std::tuple{&_sigma_law, _dsigma_dlaw, "aij"},
-                            std::tuple{&_state_u, _dstate_du, "aij"},
-                            std::tuple{&_state_law, _dstate_dlaw, "aij"}})
+                            std::tuple{&_R_sigma, _dR_dsigma, "aij"}})
     *A = std::make_unique<la::petsc::Matrix>(fem::petsc::create_matrix(*a, type), false);
   const MaterialPoints& points = *law.points();
-  _scalar_dof = points.point_dofs(*law.kc->function_space());
-  _input_block = points.point_dofs(*_inputs);
-  _state_block = points.point_dofs(*_state);
-  auto x = _inverse_volumes.mutable_array();
-  auto y = _inverse_point_volumes.mutable_array();
-  for (std::size_t i = 0; i < _state_block.size(); ++i)
-  {
-    for (int k = 0; k < state_variables; ++k)
-      x[state_variables * _state_block[i] + k] = 1 / points.volumes()[i];
-    y[_scalar_dof[i]] = 1 / points.volumes()[i];
-  }
+  const std::vector<std::int32_t> dofs = points.point_dofs(*law.kc->function_space());
+  _inverse_volumes.resize(dofs.size());
+  for (std::size_t i = 0; i < dofs.size(); ++i)
+    _inverse_volumes[dofs[i]] = 1 / points.volumes()[i];
 }
 
 void StepLinearisation::assemble_into(la::petsc::Matrix& A, const fem::Form<double>& a)
@@ -75,29 +58,30 @@ void StepLinearisation::assemble_into(la::petsc::Matrix& A, const fem::Form<doub
 
 void StepLinearisation::assemble(double dt)
 {
-  for (auto [A, a] : {std::pair{&_R_u_prev, _dR_du_prev}, std::pair{&_R_sigma, _dR_dsigma},
-                      std::pair{&_sigma_law, _dsigma_dlaw}, std::pair{&_state_u, _dstate_du},
-                      std::pair{&_state_law, _dstate_dlaw}})
-    assemble_into(**A, *a);
-  for (auto* A : {&_state_u, &_state_law})
-    MatDiagonalScale((*A)->mat(), wrap(_inverse_volumes).vec(), nullptr);
-  MatDiagonalScale(_sigma_law->mat(), wrap(_inverse_point_volumes).vec(), nullptr);
-  if (_v_prev_dt != dt)
+  assemble_into(*_R_u_prev_viscous, *_dR_du_prev_viscous);
+  assemble_into(*_R_sigma, *_dR_dsigma);
+  _partials = _law.partials(_problem.u);
+  if (_motion_dt != dt)
   {
+    assemble_into(*_R_u_prev_motion, *_dR_du_prev_motion);
     assemble_into(*_R_v_prev, *_dR_dv_prev);
-    _v_prev_dt = dt;
+    _motion_dt = dt;
   }
 }
 
-la::Vector<double>& StepLinearisation::pack(const LawInputDirection& d)
+std::vector<double> StepLinearisation::through_inputs(int output, const LawInputDirection& d) const
 {
-  const std::vector<double>* inputs[law_inputs]
+  const std::vector<double>* inputs[law_partial_inputs - 1]
       = {&d.state.kc, &d.state.tauc, &d.state.ec, &d.state.ec_rate, &d.sigma0, &d.k0};
-  auto x = _law_dot.mutable_array();
-  for (std::size_t p = 0; p < _scalar_dof.size(); ++p)
-    for (int i = 0; i < law_inputs; ++i)
-      x[law_inputs * _input_block[p] + i] = (*inputs[i])[_scalar_dof[p]];
-  return _law_dot;
+  std::vector<double> y(_inverse_volumes.size(), 0.0);
+  for (int j = 0; j < law_partial_inputs - 1; ++j)
+  {
+    const std::vector<double>& partial = _partials[output * law_partial_inputs + 1 + j];
+    const std::vector<double>& x = *inputs[j];
+    for (std::size_t p = 0; p < y.size(); ++p)
+      y[p] += partial[p] * x[p];
+  }
+  return y;
 }
 
 void StepLinearisation::residual_derivative(const std::vector<double>& u_prev_dot,
@@ -106,10 +90,11 @@ void StepLinearisation::residual_derivative(const std::vector<double>& u_prev_do
 {
   std::copy(u_prev_dot.begin(), u_prev_dot.end(), _u_prev_dot.mutable_array().begin());
   std::copy(v_prev_dot.begin(), v_prev_dot.end(), _v_prev_dot.mutable_array().begin());
-  auto u = wrap(_u_prev_dot), v = wrap(_v_prev_dot), law = wrap(pack(law_dot)), r = wrap(b);
-  auto sigma = wrap(_fibre_stress_dot);
-  MatMult(_sigma_law->mat(), law.vec(), sigma.vec());
-  MatMult(_R_u_prev->mat(), u.vec(), r.vec());
+  const std::vector<double> sigma_dot = through_inputs(fibre_stress_output, law_dot);
+  std::ranges::copy(sigma_dot, _fibre_stress_dot.mutable_array().begin());
+  auto u = wrap(_u_prev_dot), v = wrap(_v_prev_dot), sigma = wrap(_fibre_stress_dot), r = wrap(b);
+  MatMult(_R_u_prev_viscous->mat(), u.vec(), r.vec());
+  MatMultAdd(_R_u_prev_motion->mat(), u.vec(), r.vec(), r.vec());
   MatMultAdd(_R_v_prev->mat(), v.vec(), r.vec(), r.vec());
   MatMultAdd(_R_sigma->mat(), sigma.vec(), r.vec(), r.vec());
   b.scatter_fwd();
@@ -119,11 +104,19 @@ void StepLinearisation::residual_derivative(const std::vector<double>& u_prev_do
 ActiveState StepLinearisation::state_derivative(la::Vector<double>& u_dot,
                                                 const LawInputDirection& law_dot)
 {
-  auto u = wrap(u_dot), law = wrap(pack(law_dot)), s = wrap(_state_dot);
-  MatMult(_state_u->mat(), u.vec(), s.vec());
-  MatMultAdd(_state_law->mat(), law.vec(), s.vec(), s.vec());
-  _state_dot.scatter_fwd();
-  auto v = split_components(_state_dot.array(), state_variables, _scalar_dof, _state_block);
-  return {std::move(v[0]), std::move(v[1]), std::move(v[2]), {}, {}};
+  // e_1D' = W^-1 dR/dsigma^T u' (forms/mechanics.py).
+  auto u = wrap(u_dot), e = wrap(_fibre_strain_dot);
+  MatMultTranspose(_R_sigma->mat(), u.vec(), e.vec());
+  _fibre_strain_dot.scatter_fwd();
+  const auto strain_dot = _fibre_strain_dot.array();
+  std::vector<double> d[state_variables];
+  for (int k = 0; k < state_variables; ++k)
+  {
+    d[k] = through_inputs(k, law_dot);
+    const std::vector<double>& partial = _partials[k * law_partial_inputs];
+    for (std::size_t p = 0; p < d[k].size(); ++p)
+      d[k][p] += partial[p] * strain_dot[p] * _inverse_volumes[p];
+  }
+  return {std::move(d[0]), std::move(d[1]), std::move(d[2]), {}, {}};
 }
 } // namespace heart

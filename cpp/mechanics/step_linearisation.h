@@ -2,12 +2,11 @@
 // The linearisation of a time step in its inputs (forms/mechanics.py, "the
 // tangent of a time step"): at the converged step, the derivatives of the
 // residual in the previous displacement, the previous velocity and the fibre
-// stress of each point, those of the fibre stress in the active law's inputs,
-// and those of the law's new state in the displacement and in the law's
-// inputs. Each is a matrix assembled once per step, so that
-// the tangent of every parameter costs matrix-vector products and one
-// solve. The law's inputs per material point are, in this order, k_c, tau_c,
-// e_c and de_c/dt of the previous step, sigma_0 and k_0.
+// stress of each point, and the active law's partial derivatives at each
+// point. The residual's are matrices assembled once per step, so that the
+// tangent of every parameter costs matrix-vector products and one solve;
+// the law's are pointwise. The law's inputs per material point are, in this
+// order, k_c, tau_c, e_c and de_c/dt of the previous step, sigma_0 and k_0.
 #include "mechanics/active_law.h"
 #include "mechanics/mechanics_problem.h"
 
@@ -49,26 +48,27 @@ public:
   ActiveState state_derivative(dolfinx::la::Vector<double>& u_dot, const LawInputDirection& law_dot);
 
 private:
-  /// law_dot into the blocked layout of the law-input space.
-  dolfinx::la::Vector<double>& pack(const LawInputDirection& law_dot);
+  /// sum_j d(output)/d(input j) law_dot_j at every point: the part of the
+  /// output's derivative that does not come through e_1D.
+  std::vector<double> through_inputs(int output, const LawInputDirection& law_dot) const;
   static void assemble_into(dolfinx::la::petsc::Matrix& A, const dolfinx::fem::Form<double>& a);
 
   const MechanicsProblem& _problem;
-  /// The law's scalar space (one value per point), its inputs' and its
-  /// state's.
-  std::shared_ptr<const dolfinx::fem::FunctionSpace> _points, _inputs, _state;
-  std::shared_ptr<dolfinx::fem::Form<double>> _dR_du_prev, _dR_dv_prev, _dR_dsigma, _dsigma_dlaw,
-      _dstate_du, _dstate_dlaw;
-  std::unique_ptr<dolfinx::la::petsc::Matrix> _R_u_prev, _R_v_prev, _R_sigma, _sigma_law,
-      _state_u, _state_law;
-  std::optional<double> _v_prev_dt; ///< dR/dv_prev is -rho M / dt: kept while dt is
-  /// The law's space's dof of each material point, and the block of that
-  /// point in the input and state spaces.
-  std::vector<std::int32_t> _scalar_dof, _input_block, _state_block;
-  /// 1 / the volume of each point, per dof of the state space and of the
-  /// scalar space: the pointwise derivatives' rows are integrals over the
-  /// points.
-  dolfinx::la::Vector<double> _inverse_volumes, _inverse_point_volumes;
-  dolfinx::la::Vector<double> _law_dot, _fibre_stress_dot, _state_dot, _u_prev_dot, _v_prev_dot;
+  const ActiveLaw& _law;
+  /// dR/du_prev is that of the viscous stress plus that of the motion
+  /// terms (inertia, dampers), which, like dR/dv_prev, depends on dt alone.
+  std::shared_ptr<dolfinx::fem::Form<double>> _dR_du_prev_viscous, _dR_du_prev_motion, _dR_dv_prev,
+      _dR_dsigma;
+  std::unique_ptr<dolfinx::la::petsc::Matrix> _R_u_prev_viscous, _R_u_prev_motion, _R_v_prev,
+      _R_sigma;
+  std::optional<double> _motion_dt; ///< the dt of the motion terms' matrices
+  /// ActiveLaw::partials at the step.
+  std::vector<std::vector<double>> _partials;
+  /// 1 / the volume of each point, per dof of the law's scalar space.
+  std::vector<double> _inverse_volumes;
+  /// Per point (dofs of the law's scalar space): sigma_1D' through the
+  /// inputs, and e_1D'.
+  dolfinx::la::Vector<double> _fibre_stress_dot, _fibre_strain_dot;
+  dolfinx::la::Vector<double> _u_prev_dot, _v_prev_dot;
 };
 } // namespace heart
