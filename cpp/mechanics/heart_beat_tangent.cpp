@@ -12,8 +12,9 @@
 // = V_c^n' - dt dQ_c/dP_d P_d^n' + g_c . y. Then v' = (u' - u_n')/dt, the
 // law's new state from its derivatives, and the circulation's pressures from
 // their partial derivatives. With prescribed pressures p' = 0. The
-// derivatives in the step's inputs (b and the law's) are the matrices of
-// StepLinearisation, assembled once per step for all parameters.
+// derivatives in the step's inputs (b and the law's) come from
+// StepLinearisation: the residual's matrices and the law's pointwise
+// partials, made once per step for all parameters.
 //
 // Newton ends on a kept, stale factorisation; the tangent needs the exact K.
 // All its right-hand sides (the L_c and every parameter's b) are solved at
