@@ -6,7 +6,11 @@ group, every 10 ms.
 - 15 % noise: every group within 3 reported standard deviations of the truth;
 - the same estimate serially and on two ranks (to 1e-6);
 - killed with SIGKILL in the middle of an iteration, no estimate.json is left,
-  and --resume reaches the uninterrupted answer (to 1e-10).
+  and --resume reaches the uninterrupted answer (to 1e-10);
+- displacements from end-diastole (as images measure them): each point's
+  differ from its displacements from the reference by one vector at every
+  time (the preload's, not zero), and the groups are recovered from them to
+  0.01 %.
 
 usage: estimation_cli.py HEART"""
 import json
@@ -33,11 +37,38 @@ def heart(*args, launcher=()):
                    stderr=subprocess.DEVNULL)
 
 
-def estimate(work, name, observations, launcher=()):
-    heart("estimate", *CASE, "--observations", f"{observations}/observations.csv",
+def estimate(work, name, observations, *options, launcher=()):
+    heart("estimate", *CASE, *options, "--observations", f"{observations}/observations.csv",
           "--out", f"{work}/{name}", launcher=launcher)
     with open(f"{work}/{name}/estimate.json") as f:
         return json.load(f)
+
+
+def read_rows(observations):
+    """{(x, y, z): {t: (ux, uy, uz)}} of an observations.csv."""
+    points = {}
+    with open(f"{observations}/observations.csv") as f:
+        for line in f.read().splitlines()[1:]:
+            t, *v = map(float, line.split(","))
+            points.setdefault(tuple(v[:3]), {})[t] = v[3:]
+    return points
+
+
+def from_end_diastole(work):
+    origin = ["--set", "observation.displacement_origin=end-diastole"]
+    heart("observe", *CASE, *origin, "--out", f"{work}/from_ed")
+    reference, ed = read_rows(f"{work}/clean"), read_rows(f"{work}/from_ed")
+    check(reference.keys() == ed.keys(), "other points observed from end-diastole")
+    largest_preload = 0
+    for x, series in reference.items():
+        offsets = [[a - b for a, b in zip(u, ed[x][t])] for t, u in series.items()]
+        spread = max(abs(o[c] - offsets[0][c]) for o in offsets for c in range(3))
+        check(spread <= 1e-9, f"point {x}: the origin moves by {spread} mm over the beat")
+        largest_preload = max(largest_preload, max(map(abs, offsets[0])))
+    check(largest_preload > 0.1, f"the preload moves no point by more than {largest_preload} mm")
+    recovered = estimate(work, "from_ed_estimate", f"{work}/from_ed", *origin)
+    for j, (s, t) in enumerate(zip(recovered["sigma0_kpa"], TRUTH)):
+        check(abs(s - t) <= 1e-4 * t, f"from end-diastole, group {j + 1}: {s} kPa for {t}")
 
 
 def main(work):
@@ -54,6 +85,8 @@ def main(work):
     noisy = estimate(work, "noisy_estimate", f"{work}/noisy")
     for j, (s, sd, t) in enumerate(zip(noisy["sigma0_kpa"], noisy["std_kpa"], TRUTH)):
         check(abs(s - t) <= 3 * sd, f"15 % noise, group {j + 1}: {s} +- {sd} kPa for {t}")
+
+    from_end_diastole(work)
 
     parallel = estimate(work, "clean_estimate_np2", f"{work}/clean", launcher=MPI)
     for j, (a, b) in enumerate(zip(clean["sigma0_kpa"], parallel["sigma0_kpa"])):

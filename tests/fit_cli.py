@@ -7,8 +7,16 @@ contours, and its bad inputs.
   2 mm of the end-systolic ones, every surface closer to them than after the
   placement alone, an overlay per slice at end-diastole and end-systole, a
   label image of the pools per slice;
-- the tracking: 25 phases, observations of the surface nodes from rest;
-- the same figures on two ranks (to 1e-6), and a beat on the fitted mesh;
+- the tracking: 25 phases, observations of the surface nodes from the first
+  phase at the 24 later ones, on the time grid of patient.toml: its cycle the
+  mean of the slices' R-R intervals and its times the slices' mean phase
+  times (both read here from the DICOM headers);
+- the same figures on two ranks (to 1e-6), and a beat on the fitted mesh
+  with patient.toml: an ejection, the heart held (its surface nodes' mean
+  displacement under 1 cm at every time, the wall's shortening included; the
+  generic heart's weak base springs let it swing by 25 cm);
+- the estimation on the examination's own observations: one Gauss-Newton
+  iteration of one sigma_0 for the LV lowers the misfit;
 - no examination, a missing folder or NIfTI file, a folder without DICOM, a
   corrupt .dcm file and a series of one phase: exit code 2, a message naming
   the file or folder, no result;
@@ -23,6 +31,7 @@ import glob
 import json
 import os
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
@@ -80,6 +89,41 @@ def bad_inputs(work, dicom):
                   and "not applied" in result.stdout + result.stderr, f"affine_astray: {affine}")
 
 
+def dicom_number(file, group, element):
+    """A number of an explicit-VR little-endian DICOM header (the
+    examination's encoding), read without a DICOM library."""
+    with open(file, "rb") as f:
+        data = f.read()
+    at = data.find(struct.pack("<HH", group, element))
+    length = struct.unpack("<H", data[at + 6:at + 8])[0]
+    return float(data[at + 8:at + 8 + length].decode().strip("\0 "))
+
+
+def cine_timing(dicom):
+    """The slices' mean R-R interval (NominalInterval) and mean phase times
+    from the first (TriggerTime), from every file's header."""
+    cycles, phases = [], []
+    for series in sorted(glob.glob(f"{dicom}/*/")):
+        files = glob.glob(f"{series}*.dcm")
+        cycles.append(dicom_number(files[0], 0x0018, 0x1062))
+        t = sorted(dicom_number(f, 0x0018, 0x1060) for f in files)
+        phases.append([x - t[0] for x in t])
+    return (sum(cycles) / len(cycles),
+            [sum(p[k] for p in phases) / len(phases) for k in range(len(phases[0]))])
+
+
+def mean_displacement(observations):
+    """The largest, over the times, of the mean displacement (mm) of the
+    observed points."""
+    by_time = {}
+    with open(observations) as f:
+        for line in f.read().splitlines()[1:]:
+            t, *v = map(float, line.split(","))
+            by_time.setdefault(t, []).append(v[3:])
+    return max(sum(sum(u[c] for u in us) ** 2 for c in range(3)) ** 0.5 / len(us)
+               for us in by_time.values())
+
+
 def fit(work, name, dicom, contours, launcher=()):
     out = f"{work}/{name}"
     result = subprocess.run([*launcher, HEART, "fit", "--dicom", dicom, "--reference",
@@ -118,15 +162,29 @@ def patient_fit(work, dicom, contours):
     labels = glob.glob(f"{out}/pools/*.nii.gz")
     check(len(labels) == 11, f"{len(labels)} label images for 11 slices")
 
-    # Tracking: 25 phases, the first at rest, in the observations format.
+    # Tracking: 25 phases; observations of the 24 after the first (their
+    # origin), on the beat's time grid.
     volumes = summary["volumes_ml"]
     check(len(volumes["lv_cavity"]) == 25, f"{len(volumes['lv_cavity'])} tracked phases")
     with open(f"{out}/observations.csv") as f:
-        rows = [line.split(",") for line in f.read().splitlines()[1:]]
-    first = [r for r in rows if float(r[0]) == 0]
-    check(len(rows) == 25 * len(first) and len(first) > 1000,
-          f"{len(rows)} observation rows, {len(first)} per phase")
-    check(all(float(v) == 0 for r in first for v in r[4:]), "phase 0 is not at rest")
+        rows = [list(map(float, line.split(","))) for line in f.read().splitlines()[1:]]
+    times = sorted({r[0] for r in rows})
+    per_phase = sum(1 for r in rows if r[0] == times[0])
+    check(len(times) == 24 and len(rows) == 24 * per_phase and per_phase > 1000,
+          f"{len(rows)} observation rows at {len(times)} times, {per_phase} at the first")
+    cycle, phase_ms = cine_timing(dicom)
+    beat = summary["beat"]
+    dt = beat["dt_ms"]
+    check(abs(beat["cycle_ms"] - cycle) <= 1e-9 * cycle, f"cycle {beat['cycle_ms']} ms, headers {cycle}")
+    check(0 < dt <= 5 and abs(beat["period_ms"] - cycle) <= dt / 2,
+          f"time step {dt} ms, period {beat['period_ms']} ms for a cycle of {cycle}")
+    for t, expected in zip(times, phase_ms[1:]):
+        check(abs(t - expected) <= 1e-3 * dt and abs(t / dt - round(t / dt)) <= 1e-9,
+              f"observation time {t} ms: the phase's is {expected}, the time step {dt}")
+    with open(f"{out}/patient.toml") as f:
+        patient = f.read()
+    for line in (f"dt_ms = {dt!r}", 'displacement_origin = "end-diastole"', 'base = "robin"'):
+        check(f"\n{line}\n" in patient, f"patient.toml lacks {line!r}")
 
     # The same fit on two ranks.
     parallel = fit(work, "fit_np2", dicom, contours, launcher=MPI)
@@ -137,15 +195,33 @@ def patient_fit(work, dicom, contours):
         a, b = summary["ef_percent"]["lv"], parallel["ef_percent"]["lv"]
         check(abs(a - b) <= 1e-6 * a, f"LV EF {a} serially, {b} on 2 ranks")
 
-    # A beat on the fitted mesh, whose base is not normal to z.
-    beat = subprocess.run([HEART, "simulate", "--mesh", f"{out}/mesh.xdmf", "--set",
-                           "boundary.base=robin", "--set", "time.period_ms=400", "--out",
-                           f"{work}/beat"], capture_output=True, text=True)
+    # A beat on the fitted mesh with patient.toml (its base not normal to z).
+    patient = ["--config", f"{out}/patient.toml", "--mesh", f"{out}/mesh.xdmf"]
+    beat = run("simulate", *patient, "--out", f"{work}/beat")
     check(beat.returncode == 0, f"a beat on the fitted mesh failed: {beat.stderr}")
     if beat.returncode == 0:
         with open(f"{work}/beat/summary.json") as f:
             lv_beat = json.load(f)["lv"]
         check(lv_beat["ef_percent"] > 20, f"beat on the fitted mesh: EF {lv_beat['ef_percent']} %")
+    held = run("observe", *patient, "--set", "observation.surfaces=true", "--set",
+               "estimation.groups=[]", "--out", f"{work}/beat_nodes")
+    check(held.returncode == 0, f"observing the beat on the fitted mesh failed: {held.stderr}")
+    if held.returncode == 0:
+        drift = mean_displacement(f"{work}/beat_nodes/observations.csv")
+        check(drift < 10, f"the surface nodes move by {drift:.2f} mm on average")
+
+    # The examination's own observations estimated: one sigma_0 for the LV,
+    # stopped after one iteration (a step under 100 %).
+    estimate = run("estimate", *patient, "--observations", f"{out}/observations.csv", "--set",
+                   "estimation.groups=[[1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17]]",
+                   "--set", "estimation.tolerance=1", "--out", f"{work}/estimate")
+    check(estimate.returncode == 0, f"the estimation on the examination failed: {estimate.stderr}")
+    if estimate.returncode == 0:
+        with open(f"{work}/estimate/estimate.json") as f:
+            costs = [it["cost"] for it in json.load(f)["iterations"]]
+        # What the model cannot explain (the tracking's errors) dominates the
+        # misfit: the step lowers it by a few percent.
+        check(len(costs) >= 2 and costs[-1] < costs[0], f"costs {costs}")
 
 
 def main(work):

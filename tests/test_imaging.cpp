@@ -5,6 +5,7 @@
 #include "geometry/surface_triangles.h"
 #include "imaging/blood_pools.h"
 #include "imaging/cine_examination.h"
+#include "imaging/cine_timing.h"
 #include "imaging/guide_points.h"
 #include "imaging/slice_edges.h"
 
@@ -221,3 +222,51 @@ TEST(AffineMap, AfterIsTheComposition)
   // det(AB) = det(A) det(B), a product of closed-form 3x3 determinants.
   EXPECT_NEAR(a.after(b).determinant(), a.determinant() * b.determinant(), 1e-13);
 }
+
+namespace
+{
+/// A slice of `phases` phases spread evenly over a cycle of `cycle_ms`
+/// (retrospective gating), which records it as its NominalInterval or not.
+CineSlice gated_slice(int phases, double cycle_ms, bool recorded)
+{
+  CineSlice s;
+  for (int p = 0; p < phases; ++p)
+  {
+    s.trigger_ms.push_back(p * cycle_ms / phases);
+    s.frames.emplace_back();
+  }
+  s.cycle_ms = recorded ? cycle_ms : NAN;
+  return s;
+}
+} // namespace
+
+TEST(CineTiming, TheBeatReachesEveryPhaseOfTwoSlicesOfTheirOwnCycles)
+{
+  // Slices of 800 and 900 ms cycles, 25 phases: the mean phase k is at
+  // 34 k ms, the frame 34 ms in 7 steps of 34/7 ms, the cycle 850 ms (175 steps).
+  CineExamination exam;
+  exam.short_axis = {gated_slice(25, 800, true), gated_slice(25, 900, true)};
+  const CineTiming timing = cine_timing(exam, 5.0);
+  EXPECT_NEAR(timing.frame_ms, 34.0, 1e-12);
+  EXPECT_EQ(timing.steps_per_frame, 7);
+  EXPECT_NEAR(timing.dt_ms, 34.0 / 7, 1e-12);
+  EXPECT_NEAR(timing.cycle_ms, 850.0, 1e-12);
+  EXPECT_NEAR(timing.period_ms, 850.0, 1e-9);
+  ASSERT_EQ(timing.phase_ms.size(), 25u);
+  for (int k = 0; k < 25; ++k)
+    EXPECT_NEAR(timing.phase_ms[k], 34.0 * k, 1e-9);
+  EXPECT_LT(timing.off_grid_ms, 1e-9);
+}
+
+TEST(CineTiming, WithoutARecordedCycleThePhasesCoverIt)
+{
+  CineExamination exam;
+  exam.short_axis = {gated_slice(20, 1000, false)};
+  const CineTiming timing = cine_timing(exam, 10.0);
+  EXPECT_EQ(timing.steps_per_frame, 5); // a frame of 50 ms in steps of at most 10
+  EXPECT_NEAR(timing.cycle_ms, 1000.0, 1e-9);
+  // A recorded cycle shorter than the phases' span is not believed.
+  exam.short_axis.front().cycle_ms = 900;
+  EXPECT_NEAR(cine_timing(exam, 10.0).cycle_ms, 1000.0, 1e-9);
+}
+

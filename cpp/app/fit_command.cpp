@@ -10,6 +10,7 @@
 #include "imaging/affine_registration.h"
 #include "imaging/blood_pools.h"
 #include "imaging/cine_examination.h"
+#include "imaging/cine_timing.h"
 #include "imaging/guide_points.h"
 #include "imaging/heart_placement.h"
 #include "imaging/nifti_reader.h"
@@ -296,6 +297,33 @@ void write_overlays(const CineExamination& exam, int phase, const std::string& l
   for (std::size_t k = 0; k < exam.long_axis.size(); ++k)
     draw(exam.long_axis[k], fmt::format("lax{}_{}.png", k + 1, label));
 }
+
+/// The configuration of a beat and an estimation on the fitted heart: the
+/// fit's own, with the cine's cycle as the beat's time grid (observations at
+/// every phase), the Robin base (the fitted base is not normal to z) held in
+/// its plane, displacements observed from end-diastole as the tracking
+/// measures them and, unless groups are configured, one sigma_0 per AHA
+/// segment.
+Config patient_config(Config config, const CineTiming& timing)
+{
+  // The cavity pressures' resultant on the fitted base's openings has a part
+  // in the base plane (the generic's is a plane of symmetry): springs 100
+  // times the generic's hold the heart (its surface nodes move by 5 mm on
+  // average at systole, the wall's shortening included), where those let it
+  // swing by 25 cm.
+  config.set_text("boundary.base_spring_kpa_per_mm",
+                  fmt::format("{}", 100 * config.real("boundary.base_spring_kpa_per_mm")));
+  config.set_text("time.dt_ms", fmt::format("{}", timing.dt_ms));
+  config.set_text("time.period_ms", fmt::format("{}", timing.period_ms));
+  config.set_text("time.beats", "1");
+  config.set_text("observation.every_ms", fmt::format("{}", timing.frame_ms));
+  config.set_text("observation.displacement_origin", "\"end-diastole\"");
+  config.set_text("boundary.base", "\"robin\"");
+  if (config.lists("estimation.groups").empty())
+    config.set_text("estimation.groups", "[[1], [2], [3], [4], [5], [6], [7], [8], [9], [10], "
+                                         "[11], [12], [13], [14], [15], [16], [17]]");
+  return config;
+}
 } // namespace
 
 void run_fit(const Config& config, const std::optional<std::filesystem::path>& dicom,
@@ -315,6 +343,12 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   MPI_Comm_rank(comm, &rank);
 
   CineExamination exam = dicom ? read_cine_dicom(*dicom) : read_cine_nifti(nifti);
+  const CineTiming timing = cine_timing(exam, config.real("time.dt_ms"));
+  // The slices' own TriggerTimes differ by more than this.
+  if (timing.off_grid_ms > 0.1 * timing.dt_ms)
+    spdlog::warn("the phases are not evenly spaced: one is moved by {:.3g} ms onto the beat's "
+                 "time steps of {:.4g} ms",
+                 timing.off_grid_ms, timing.dt_ms);
   const BloodPools pools = segment_blood_pools(exam);
   if (rank == 0)
     write_pool_labels(exam, pools, results.file("pools"));
@@ -410,6 +444,13 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
         {"section_area_rms_mm2", placement.area_rms_mm2},
         {"lv_wall_mm", wall_mm},
         {"affine_refinement", affine}}},
+      {"beat",
+       {{"cycle_ms", timing.cycle_ms},
+        {"period_ms", timing.period_ms},
+        {"frame_ms", timing.frame_ms},
+        {"dt_ms", timing.dt_ms},
+        {"steps_per_frame", timing.steps_per_frame},
+        {"off_grid_ms", timing.off_grid_ms}}},
       {"nodes", model.mesh->geometry().index_map()->size_global()},
       {"quality", {{"before", quality_json(before)}, {"after", quality_json(after)}}},
   };
@@ -454,11 +495,17 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     std::vector<std::array<std::vector<Triangle>, 4>> tracked_surfaces;
     const auto keep_surfaces = [&](int) { tracked_surfaces.push_back(all_surfaces()); };
     const TrackedMotion tracked = track_motion(*deform, model, exam, pools.mixture,
-                                               options.track_iterations, motion, keep_surfaces);
+                                               options.track_iterations, timing.phase_ms,
+                                               motion, keep_surfaces);
     motion.close();
     results.write_paraview_view("motion.xdmf", "motion_paraview.xdmf");
     results.write_text("observations.csv", tracked.observations.displacement_csv());
     results.write_text("volumes.csv", tracked.observations.volume_csv());
+    results.write_text("patient.toml",
+                       "# A beat and an estimation on the fitted heart (`heart fit`): the fit's\n"
+                       "# configuration, with its time grid from the cine's cycle, the Robin\n"
+                       "# base held in its plane and displacements observed from end-diastole.\n\n"
+                           + patient_config(config, timing).to_toml(true));
     t_ms.clear();
     for (const Observations::Volumes& phase : tracked.observations.volumes)
       t_ms.push_back(phase.t_ms);

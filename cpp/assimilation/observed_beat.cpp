@@ -59,6 +59,12 @@ ObservedBeat::ObservedBeat(const HeartModel& model, const Config& config,
     _values += rv ? 2 : 1;
   }
   _preloaded = _beat.preload(config);
+  // Displacements from end-diastole: the preload's, subtracted from every
+  // prediction. The preload is passive, so their derivatives are unchanged.
+  if (config.string("observation.displacement_origin") == "end-diastole")
+    _origin = (*_points)(_preloaded.u);
+  else
+    _origin.assign(3 * points.size(), 0.0);
 }
 
 const SegmentParameters& ObservedBeat::parameters() const
@@ -108,15 +114,19 @@ ObservedBeat::Prediction ObservedBeat::predict(const std::vector<double>& theta,
     step(s, ds, _dt, _halvings, with_tangents);
     if (observer)
       observer(s, ds);
-    // H of the state and of each tangent, in mm and ml.
-    const auto observe = [&](const BeatState& state, std::vector<double>& out)
+    // H of the state and of each tangent (the derivative of a displacement
+    // from a fixed origin: none), in mm and ml.
+    const auto observe = [&](const BeatState& state, bool from_origin, std::vector<double>& out)
     {
       if (auto rows = _displacement_rows.find(n); rows != _displacement_rows.end())
       {
         const std::vector<double> u = (*_points)(state.u);
         for (std::size_t r : rows->second)
           for (int c = 0; c < 3; ++c)
-            out[3 * r + c] = u[3 * _point_of_row[r] + c] / mm;
+          {
+            const std::size_t i = 3 * _point_of_row[r] + c;
+            out[3 * r + c] = (u[i] - (from_origin ? _origin[i] : 0.0)) / mm;
+          }
       }
       if (auto rows = _volume_rows.find(n); rows != _volume_rows.end())
         for (std::size_t r : rows->second)
@@ -126,9 +136,9 @@ ObservedBeat::Prediction ObservedBeat::predict(const std::vector<double>& theta,
             out[_volume_offset[r] + 1] = state.cavity[1].volume / ml;
         }
     };
-    observe(s, p.values);
+    observe(s, true, p.values);
     for (std::size_t j = 0; j < n_parameters; ++j)
-      observe(ds[j], p.derivatives[j]);
+      observe(ds[j], false, p.derivatives[j]);
   }
   return p;
 }

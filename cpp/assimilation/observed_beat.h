@@ -57,6 +57,8 @@ private:
   std::map<int, std::vector<std::size_t>> _displacement_rows, _volume_rows;
   std::vector<std::size_t> _point_of_row;
   std::unique_ptr<PointObservation> _points;
+  /// What the displacements are measured from, at each point (3 per point).
+  std::vector<double> _origin;
   std::size_t _values;
   std::vector<std::size_t> _volume_offset; ///< of each volume row in the values
   std::vector<bool> _rv_observed;

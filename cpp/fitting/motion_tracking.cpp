@@ -50,7 +50,7 @@ std::vector<double> gather_on_root(const std::vector<double>& mine, MPI_Comm com
 
 TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineExamination& exam,
                            const IntensityMixture& classes, int iterations,
-                           dolfinx::io::XDMFFile& motion,
+                           const std::vector<double>& phase_ms, dolfinx::io::XDMFFile& motion,
                            const std::function<void(int phase)>& at_phase)
 {
   auto x = model.mesh->geometry().x();
@@ -62,29 +62,26 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
   TrackedMotion tracked;
   for (int phase = 0; phase < exam.phases(); ++phase)
   {
-    double t = 0;
-    int count = 0;
-    for (const auto* slices : {&exam.short_axis, &exam.long_axis})
-      for (const CineSlice& s : *slices)
-        t += s.trigger_ms[phase], ++count;
-    t /= count;
+    const double t = phase_ms[phase];
     if (phase > 0)
       deform.fit(exam, classes, phase, iterations);
     const Volumes& v = tracked.volumes.emplace_back(measure_volumes(model));
     tracked.observations.volumes.push_back({t, v.lv_cavity / units::ml, v.rv_cavity / units::ml});
 
     // The displacement from the first phase, at every node and at the
-    // surface nodes for the observations.
+    // surface nodes for the observations (none at the first phase, where it
+    // is zero by definition).
     deform.displacement_since(first, u);
     motion.write_function(u, t * units::ms);
     std::vector<double> rows; // per node: reference point, displacement (mm)
-    for (std::int32_t n : nodes)
-    {
-      for (int i = 0; i < 3; ++i)
-        rows.push_back(first[3 * n + i] / units::mm);
-      for (int i = 0; i < 3; ++i)
-        rows.push_back((x[3 * n + i] - first[3 * n + i]) / units::mm);
-    }
+    if (phase > 0)
+      for (std::int32_t n : nodes)
+      {
+        for (int i = 0; i < 3; ++i)
+          rows.push_back(first[3 * n + i] / units::mm);
+        for (int i = 0; i < 3; ++i)
+          rows.push_back((x[3 * n + i] - first[3 * n + i]) / units::mm);
+      }
     const std::vector<double> all = gather_on_root(rows, model.mesh->comm());
     for (std::size_t r = 0; r < all.size(); r += 6)
       tracked.observations.displacements.push_back(

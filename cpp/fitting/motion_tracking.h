@@ -14,18 +14,18 @@ namespace heart
 struct TrackedMotion
 {
   std::vector<Volumes> volumes; ///< per phase
-  /// Per phase at the slices' mean TriggerTime: the cavity volumes, and the
-  /// surface nodes' displacements from the first phase (rows on rank 0).
+  /// Per phase, at its time: the cavity volumes, and from the second phase
+  /// on the surface nodes' displacements from the first (rows on rank 0).
   Observations observations;
 };
 
 /// Tracks phases 1, 2, ... from the model as fitted to phase 0 (which it
 /// keeps: the mesh is back at phase 0 on return), `iterations` per phase,
 /// writing each phase's displacement from phase 0 into `motion` (which holds
-/// the mesh). `at_phase`, if given, is called with the mesh at each phase.
-/// Collective.
+/// the mesh), at the phases' times `phase_ms`. `at_phase`, if given, is
+/// called with the mesh at each phase. Collective.
 TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineExamination& exam,
                            const IntensityMixture& classes, int iterations,
-                           dolfinx::io::XDMFFile& motion,
+                           const std::vector<double>& phase_ms, dolfinx::io::XDMFFile& motion,
                            const std::function<void(int phase)>& at_phase = {});
 } // namespace heart

@@ -25,6 +25,7 @@ struct DicomImage
   std::string description;
   SliceGeometry geometry;
   double trigger_ms;
+  double cycle_ms;
   std::vector<float> pixels;
 };
 
@@ -79,6 +80,12 @@ DicomImage read_image(const std::filesystem::path& file)
   g.size = {static_cast<int>(size[0]), static_cast<int>(size[1])};
   g.thickness = numbers(d, "0018|0050", "SliceThickness", 1, file)[0];
   image.trigger_ms = numbers(d, "0018|1060", "TriggerTime", 1, file)[0];
+  // NominalInterval is optional (type 3; some scanners write 0): without
+  // it the cycle is the phases'.
+  const double interval = tag(d, "0018|1062").empty()
+                              ? NAN
+                              : numbers(d, "0018|1062", "NominalInterval", 1, file)[0];
+  image.cycle_ms = interval > 0 ? interval : NAN;
   const float* begin = loaded->GetBufferPointer();
   image.pixels.assign(begin, begin + size[0] * size[1]);
   return image;
@@ -101,6 +108,7 @@ CineSlice make_slice(std::vector<DicomImage>& images)
   slice.source = images.front().file.parent_path().string();
   slice.description = images.front().description;
   slice.geometry = images.front().geometry;
+  slice.cycle_ms = images.front().cycle_ms;
   if (images.size() < 2)
     throw InputError(fmt::format("DICOM slice in '{}' has one phase only: not a cine series",
                                  slice.source));

@@ -3,6 +3,7 @@
 // phase of the cardiac cycle, grouped into the short-axis stack and the
 // long-axis slices.
 #include "imaging/slice_geometry.h"
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@ struct CineSlice
   SliceGeometry geometry;
   std::vector<double> trigger_ms;         ///< per phase, increasing
   std::vector<std::vector<float>> frames; ///< per phase: pixel (i, j) at i + j * size[0]
+  double cycle_ms = NAN; ///< the R-R interval (DICOM NominalInterval), NaN where not recorded
 
   int phases() const { return static_cast<int>(frames.size()); }
   float value(int phase, int i, int j) const
