@@ -344,7 +344,8 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
 
   CineExamination exam = dicom ? read_cine_dicom(*dicom) : read_cine_nifti(nifti);
   const CineTiming timing = cine_timing(exam, config.real("time.dt_ms"));
-  // The slices' own TriggerTimes differ by more than this.
+  // A phase's time is a mean over slices whose own TriggerTimes differ far
+  // more than a tenth of a step: moving it that much onto the grid is nothing.
   if (timing.off_grid_ms > 0.1 * timing.dt_ms)
     spdlog::warn("the phases are not evenly spaced: one is moved by {:.3g} ms onto the beat's "
                  "time steps of {:.4g} ms",
@@ -480,6 +481,11 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     write_heart_model(file, model);
   }
   results.write_paraview_view("mesh.xdmf", "mesh_paraview.xdmf", "boundary_paraview.xdmf");
+  results.write_text("patient.toml",
+                     "# A beat and an estimation on the fitted heart (`heart fit`): the fit's\n"
+                     "# configuration, with its time grid from the cine's cycle, the Robin\n"
+                     "# base held in its plane and displacements observed from end-diastole.\n\n"
+                         + patient_config(config, timing).to_toml(true));
 
   // The volumes of every phase, by tracking when there is a deformable model.
   std::vector<double> t_ms = {0};
@@ -501,11 +507,6 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     results.write_paraview_view("motion.xdmf", "motion_paraview.xdmf");
     results.write_text("observations.csv", tracked.observations.displacement_csv());
     results.write_text("volumes.csv", tracked.observations.volume_csv());
-    results.write_text("patient.toml",
-                       "# A beat and an estimation on the fitted heart (`heart fit`): the fit's\n"
-                       "# configuration, with its time grid from the cine's cycle, the Robin\n"
-                       "# base held in its plane and displacements observed from end-diastole.\n\n"
-                           + patient_config(config, timing).to_toml(true));
     t_ms.clear();
     for (const Observations::Volumes& phase : tracked.observations.volumes)
       t_ms.push_back(phase.t_ms);

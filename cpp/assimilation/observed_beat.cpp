@@ -17,7 +17,8 @@ int step_at(double t_ms, double dt_ms, int steps, const std::string& what)
   const double n = std::round(t_ms / dt_ms);
   if (!(std::abs(n * dt_ms - t_ms) <= 1e-6 * dt_ms) or n < 1 or n > steps)
     throw InputError(fmt::format("{}: the observation time {} ms is not a time step of the beat "
-                                 "(every {} ms from {} to {} ms)",
+                                 "(every {} ms from {} to {} ms; for the phases of a cine "
+                                 "examination, `heart fit` writes patient.toml with its time grid)",
                                  what, t_ms, dt_ms, dt_ms, steps * dt_ms));
   return int(n);
 }
