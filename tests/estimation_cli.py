@@ -7,10 +7,11 @@ group, every 10 ms.
 - the same estimate serially and on two ranks (to 1e-6);
 - killed with SIGKILL in the middle of an iteration, no estimate.json is left,
   and --resume reaches the uninterrupted answer (to 1e-10);
-- displacements from end-diastole (as images measure them): each point's
-  differ from its displacements from the reference by one vector at every
-  time (the preload's, not zero), and the groups are recovered from them to
-  0.01 %.
+- observations from end-diastole (as images measure them): each point's
+  displacements differ from those from the reference by one vector at every
+  time (the preload's, not zero), the LV volume changes from the volumes by
+  one constant (the preloaded volume), and the groups are recovered from the
+  displacements to 0.01 %.
 
 usage: estimation_cli.py HEART"""
 import json
@@ -55,7 +56,7 @@ def read_rows(observations):
 
 
 def from_end_diastole(work):
-    origin = ["--set", "observation.displacement_origin=end-diastole"]
+    origin = ["--set", "observation.origin=end-diastole"]
     heart("observe", *CASE, *origin, "--out", f"{work}/from_ed")
     reference, ed = read_rows(f"{work}/clean"), read_rows(f"{work}/from_ed")
     check(reference.keys() == ed.keys(), "other points observed from end-diastole")
@@ -66,6 +67,17 @@ def from_end_diastole(work):
         check(spread <= 1e-9, f"point {x}: the origin moves by {spread} mm over the beat")
         largest_preload = max(largest_preload, max(map(abs, offsets[0])))
     check(largest_preload > 0.1, f"the preload moves no point by more than {largest_preload} mm")
+    # The volumes: from end-diastole, the same curves less one constant.
+    volumes_only = ["--set", "observation.volumes=true", "--set", "observation.displacements=false"]
+    heart("observe", *CASE, *volumes_only, "--out", f"{work}/volumes")
+    heart("observe", *CASE, *volumes_only, *origin, "--out", f"{work}/volume_changes")
+    curves = []
+    for name in ("volumes", "volume_changes"):
+        with open(f"{work}/{name}/volumes.csv") as f:
+            curves.append([float(line.split(",")[1]) for line in f.read().splitlines()[1:]])
+    offsets = [a - b for a, b in zip(*curves)]
+    check(len(offsets) > 10 and max(offsets) - min(offsets) <= 1e-9 and offsets[0] > 1,
+          f"the LV volume's origin: {min(offsets)} to {max(offsets)} ml")
     recovered = estimate(work, "from_ed_estimate", f"{work}/from_ed", *origin)
     for j, (s, t) in enumerate(zip(recovered["sigma0_kpa"], TRUTH)):
         check(abs(s - t) <= 1e-4 * t, f"from end-diastole, group {j + 1}: {s} kPa for {t}")

@@ -7,8 +7,9 @@ contours, and its bad inputs.
   2 mm of the end-systolic ones, every surface closer to them than after the
   placement alone, an overlay per slice at end-diastole and end-systole, a
   label image of the pools per slice;
-- the tracking: 25 phases, observations of the surface nodes from the first
-  phase at the 24 later ones, on the time grid of patient.toml: its cycle the
+- the tracking: 25 phases, observations of the surface nodes and the volumes
+  from the first phase at the 24 later ones, on the time grid of
+  patient.toml: its cycle the
   mean of the slices' R-R intervals and its times the slices' mean phase
   times (both read here from the DICOM headers);
 - the same figures on two ranks (to 1e-6), and a beat on the fitted mesh
@@ -181,9 +182,15 @@ def patient_fit(work, dicom, contours):
     for t, expected in zip(times, phase_ms[1:]):
         check(abs(t - expected) <= 1e-3 * dt and abs(t / dt - round(t / dt)) <= 1e-9,
               f"observation time {t} ms: the phase's is {expected}, the time step {dt}")
+    with open(f"{out}/volumes.csv") as f:
+        changes = [list(map(float, line.split(","))) for line in f.read().splitlines()[1:]]
+    lv = volumes["lv_cavity"]
+    check(len(changes) == 24 and all(abs(c[1] - (v - lv[0])) <= 1e-9 * lv[0]
+                                     for c, v in zip(changes, lv[1:])),
+          "volumes.csv is not the LV volume's change from the first phase at the 24 others")
     with open(f"{out}/patient.toml") as f:
         patient = f.read()
-    for line in (f"dt_ms = {dt!r}", 'displacement_origin = "end-diastole"', 'base = "robin"'):
+    for line in (f"dt_ms = {dt!r}", 'origin = "end-diastole"', 'base = "robin"'):
         check(f"\n{line}\n" in patient, f"patient.toml lacks {line!r}")
 
     # The same fit on two ranks.

@@ -317,7 +317,7 @@ Config patient_config(Config config, const CineTiming& timing)
   config.set_text("time.period_ms", fmt::format("{}", timing.period_ms));
   config.set_text("time.beats", "1");
   config.set_text("observation.every_ms", fmt::format("{}", timing.frame_ms));
-  config.set_text("observation.displacement_origin", "\"end-diastole\"");
+  config.set_text("observation.origin", "\"end-diastole\"");
   config.set_text("boundary.base", "\"robin\"");
   if (config.lists("estimation.groups").empty())
     config.set_text("estimation.groups", "[[1], [2], [3], [4], [5], [6], [7], [8], [9], [10], "
@@ -484,7 +484,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   results.write_text("patient.toml",
                      "# A beat and an estimation on the fitted heart (`heart fit`): the fit's\n"
                      "# configuration, with its time grid from the cine's cycle, the Robin\n"
-                     "# base held in its plane and displacements observed from end-diastole.\n\n"
+                     "# base held in its plane and observations from end-diastole.\n\n"
                          + patient_config(config, timing).to_toml(true));
 
   // The volumes of every phase, by tracking when there is a deformable model.
@@ -507,9 +507,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     results.write_paraview_view("motion.xdmf", "motion_paraview.xdmf");
     results.write_text("observations.csv", tracked.observations.displacement_csv());
     results.write_text("volumes.csv", tracked.observations.volume_csv());
-    t_ms.clear();
-    for (const Observations::Volumes& phase : tracked.observations.volumes)
-      t_ms.push_back(phase.t_ms);
+    t_ms = timing.phase_ms;
     volumes = tracked.volumes;
 
     // End-systole: the analyst's (the smallest LV contours), or else the

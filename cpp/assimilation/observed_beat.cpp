@@ -60,10 +60,14 @@ ObservedBeat::ObservedBeat(const HeartModel& model, const Config& config,
     _values += rv ? 2 : 1;
   }
   _preloaded = _beat.preload(config);
-  // Displacements from end-diastole: the preload's, subtracted from every
-  // prediction. The preload is passive, so their derivatives are unchanged.
-  if (config.string("observation.displacement_origin") == "end-diastole")
+  // From end-diastole: the preloaded displacements and volumes, subtracted
+  // from every prediction. The preload is passive, so their derivatives are
+  // unchanged.
+  if (config.string("observation.origin") == "end-diastole")
+  {
     _origin = (*_points)(_preloaded.u);
+    _volume_origin = {_preloaded.cavity[0].volume, _preloaded.cavity[1].volume};
+  }
   else
     _origin.assign(3 * points.size(), 0.0);
 }
@@ -115,8 +119,8 @@ ObservedBeat::Prediction ObservedBeat::predict(const std::vector<double>& theta,
     step(s, ds, _dt, _halvings, with_tangents);
     if (observer)
       observer(s, ds);
-    // H of the state and of each tangent (the derivative of a displacement
-    // from a fixed origin: none), in mm and ml.
+    // H of the state and of each tangent (the derivative of a change from a
+    // fixed origin: none), in mm and ml.
     const auto observe = [&](const BeatState& state, bool from_origin, std::vector<double>& out)
     {
       if (auto rows = _displacement_rows.find(n); rows != _displacement_rows.end())
@@ -132,9 +136,11 @@ ObservedBeat::Prediction ObservedBeat::predict(const std::vector<double>& theta,
       if (auto rows = _volume_rows.find(n); rows != _volume_rows.end())
         for (std::size_t r : rows->second)
         {
-          out[_volume_offset[r]] = state.cavity[0].volume / ml;
+          const auto volume = [&](int c)
+          { return (state.cavity[c].volume - (from_origin ? _volume_origin[c] : 0.0)) / ml; };
+          out[_volume_offset[r]] = volume(0);
           if (_rv_observed[r])
-            out[_volume_offset[r] + 1] = state.cavity[1].volume / ml;
+            out[_volume_offset[r] + 1] = volume(1);
         }
     };
     observe(s, true, p.values);

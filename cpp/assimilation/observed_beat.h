@@ -57,8 +57,10 @@ private:
   std::map<int, std::vector<std::size_t>> _displacement_rows, _volume_rows;
   std::vector<std::size_t> _point_of_row;
   std::unique_ptr<PointObservation> _points;
-  /// What the displacements are measured from, at each point (3 per point).
+  /// What the displacements are measured from, at each point (3 per point),
+  /// and the cavity volumes (LV, RV).
   std::vector<double> _origin;
+  std::array<double, 2> _volume_origin = {0, 0};
   std::size_t _values;
   std::vector<std::size_t> _volume_offset; ///< of each volume row in the values
   std::vector<bool> _rv_observed;

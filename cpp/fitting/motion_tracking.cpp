@@ -66,11 +66,16 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
     if (phase > 0)
       deform.fit(exam, classes, phase, iterations);
     const Volumes& v = tracked.volumes.emplace_back(measure_volumes(model));
-    tracked.observations.volumes.push_back({t, v.lv_cavity / units::ml, v.rv_cavity / units::ml});
+    if (phase > 0)
+    {
+      const Volumes& first_volumes = tracked.volumes.front();
+      tracked.observations.volumes.push_back({t, (v.lv_cavity - first_volumes.lv_cavity) / units::ml,
+                                              (v.rv_cavity - first_volumes.rv_cavity) / units::ml});
+    }
 
     // The displacement from the first phase, at every node and at the
     // surface nodes for the observations (none at the first phase, where it
-    // is zero by definition).
+    // and the volume change are zero by definition).
     deform.displacement_since(first, u);
     motion.write_function(u, t * units::ms);
     std::vector<double> rows; // per node: reference point, displacement (mm)

@@ -14,8 +14,8 @@ namespace heart
 struct TrackedMotion
 {
   std::vector<Volumes> volumes; ///< per phase
-  /// Per phase, at its time: the cavity volumes, and from the second phase
-  /// on the surface nodes' displacements from the first (rows on rank 0).
+  /// From the second phase on, at its time: the cavity volumes' changes and
+  /// the surface nodes' displacements from the first (rows on rank 0).
   Observations observations;
 };
 

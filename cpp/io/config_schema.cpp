@@ -220,10 +220,11 @@ const std::vector<ConfigKey>& config_schema()
        "also observe the cavity volume curves (volumes.csv)"},
       {"observation.displacements", true, "",
        "observe the displacement of points (observations.csv)"},
-      {"observation.displacement_origin", std::string("reference"), "",
-       "what the observed displacements are measured from, at the same material point: "
-       "'reference' (the mesh as read, unloaded) or 'end-diastole' (the state the beat "
-       "starts from, after the preload: what images measure, as `heart fit` writes them)",
+      {"observation.origin", std::string("reference"), "",
+       "what the observations are measured from: 'reference' (displacements of material "
+       "points from the mesh as read, unloaded; cavity volumes as they are) or 'end-diastole' "
+       "(displacements and volume changes from the state the beat starts from, after the "
+       "preload: what images measure, as `heart fit` writes them)",
        {}, {}, false, {"reference", "end-diastole"}},
       {"estimation.groups", std::vector<std::vector<double>>{}, "",
        "one estimated sigma_0 per group: a list of lists of segment labels (AHA 1-17, 18 "
