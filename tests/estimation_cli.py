@@ -23,6 +23,7 @@ import tempfile
 import time
 
 from check_tally import check, report
+from csv_rows import csv_rows
 
 CASE = ["--set", "geometry.kind=lv", "--set", "mesh.size_mm=9", "--set", "time.period_ms=400",
         "--set", "active.segment_sigma0_kpa=[120, 120, 120, 120, 120, 120, 69, 120, 120, 120, "
@@ -48,10 +49,8 @@ def estimate(work, name, observations, *options, launcher=()):
 def read_rows(observations):
     """{(x, y, z): {t: (ux, uy, uz)}} of an observations.csv."""
     points = {}
-    with open(f"{observations}/observations.csv") as f:
-        for line in f.read().splitlines()[1:]:
-            t, *v = map(float, line.split(","))
-            points.setdefault(tuple(v[:3]), {})[t] = v[3:]
+    for t, *v in csv_rows(f"{observations}/observations.csv"):
+        points.setdefault(tuple(v[:3]), {})[t] = v[3:]
     return points
 
 
@@ -71,10 +70,8 @@ def from_end_diastole(work):
     volumes_only = ["--set", "observation.volumes=true", "--set", "observation.displacements=false"]
     heart("observe", *CASE, *volumes_only, "--out", f"{work}/volumes")
     heart("observe", *CASE, *volumes_only, *origin, "--out", f"{work}/volume_changes")
-    curves = []
-    for name in ("volumes", "volume_changes"):
-        with open(f"{work}/{name}/volumes.csv") as f:
-            curves.append([float(line.split(",")[1]) for line in f.read().splitlines()[1:]])
+    curves = [[row[1] for row in csv_rows(f"{work}/{name}/volumes.csv")]
+              for name in ("volumes", "volume_changes")]
     offsets = [a - b for a, b in zip(*curves)]
     check(len(offsets) > 10 and max(offsets) - min(offsets) <= 1e-9 and offsets[0] > 1,
           f"the LV volume's origin: {min(offsets)} to {max(offsets)} ml")

@@ -38,6 +38,7 @@ import sys
 import tempfile
 
 from check_tally import check, report
+from csv_rows import csv_rows
 
 SIZE = ["--set", "mesh.size_mm=8"]  # for the bad inputs
 MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2"]
@@ -117,10 +118,8 @@ def mean_displacement(observations):
     """The largest, over the times, of the mean displacement (mm) of the
     observed points."""
     by_time = {}
-    with open(observations) as f:
-        for line in f.read().splitlines()[1:]:
-            t, *v = map(float, line.split(","))
-            by_time.setdefault(t, []).append(v[3:])
+    for t, *v in csv_rows(observations):
+        by_time.setdefault(t, []).append(v[3:])
     return max(sum(sum(u[c] for u in us) ** 2 for c in range(3)) ** 0.5 / len(us)
                for us in by_time.values())
 
@@ -167,8 +166,7 @@ def patient_fit(work, dicom, contours):
     # origin), on the beat's time grid.
     volumes = summary["volumes_ml"]
     check(len(volumes["lv_cavity"]) == 25, f"{len(volumes['lv_cavity'])} tracked phases")
-    with open(f"{out}/observations.csv") as f:
-        rows = [list(map(float, line.split(","))) for line in f.read().splitlines()[1:]]
+    rows = csv_rows(f"{out}/observations.csv")
     times = sorted({r[0] for r in rows})
     per_phase = sum(1 for r in rows if r[0] == times[0])
     check(len(times) == 24 and len(rows) == 24 * per_phase and per_phase > 1000,
@@ -182,8 +180,7 @@ def patient_fit(work, dicom, contours):
     for t, expected in zip(times, phase_ms[1:]):
         check(abs(t - expected) <= 1e-3 * dt and abs(t / dt - round(t / dt)) <= 1e-9,
               f"observation time {t} ms: the phase's is {expected}, the time step {dt}")
-    with open(f"{out}/volumes.csv") as f:
-        changes = [list(map(float, line.split(","))) for line in f.read().splitlines()[1:]]
+    changes = csv_rows(f"{out}/volumes.csv")
     lv = volumes["lv_cavity"]
     check(len(changes) == 24 and all(abs(c[1] - (v - lv[0])) <= 1e-9 * lv[0]
                                      for c, v in zip(changes, lv[1:])),

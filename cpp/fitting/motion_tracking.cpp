@@ -66,20 +66,18 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
     if (phase > 0)
       deform.fit(exam, classes, phase, iterations);
     const Volumes& v = tracked.volumes.emplace_back(measure_volumes(model));
-    if (phase > 0)
-    {
-      const Volumes& first_volumes = tracked.volumes.front();
-      tracked.observations.volumes.push_back({t, (v.lv_cavity - first_volumes.lv_cavity) / units::ml,
-                                              (v.rv_cavity - first_volumes.rv_cavity) / units::ml});
-    }
-
-    // The displacement from the first phase, at every node and at the
-    // surface nodes for the observations (none at the first phase, where it
-    // and the volume change are zero by definition).
+    // The displacement from the first phase, at every node.
     deform.displacement_since(first, u);
     motion.write_function(u, t * units::ms);
-    std::vector<double> rows; // per node: reference point, displacement (mm)
+
+    // The observations: the changes from the first phase (where they are
+    // zero by definition) of the volumes and of the surface nodes' places.
     if (phase > 0)
+    {
+      const Volumes& v0 = tracked.volumes.front();
+      tracked.observations.volumes.push_back(
+          {t, (v.lv_cavity - v0.lv_cavity) / units::ml, (v.rv_cavity - v0.rv_cavity) / units::ml});
+      std::vector<double> rows; // per node: reference point, displacement (mm)
       for (std::int32_t n : nodes)
       {
         for (int i = 0; i < 3; ++i)
@@ -87,10 +85,11 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
         for (int i = 0; i < 3; ++i)
           rows.push_back((x[3 * n + i] - first[3 * n + i]) / units::mm);
       }
-    const std::vector<double> all = gather_on_root(rows, model.mesh->comm());
-    for (std::size_t r = 0; r < all.size(); r += 6)
-      tracked.observations.displacements.push_back(
-          {t, {all[r], all[r + 1], all[r + 2]}, {all[r + 3], all[r + 4], all[r + 5]}});
+      const std::vector<double> all = gather_on_root(rows, model.mesh->comm());
+      for (std::size_t r = 0; r < all.size(); r += 6)
+        tracked.observations.displacements.push_back(
+            {t, {all[r], all[r + 1], all[r + 2]}, {all[r + 3], all[r + 4], all[r + 5]}});
+    }
     spdlog::info("phase {} ({:.0f} ms): LV cavity {:.1f} ml, RV cavity {:.1f} ml", phase, t,
                  v.lv_cavity / units::ml, v.rv_cavity / units::ml);
     if (at_phase)
