@@ -124,10 +124,10 @@ def mean_displacement(observations):
                for us in by_time.values())
 
 
-def fit(work, name, dicom, contours, launcher=()):
+def fit(work, name, dicom, contours, *settings, launcher=()):
     out = f"{work}/{name}"
     result = subprocess.run([*launcher, HEART, "fit", "--dicom", dicom, "--reference",
-                             contours, "--out", out], capture_output=True, text=True)
+                             contours, *settings, "--out", out], capture_output=True, text=True)
     check(result.returncode == 0, f"{name} failed: {result.stderr}")
     if result.returncode:
         return None
@@ -190,9 +190,17 @@ def patient_fit(work, dicom, contours):
     for line in (f"dt_ms = {dt!r}", 'origin = "end-diastole"', 'base = "robin"'):
         check(f"\n{line}\n" in patient, f"patient.toml lacks {line!r}")
 
-    # The same fit on two ranks.
-    parallel = fit(work, "fit_np2", dicom, contours, launcher=MPI)
+    # The same fit on two ranks, observing the LV only: the same figures, and
+    # fewer observed points, every one of them among all the surfaces'.
+    parallel = fit(work, "fit_np2", dicom, contours, "--set", 'fit.observed_surfaces="lv"',
+                   launcher=MPI)
     if parallel is not None:
+        every_point = {tuple(round(c, 3) for c in r[1:4]) for r in rows if r[0] == times[0]}
+        lv_points = [tuple(round(c, 3) for c in r[1:4])
+                     for r in csv_rows(f"{work}/fit_np2/observations.csv") if r[0] == times[0]]
+        check(0.3 * per_phase < len(lv_points) < 0.8 * per_phase
+              and all(p in every_point for p in lv_points),
+              f"{len(lv_points)} LV points of {per_phase}, or not among them")
         for surface, d in fitted.items():
             p = parallel["distance_mm"][surface]["mean"]
             check(abs(p - d["mean"]) <= 1e-6 * d["mean"], f"{surface}: {d['mean']} serially, {p} on 2 ranks")
@@ -205,8 +213,14 @@ def patient_fit(work, dicom, contours):
     check(beat.returncode == 0, f"a beat on the fitted mesh failed: {beat.stderr}")
     if beat.returncode == 0:
         with open(f"{work}/beat/summary.json") as f:
-            lv_beat = json.load(f)["lv"]
+            beat_summary = json.load(f)
+        lv_beat, preloaded = beat_summary["lv"], beat_summary["preload_volumes_ml"]
         check(lv_beat["ef_percent"] > 20, f"beat on the fitted mesh: EF {lv_beat['ef_percent']} %")
+        # The mesh is the unloaded heart: preloaded, it is the fitted one.
+        for c in ("lv", "rv"):
+            fitted_ml = volumes[f"{c}_cavity"][0]
+            check(abs(preloaded[c] / fitted_ml - 1) < 5e-3,
+                  f"{c}: {preloaded[c]:.2f} ml preloaded, {fitted_ml:.2f} fitted")
     held = run("observe", *patient, "--set", "observation.surfaces=true", "--set",
                "estimation.groups=[]", "--out", f"{work}/beat_nodes")
     check(held.returncode == 0, f"observing the beat on the fitted mesh failed: {held.stderr}")

@@ -14,6 +14,8 @@ images fitted back by heart fit.
   images, and the
   fitted LV surfaces lie within half a pixel (mean) of the true ones; the
   NIfTI files give the same fit;
+- the unloading: the written mesh preloaded is the fitted heart, its wall
+  volume kept, the preload's share of the LV the truth's;
 - breath-holds: slices displaced in their planes by known shifts, found
   again by the fit (to 30 % of their size, after the heart's own
   translation), its LV closer to the truth than without the correction;
@@ -169,11 +171,42 @@ def round_trip(work, img, truth):
             check(abs(from_nifti[surface]["mean"] - fitted[surface]["mean"]) < 0.05,
                   f"{surface}: {from_nifti[surface]['mean']:.3f} mm from NIfTI, "
                   f"{fitted[surface]['mean']:.3f} from DICOM")
+    unloading(work, out, fit)
     affine_refinement(work, img)
     edv = fit["volumes_ml"]["lv_cavity"][0]
     check(abs(edv / truth["lv"]["edv_ml"] - 1) < 0.06, f"EDV {edv:.1f} ml, truth {truth['lv']['edv_ml']:.1f}")
     ef = fit["ef_percent"]["lv"]
     check(abs(ef - truth["lv"]["ef_percent"]) < 4, f"LV EF {ef:.1f} %, truth {truth['lv']['ef_percent']:.1f}")
+
+
+def unloading(work, out, fit):
+    """The written mesh is the unloaded heart: one step of a beat on it,
+    whose preload inflates it, starts from the fitted cavities; the wall
+    keeps its volume (the near-incompressible law); and the preload adds to
+    the LV the share of its volume that it adds to the truth's generic heart
+    (whose beat the images show), up to what the fitted shape does not share
+    with it."""
+    ed = {c: fit["volumes_ml"][f"{c}_cavity"][0] for c in ("lv", "rv")}
+    unloaded = fit["unloading"]["volumes_ml"]
+    step = run("simulate", "--config", f"{out}/patient.toml", "--mesh", f"{out}/mesh.xdmf",
+               "--set", f"time.period_ms={fit['beat']['dt_ms']!r}", "--out", f"{work}/beat_unloaded")
+    check(step.returncode == 0, f"a beat on the unloaded mesh failed: {step.stderr}")
+    if step.returncode == 0:
+        preloaded = read_json(f"{work}/beat_unloaded/summary.json")["preload_volumes_ml"]
+        for c in ("lv", "rv"):
+            check(abs(preloaded[c] / ed[c] - 1) < 5e-3,
+                  f"{c}: the unloaded heart preloaded holds {preloaded[c]:.2f} ml, the fitted {ed[c]:.2f}")
+    wall = fit["volumes_ml"]["myocardium"][0]
+    check(abs(unloaded["myocardium"] / wall - 1) < 5e-3,
+          f"myocardium {unloaded['myocardium']:.2f} ml unloaded, {wall:.2f} fitted")
+    generic = run("mesh", *SIZE, "--out", f"{work}/generic")
+    check(generic.returncode == 0, f"heart mesh failed: {generic.stderr}")
+    if generic.returncode == 0:
+        reference = read_json(f"{work}/generic/summary.json")["volumes_ml"]["lv_cavity"]
+        preloaded = read_json(f"{work}/sim/summary.json")["preload_volumes_ml"]["lv"]
+        truth, found = 1 - reference / preloaded, 1 - unloaded["lv_cavity"] / ed["lv"]
+        check(abs(found - truth) < 0.02,
+              f"the preload adds {100 * found:.1f} % of the fitted LV, {100 * truth:.1f} % of the truth's")
 
 
 def affine_refinement(work, img):

@@ -7,17 +7,18 @@
 #include "geometry/heart_model.h"
 #include "geometry/material_points.h"
 #include "geometry/mesh_quality.h"
+#include "geometry/surface_triangles.h"
 
 #include <basix/quadrature.h>
 #include <cmath>
 #include <dolfinx/common/IndexMap.h>
 #include <dolfinx/mesh/utils.h>
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <numeric>
 #include <set>
 
 using namespace heart;
-using Vec3 = std::array<double, 3>;
 
 namespace
 {
@@ -43,16 +44,6 @@ double max_over_ranks(double v)
   return v;
 }
 
-Vec3 cross(const Vec3& a, const Vec3& b)
-{
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 unit(const Vec3& a)
-{
-  const double n = std::sqrt(dot(a, a));
-  return {a[0] / n, a[1] / n, a[2] / n};
-}
 
 std::vector<double> owned_cell_centroids(const dolfinx::mesh::Mesh& mesh)
 {
@@ -162,8 +153,8 @@ TEST_F(SphericalShell, FibresFollowTheHelixRuleAndFormAnOrthonormalFrame)
     const int level = shell->level->values()[c];
     if (level != basal and level != mid_ventricular)
       continue;
-    const Vec3 e_r = unit(x);
-    const Vec3 e_c = unit(cross({0, 0, 1}, e_r));
+    const Vec3 e_r = normalised(x);
+    const Vec3 e_c = normalised(cross({0, 0, 1}, e_r));
     const Vec3 e_l = cross(e_r, e_c);
     double helix = std::atan2(dot(f, e_l), dot(f, e_c)) * 180 / M_PI;
     if (helix > 90)
@@ -237,6 +228,46 @@ TEST(DefaultBiventricle, QualitySegmentsSurfacesAndVolumes)
   EXPECT_EQ(sum_over_ranks(wrong_side), 0);
 }
 
+// The nodes of each of the four surfaces an image shows lie on its
+// ellipsoids (the RV endocardium's septal part on the LV epicardium's), and
+// the LV's and RV's parts of the epicardium make all of it.
+TEST(DefaultBiventricle, SurfaceNodesLieOnTheirEllipsoids)
+{
+  const GenericAnatomy g = anatomy({});
+  const HeartModel m = model(g, 6);
+  const auto x = m.mesh->geometry().x();
+  const std::vector<std::pair<HeartSurface, std::vector<const Ellipsoid*>>> surfaces
+      = {{HeartSurface::lv_endocardium, {&g.lv_endo}},
+         {HeartSurface::lv_epicardium, {&g.lv_epi}},
+         {HeartSurface::rv_endocardium, {&*g.rv_endo, &g.lv_epi}},
+         {HeartSurface::rv_epicardium, {&*g.rv_epi}}};
+  std::set<std::int32_t> epicardium_parts;
+  for (const auto& [surface, ellipsoids] : surfaces)
+  {
+    const std::vector<std::int32_t> nodes = surface_nodes(m, surface);
+    double off = 0;
+    for (std::int32_t n : nodes)
+    {
+      double nearest = 1e300;
+      for (const Ellipsoid* e : ellipsoids)
+        nearest = std::min(nearest, std::abs(e->rho({x[3 * n] * 1e3, x[3 * n + 1] * 1e3, x[3 * n + 2] * 1e3}) - 1));
+      off = std::max(off, nearest);
+    }
+    EXPECT_GT(sum_over_ranks(nodes.size()), 50) << name(surface);
+    EXPECT_LT(max_over_ranks(off), 1e-6) << name(surface);
+    if (surface == HeartSurface::lv_epicardium or surface == HeartSurface::rv_epicardium)
+      epicardium_parts.insert(nodes.begin(), nodes.end());
+  }
+  const std::int32_t owned = m.mesh->geometry().index_map()->size_local();
+  std::set<std::int32_t> epicardium;
+  for (std::int32_t n : mesh::entities_to_geometry(*m.mesh, 2, m.boundary->find(tags::epicardium), false))
+    if (n < owned)
+      epicardium.insert(n);
+  EXPECT_EQ(sum_over_ranks(epicardium_parts.size()), sum_over_ranks(epicardium.size()));
+  EXPECT_TRUE(std::includes(epicardium.begin(), epicardium.end(), epicardium_parts.begin(),
+                            epicardium_parts.end()));
+}
+
 // At 2.5 mm gmsh leaves a sliver with all four vertices on the endocardium,
 // where the transmural depth has no gradient: the frame must stay finite.
 TEST(FineLv, FibreFrameIsFiniteAndUnitInEveryCell)
@@ -302,7 +333,7 @@ TEST(ThinShell, FibresAtTheMaterialPointsFollowTheRuleAtTheirDepth)
                        std::abs(dot(f, s)), std::abs(dot(f, m)), std::abs(dot(s, m))})
         worst_frame = std::isfinite(e) ? std::max(worst_frame, e) : 1e300;
       const double along = dot({0, 0, 1}, s);
-      const Vec3 e_l = unit({-along * s[0], -along * s[1], 1 - along * s[2]});
+      const Vec3 e_l = normalised({-along * s[0], -along * s[1], 1 - along * s[2]});
       const Vec3 e_c = cross(e_l, s);
       const double helix = std::atan2(dot(f, e_l), dot(f, e_c)) * 180 / M_PI;
       worst_angle = std::max(worst_angle, std::abs(helix - (70 - 140 * depth)));

@@ -1,6 +1,7 @@
 #include "app/commands.h"
 #include "fitting/deformable_fit.h"
 #include "fitting/motion_tracking.h"
+#include "fitting/unloading.h"
 #include "geometry/cavity_volumes.h"
 #include "geometry/fibres.h"
 #include "geometry/generic_anatomy.h"
@@ -298,6 +299,47 @@ void write_overlays(const CineExamination& exam, int phase, const std::string& l
     draw(exam.long_axis[k], fmt::format("lax{}_{}.png", k + 1, label));
 }
 
+/// The surfaces the tracking observes (fit.observed_surfaces).
+std::vector<HeartSurface> observed_surfaces(const Config& config)
+{
+  if (config.string("fit.observed_surfaces") == "lv")
+    return {HeartSurface::lv_endocardium, HeartSurface::lv_epicardium};
+  return {heart_surfaces.begin(), heart_surfaces.end()};
+}
+
+/// Writes mesh.xdmf, the beat's reference: the fitted heart, or, with
+/// `unloaded`, the heart whose preload by the beat of `patient` is the fitted
+/// one (reported in `summary`). The model is left as fitted; returns the
+/// reference's node coordinates. Collective.
+std::vector<double> write_reference_mesh(HeartModel& model, const Config& patient, bool unloaded,
+                                         ResultDirectory& results, nlohmann::json& summary)
+{
+  const auto x = model.mesh->geometry().x();
+  const std::vector<double> fitted_nodes(x.begin(), x.end());
+  const HeartModel fitted = model;
+  if (unloaded)
+  {
+    spdlog::info("unloading the fitted heart from the atrial pressures");
+    const Unloading unloading = unload(model, patient);
+    const Volumes v = measure_volumes(model);
+    using units::ml;
+    summary["unloading"] = {{"misfit_mm", unloading.misfit_mm},
+                            {"relaxation", unloading.relaxation},
+                            {"volumes_ml",
+                             {{"lv_cavity", v.lv_cavity / ml},
+                              {"rv_cavity", v.rv_cavity / ml},
+                              {"myocardium", v.myocardium / ml}}}};
+  }
+  const std::vector<double> reference(x.begin(), x.end());
+  {
+    dolfinx::io::XDMFFile file(model.mesh->comm(), results.file("mesh.xdmf", {"mesh.h5"}), "w");
+    write_heart_model(file, model);
+  }
+  std::ranges::copy(fitted_nodes, x.begin());
+  model = fitted;
+  return reference;
+}
+
 /// The configuration of a beat and an estimation on the fitted heart: the
 /// fit's own, with the cine's cycle as the beat's time grid (observations at
 /// every phase), the Robin base (the fitted base is not normal to z) held in
@@ -411,6 +453,9 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     deformable["nodes_on_edges"] = {progress.front().nodes_on_edges, progress.back().nodes_on_edges};
     deformable["edge_distance_mm"]
         = {progress.front().mean_edge_distance_mm, progress.back().mean_edge_distance_mm};
+    // The base plane and fibres of the fitted mesh, as it has them when read
+    // from its file for a beat.
+    find_base_plane(model);
     compute_fibres_by_segment(model, config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
   }
   const QualityStatistics after = mesh_quality(*model.mesh);
@@ -476,16 +521,15 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     summary["affine_distance_mm"] = affine_distances;
   }
 
-  {
-    dolfinx::io::XDMFFile file(comm, results.file("mesh.xdmf", {"mesh.h5"}), "w");
-    write_heart_model(file, model);
-  }
+  const Config patient = patient_config(config, timing);
+  const std::vector<double> reference_nodes = write_reference_mesh(
+      model, patient, deform && config.integer("fit.unload_iterations") > 0, results, summary);
   results.write_paraview_view("mesh.xdmf", "mesh_paraview.xdmf", "boundary_paraview.xdmf");
   results.write_text("patient.toml",
                      "# A beat and an estimation on the fitted heart (`heart fit`): the fit's\n"
                      "# configuration, with its time grid from the cine's cycle, the Robin\n"
                      "# base held in its plane and observations from end-diastole.\n\n"
-                         + patient_config(config, timing).to_toml(true));
+                         + patient.to_toml(true));
 
   // The volumes of every phase, by tracking when there is a deformable model.
   std::vector<double> t_ms = {0};
@@ -502,7 +546,8 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     const auto keep_surfaces = [&](int) { tracked_surfaces.push_back(all_surfaces()); };
     const TrackedMotion tracked = track_motion(*deform, model, exam, pools.mixture,
                                                options.track_iterations, timing.phase_ms,
-                                               motion, keep_surfaces);
+                                               observed_surfaces(config), reference_nodes, motion,
+                                               keep_surfaces);
     motion.close();
     results.write_paraview_view("motion.xdmf", "motion_paraview.xdmf");
     results.write_text("observations.csv", tracked.observations.displacement_csv());

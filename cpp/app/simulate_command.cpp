@@ -101,6 +101,8 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   HeartBeat beat(model, config);
   spdlog::info("preloading to the end-diastolic pressures");
   BeatState state = beat.preload(config);
+  // The cavities at the start of the first beat (after the preload).
+  const nlohmann::json preload_ml = {{"lv", state.cavity[0].volume / ml}, {"rv", state.cavity[1].volume / ml}};
 
   const double dt = config.real("time.dt_ms") * units::ms,
                period = config.real("time.period_ms") * units::ms;
@@ -161,6 +163,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
       {"steps", beats * steps_per_beat},
       {"newton_iterations", newton},
       {"factorisations", split.factorisations},
+      {"preload_volumes_ml", preload_ml},
       {"lv", ventricle_summary(last_beat, 0, dt, artery)},
       {"apex_displacement_mm", apex.summary()},
       {"time_split_s",

@@ -90,19 +90,7 @@ DeformableFit::DeformableFit(HeartModel& model, const DeformableFitOptions& opti
   _solver->set_from_options();
 
   _origin_volumes = signed_volumes(*mesh, mesh->geometry().x());
-  const auto& map = _V->dofmap()->index_map;
-  _node_of_dof.assign(map->size_local() + map->num_ghosts(), -1);
-  const auto& geometry_dofs = mesh->geometry().dofmap();
-  const std::int32_t cells = mesh->topology().index_map(3)->size_local()
-                             + mesh->topology().index_map(3)->num_ghosts();
-  // P1 dofs and geometry nodes follow the same reference vertex order.
-  for (std::int32_t c = 0; c < cells; ++c)
-  {
-    const auto nodes = geometry_dofs.links(c);
-    const auto dofs = _V->dofmap()->cell_dofs(c);
-    for (std::size_t k = 0; k < dofs.size(); ++k)
-      _node_of_dof[dofs[k]] = nodes[k];
-  }
+  _node_of_dof = p1_dof_nodes(*_V);
   rereference();
 }
 

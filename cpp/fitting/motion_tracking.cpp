@@ -1,9 +1,9 @@
 #include "fitting/motion_tracking.h"
-#include "geometry/boundary_tags.h"
+#include "geometry/surface_triangles.h"
 #include "io/units.h"
 
-#include <dolfinx/common/IndexMap.h>
-#include <dolfinx/mesh/utils.h>
+#include <algorithm>
+#include <iterator>
 #include <spdlog/spdlog.h>
 
 namespace heart
@@ -12,19 +12,12 @@ using namespace dolfinx;
 
 namespace
 {
-/// The owned geometry nodes on the endocardia and the epicardium.
-std::vector<std::int32_t> surface_nodes(const HeartModel& model)
+/// The owned geometry nodes of the surfaces, sorted.
+std::vector<std::int32_t> nodes_of(const HeartModel& model, const std::vector<HeartSurface>& surfaces)
 {
-  const auto& mesh = *model.mesh;
-  const std::int32_t owned = mesh.geometry().index_map()->size_local();
   std::vector<std::int32_t> nodes;
-  for (int tag : {tags::lv_endocardium, tags::rv_endocardium, tags::epicardium})
-  {
-    const auto facets = model.boundary->find(tag);
-    for (std::int32_t n : mesh::entities_to_geometry(mesh, 2, facets, false))
-      if (n < owned)
-        nodes.push_back(n);
-  }
+  for (HeartSurface s : surfaces)
+    std::ranges::copy(surface_nodes(model, s), std::back_inserter(nodes));
   std::sort(nodes.begin(), nodes.end());
   nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
   return nodes;
@@ -50,12 +43,14 @@ std::vector<double> gather_on_root(const std::vector<double>& mine, MPI_Comm com
 
 TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineExamination& exam,
                            const IntensityMixture& classes, int iterations,
-                           const std::vector<double>& phase_ms, dolfinx::io::XDMFFile& motion,
+                           const std::vector<double>& phase_ms,
+                           const std::vector<HeartSurface>& observed,
+                           std::span<const double> reference, dolfinx::io::XDMFFile& motion,
                            const std::function<void(int phase)>& at_phase)
 {
   auto x = model.mesh->geometry().x();
   const std::vector<double> first(x.begin(), x.end());
-  const std::vector<std::int32_t> nodes = surface_nodes(model);
+  const std::vector<std::int32_t> nodes = nodes_of(model, observed);
   fem::Function<double> u(deform.space());
   u.name = "displacement";
 
@@ -81,7 +76,7 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
       for (std::int32_t n : nodes)
       {
         for (int i = 0; i < 3; ++i)
-          rows.push_back(first[3 * n + i] / units::mm);
+          rows.push_back(reference[3 * n + i] / units::mm);
         for (int i = 0; i < 3; ++i)
           rows.push_back((x[3 * n + i] - first[3 * n + i]) / units::mm);
       }

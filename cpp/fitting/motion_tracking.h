@@ -6,6 +6,7 @@
 #include "assimilation/observations.h"
 #include "fitting/deformable_fit.h"
 #include "geometry/cavity_volumes.h"
+#include "geometry/heart_surfaces.h"
 #include <dolfinx/io/XDMFFile.h>
 #include <functional>
 
@@ -22,10 +23,15 @@ struct TrackedMotion
 /// Tracks phases 1, 2, ... from the model as fitted to phase 0 (which it
 /// keeps: the mesh is back at phase 0 on return), `iterations` per phase,
 /// writing each phase's displacement from phase 0 into `motion` (which holds
-/// the mesh), at the phases' times `phase_ms`. `at_phase`, if given, is
+/// the mesh), at the phases' times `phase_ms`, and observing the nodes of the
+/// `observed` surfaces at their places in `reference` (node coordinates as
+/// the mesh's geometry holds them: the heart the beat starts from, the
+/// fitted one or the unloaded one). `at_phase`, if given, is
 /// called with the mesh at each phase. Collective.
 TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineExamination& exam,
                            const IntensityMixture& classes, int iterations,
-                           const std::vector<double>& phase_ms, dolfinx::io::XDMFFile& motion,
+                           const std::vector<double>& phase_ms,
+                           const std::vector<HeartSurface>& observed,
+                           std::span<const double> reference, dolfinx::io::XDMFFile& motion,
                            const std::function<void(int phase)>& at_phase = {});
 } // namespace heart

@@ -1,4 +1,5 @@
 #include "geometry/heart_model.h"
+#include "io/errors.h"
 #include "io/units.h"
 #include "geometry/aha_segments.h"
 #include "geometry/boundary_tags.h"
@@ -63,7 +64,81 @@ transfer_tags(const std::shared_ptr<mesh::Mesh>& mesh, int dim,
           std::span<const std::int32_t>(local_values)));
 }
 
+/// The mean of the owned mesh nodes: a point on the apex side of the base.
+std::array<double, 3> mean_node(const mesh::Mesh& mesh)
+{
+  const std::int32_t owned = mesh.geometry().index_map()->size_local();
+  const auto x = mesh.geometry().x();
+  double sum[4] = {0, 0, 0, double(owned)};
+  for (std::int32_t i = 0; i < owned; ++i)
+    for (int k = 0; k < 3; ++k)
+      sum[k] += x[3 * i + k];
+  MPI_Allreduce(MPI_IN_PLACE, sum, 4, MPI_DOUBLE, MPI_SUM, mesh.comm());
+  return {sum[0] / sum[3], sum[1] / sum[3], sum[2] / sum[3]};
+}
+
 } // namespace
+
+void find_base_plane(HeartModel& model)
+{
+  const auto& mesh = *model.mesh;
+  const std::vector<std::int32_t> base = model.boundary->find(tags::base);
+  const std::int32_t owned = mesh.topology().index_map(2)->size_local();
+  const auto nodes = mesh::entities_to_geometry(mesh, 2, base, false);
+  const auto x = mesh.geometry().x();
+  const std::array<double, 3> inside = mean_node(mesh);
+  double sum[7] = {0, 0, 0, 0, 0, 0, 0}; // point, normal, count
+  for (std::size_t f = 0; f < base.size(); ++f)
+  {
+    if (base[f] >= owned)
+      continue;
+    const double* p[3] = {&x[3 * nodes[3 * f]], &x[3 * nodes[3 * f + 1]], &x[3 * nodes[3 * f + 2]]};
+    const double a[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
+    const double b[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+    double n[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    // Facet orientations are arbitrary: count each with its normal away from
+    // the mesh's inside.
+    double centre[3], away = 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      centre[k] = (p[0][k] + p[1][k] + p[2][k]) / 3;
+      away += n[k] * (centre[k] - inside[k]);
+    }
+    const double sign = away < 0 ? -1 : 1;
+    for (int k = 0; k < 3; ++k)
+    {
+      sum[k] += centre[k];
+      sum[3 + k] += sign * n[k] / len;
+    }
+    sum[6] += 1;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, sum, 7, MPI_DOUBLE, MPI_SUM, mesh.comm());
+  if (sum[6] == 0)
+    throw InputError("the mesh has no facets tagged base");
+  const double len = std::sqrt(sum[3] * sum[3] + sum[4] * sum[4] + sum[5] * sum[5]);
+  model.base_point = {sum[0] / sum[6], sum[1] / sum[6], sum[2] / sum[6]};
+  model.base_normal = {sum[3] / len, sum[4] / len, sum[5] / len};
+}
+
+std::vector<std::int32_t> p1_dof_nodes(const fem::FunctionSpace& V)
+{
+  const auto& mesh = *V.mesh();
+  const auto& map = *V.dofmap()->index_map;
+  std::vector<std::int32_t> nodes(map.size_local() + map.num_ghosts(), -1);
+  const auto& geometry_dofs = mesh.geometry().dofmap();
+  const std::int32_t cells
+      = mesh.topology().index_map(3)->size_local() + mesh.topology().index_map(3)->num_ghosts();
+  // P1 dofs and geometry nodes follow the same reference vertex order.
+  for (std::int32_t c = 0; c < cells; ++c)
+  {
+    const auto cell_nodes = geometry_dofs.links(c);
+    const auto dofs = V.dofmap()->cell_dofs(c);
+    for (std::size_t k = 0; k < dofs.size(); ++k)
+      nodes[dofs[k]] = cell_nodes[k];
+  }
+  return nodes;
+}
 
 std::vector<std::int32_t> dg0_cell_dofs(const fem::FunctionSpace& Q)
 {

@@ -61,6 +61,15 @@ int lagrange_degree(const dolfinx::fem::FunctionSpace& V);
 std::shared_ptr<dolfinx::fem::FunctionSpace>
 p1_vector_space(const std::shared_ptr<dolfinx::mesh::Mesh>& mesh);
 
+/// The geometry node of each dof (block) of a P1 space of the mesh, owned
+/// dofs then ghosts.
+std::vector<std::int32_t> p1_dof_nodes(const dolfinx::fem::FunctionSpace& V);
+
+/// Sets model.base_point and base_normal from the facets tagged base: their
+/// mean point and mean unit normal, the normal from the apex to the base.
+/// Collective.
+void find_base_plane(HeartModel& model);
+
 /// Meshes the anatomy (gmsh on rank 0), distributes it over `comm`, labels
 /// it and computes its fibres. `size_mm` is the target edge length.
 HeartModel build_heart_model(MPI_Comm comm, const GenericAnatomy& anatomy,

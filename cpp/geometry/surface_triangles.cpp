@@ -14,33 +14,54 @@ namespace heart
 {
 using namespace dolfinx;
 
-std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface surface)
+std::vector<std::int32_t> surface_facets(const HeartModel& model, HeartSurface surface)
 {
   const auto& mesh = *model.mesh;
   const int tag = surface == HeartSurface::lv_endocardium   ? tags::lv_endocardium
                   : surface == HeartSurface::rv_endocardium ? tags::rv_endocardium
                                                             : tags::epicardium;
-  const std::vector<std::int32_t> facets = model.boundary->find(tag);
   const std::int32_t owned = mesh.topology().index_map(2)->size_local();
   const auto facet_cells = mesh.topology().connectivity(2, 3);
+  std::vector<std::int32_t> facets;
+  for (std::int32_t f : model.boundary->find(tag))
+  {
+    if (f >= owned)
+      continue;
+    if (tag == tags::epicardium)
+    {
+      const bool on_rv = model.segment->values()[facet_cells->links(f)[0]] == rv_free_wall_segment;
+      if (on_rv != (surface == HeartSurface::rv_epicardium))
+        continue;
+    }
+    facets.push_back(f);
+  }
+  return facets;
+}
+
+std::vector<std::int32_t> surface_nodes(const HeartModel& model, HeartSurface surface)
+{
+  const auto& mesh = *model.mesh;
+  const std::int32_t owned = mesh.geometry().index_map()->size_local();
+  std::vector<std::int32_t> nodes;
+  for (std::int32_t n : mesh::entities_to_geometry(mesh, 2, surface_facets(model, surface), false))
+    if (n < owned)
+      nodes.push_back(n);
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  return nodes;
+}
+
+std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface surface)
+{
+  const auto& mesh = *model.mesh;
+  const std::vector<std::int32_t> facets = surface_facets(model, surface);
   const auto nodes = mesh::entities_to_geometry(mesh, 2, facets, false);
   const auto x = mesh.geometry().x();
   std::vector<double> mine;
   for (std::size_t f = 0; f < facets.size(); ++f)
-  {
-    if (facets[f] >= owned)
-      continue;
-    if (tag == tags::epicardium)
-    {
-      const bool on_rv = model.segment->values()[facet_cells->links(facets[f])[0]]
-                         == rv_free_wall_segment;
-      if (on_rv != (surface == HeartSurface::rv_epicardium))
-        continue;
-    }
     for (int v = 0; v < 3; ++v)
       for (int k = 0; k < 3; ++k)
         mine.push_back(x[3 * nodes[3 * f + v] + k] / units::mm);
-  }
   // Every rank gets every triangle.
   const std::vector<double> all = all_gathered(mine, mesh.comm());
   std::vector<Triangle> triangles(all.size() / 9);

@@ -1,6 +1,7 @@
 #pragma once
 // The boundary surfaces of a heart model as triangles (mm), gathered on
-// every rank: distances to contour points, sections by image planes.
+// every rank (distances to contour points, sections by image planes), and
+// their facets and nodes.
 #include "geometry/heart_model.h"
 #include "geometry/heart_surfaces.h"
 #include "geometry/vec3.h"
@@ -9,6 +10,12 @@
 namespace heart
 {
 using Triangle = std::array<Vec3, 3>;
+
+/// The owned facets of `surface`.
+std::vector<std::int32_t> surface_facets(const HeartModel& model, HeartSurface surface);
+
+/// The owned geometry nodes of `surface`, sorted.
+std::vector<std::int32_t> surface_nodes(const HeartModel& model, HeartSurface surface);
 
 /// The facets of `surface` in mm. Collective.
 std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface surface);

@@ -271,6 +271,19 @@ const std::vector<ConfigKey>& config_schema()
       {"fit.track_iterations", std::int64_t(15), "",
        "iterations for each later phase, from the phase before (0: the first phase only)", 0.0,
        10000.0},
+      {"fit.observed_surfaces", std::string("all"), "",
+       "the surfaces whose nodes' tracked motion is written as observations: 'all' (the "
+       "endocardia and the epicardium) or 'lv' (the LV endocardium and the LV's part of the "
+       "epicardium, where the images' RV is too thin or too faint to track)",
+       {}, {}, false, {"all", "lv"}},
+      {"fit.unload_iterations", std::int64_t(20), "",
+       "iterations at most of the unloading: the written mesh is the heart whose preload to "
+       "the atrial pressures is the fitted end-diastolic one (0: none, the fitted heart is "
+       "the beat's reference)",
+       0.0, 1000.0},
+      {"fit.unload_tolerance_mm", 0.01, "mm",
+       "the unloading stops when no preloaded node is farther than this from its fitted place",
+       0.0, {}, true},
       {"fit.iterations_per_stage", std::int64_t(10), "",
        "iterations before the deformable model's rest shape is reset to its current shape "
        "(its elasticity then resists only the further change)",

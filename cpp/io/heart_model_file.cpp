@@ -47,63 +47,6 @@ all_cells(const std::shared_ptr<mesh::Mesh>& mesh, const mesh::MeshTags<std::int
   return tags;
 }
 
-/// The mean of the owned mesh nodes: a point on the apex side of the base.
-std::array<double, 3> mean_node(const mesh::Mesh& mesh)
-{
-  const std::int32_t owned = mesh.geometry().index_map()->size_local();
-  const auto x = mesh.geometry().x();
-  double sum[4] = {0, 0, 0, double(owned)};
-  for (std::int32_t i = 0; i < owned; ++i)
-    for (int k = 0; k < 3; ++k)
-      sum[k] += x[3 * i + k];
-  MPI_Allreduce(MPI_IN_PLACE, sum, 4, MPI_DOUBLE, MPI_SUM, mesh.comm());
-  return {sum[0] / sum[3], sum[1] / sum[3], sum[2] / sum[3]};
-}
-
-/// The basal plane from the base facets: mean point and mean unit normal,
-/// the normal pointing from the apex to the base (the mesh lies on one side
-/// of its base, so away from the mean node).
-void find_base_plane(HeartModel& model)
-{
-  const auto& mesh = *model.mesh;
-  const std::vector<std::int32_t> base = model.boundary->find(tags::base);
-  const std::int32_t owned = mesh.topology().index_map(2)->size_local();
-  const auto nodes = mesh::entities_to_geometry(mesh, 2, base, false);
-  const auto x = mesh.geometry().x();
-  const std::array<double, 3> inside = mean_node(mesh);
-  double sum[7] = {0, 0, 0, 0, 0, 0, 0}; // point, normal, count
-  for (std::size_t f = 0; f < base.size(); ++f)
-  {
-    if (base[f] >= owned)
-      continue;
-    const double* p[3] = {&x[3 * nodes[3 * f]], &x[3 * nodes[3 * f + 1]], &x[3 * nodes[3 * f + 2]]};
-    const double a[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
-    const double b[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
-    double n[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    // Facet orientations are arbitrary: count each with its normal away from
-    // the mesh's inside.
-    double centre[3], away = 0;
-    for (int k = 0; k < 3; ++k)
-    {
-      centre[k] = (p[0][k] + p[1][k] + p[2][k]) / 3;
-      away += n[k] * (centre[k] - inside[k]);
-    }
-    const double sign = away < 0 ? -1 : 1;
-    for (int k = 0; k < 3; ++k)
-    {
-      sum[k] += centre[k];
-      sum[3 + k] += sign * n[k] / len;
-    }
-    sum[6] += 1;
-  }
-  MPI_Allreduce(MPI_IN_PLACE, sum, 7, MPI_DOUBLE, MPI_SUM, mesh.comm());
-  if (sum[6] == 0)
-    throw InputError("the mesh has no facets tagged base");
-  const double len = std::sqrt(sum[3] * sum[3] + sum[4] * sum[4] + sum[5] * sum[5]);
-  model.base_point = {sum[0] / sum[6], sum[1] / sum[6], sum[2] / sum[6]};
-  model.base_normal = {sum[3] / len, sum[4] / len, sum[5] / len};
-}
 } // namespace
 
 HeartModel read_heart_model(MPI_Comm comm, const std::filesystem::path& path, double endo_deg,
