@@ -102,7 +102,8 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   spdlog::info("preloading to the end-diastolic pressures");
   BeatState state = beat.preload(config);
   // The cavities at the start of the first beat (after the preload).
-  const nlohmann::json preload_ml = {{"lv", state.cavity[0].volume / ml}, {"rv", state.cavity[1].volume / ml}};
+  const nlohmann::json preload_ml
+      = {{"lv", state.cavity[0].volume / ml}, {"rv", state.cavity[1].volume / ml}};
 
   const double dt = config.real("time.dt_ms") * units::ms,
                period = config.real("time.period_ms") * units::ms;

@@ -48,8 +48,6 @@ Unloading unload(HeartModel& model, const Config& config)
   double omega = 1;
   for (int k = 0;; ++k)
   {
-    find_base_plane(model);
-    compute_fibres_by_segment(model, endo, epi);
     HeartBeat beat(model, config);
     try
     {
@@ -94,6 +92,8 @@ Unloading unload(HeartModel& model, const Config& config)
     for (std::size_t d = 0; d < node.size(); ++d)
       for (int i = 0; i < 3; ++i)
         x[3 * node[d] + i] -= omega * residual[3 * d + i];
+    find_base_plane(model);
+    compute_fibres_by_segment(model, endo, epi);
     std::ranges::copy(r.array(), r_last.mutable_array().begin());
   }
   spdlog::info("unloaded in {} iterations: the preloaded heart {:.3g} mm from the imaged one at most",

@@ -23,8 +23,9 @@ struct Unloading
   std::vector<double> misfit_mm, relaxation;
 };
 
-/// Moves the model's nodes from the imaged heart to the unloaded one, with
-/// the base plane and fibres of the unloaded heart, for the beat of
+/// Moves the model's nodes from the imaged heart (with the base plane and
+/// fibres of its nodes, as fitted or read) to the unloaded one, with the
+/// base plane and fibres of the unloaded heart, for the beat of
 /// `config`; fit.unload_iterations and fit.unload_tolerance_mm bound the
 /// iteration. A ComputationError, naming the iteration, if a preload fails
 /// or the tolerance is not reached. Collective.
