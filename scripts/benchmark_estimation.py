@@ -7,7 +7,10 @@ paper's 3 groups and for 17 segments, on 1 and 2 MPI ranks, with each
 tangent solver (estimation.tangent_solver), and peak memory.
 
 The estimation starts at the truth with estimation.tolerance = 1, so that it
-stops after one iteration: two evaluations. The whole paper case (its
+stops after one iteration: two evaluations. The machine's speed drifts by
+tens of percent over minutes on a shared host, so each estimation is
+bracketed by forward beats, one just before and one just after, and its
+evaluation is compared with their mean. The whole paper case (its
 iterations and forward beats) is in the README.
 
 usage: benchmark_estimation.py BUILD_DIR OUTPUT_FILE [RANKS [PARAMETERS [SOLVERS]]]
@@ -34,16 +37,21 @@ def main():
     heart = os.path.join(build, "heart")
     lines = [f"# heart estimate: default heart, {os.path.basename(CONFIG)}, dt = 5 ms, one beat",
              f"machine: {machine()}; MUMPS LU, OpenBLAS 1 thread per rank", "",
-             "| parameters | ranks | tangent solver | forward beat (s) | evaluation (s)"
-             " | evaluation / forward beat | forward part (s) | tangent assembly (s)"
-             " | tangent solves (s) | factorisations per evaluation | optimiser (s)"
-             " | peak memory per process (MiB) |", "|---" * 12 + "|"]
+             "| parameters | ranks | tangent solver | forward beat before / after (s)"
+             " | evaluation (s) | evaluation / forward beat | forward part (s)"
+             " | tangent assembly (s) | tangent solves (s) | factorisations per evaluation"
+             " | optimiser (s) | peak memory per process (MiB) |", "|---" * 12 + "|"]
     with tempfile.TemporaryDirectory() as work:
         timed_run([heart, "observe", "--config", CONFIG, "--out", f"{work}/obs"], 1)
+
+        def forward_beat(ranks):
+            """The time steps of a forward beat (s)."""
+            timed_run([heart, "simulate", "--config", CONFIG, "--out", f"{work}/sim"], ranks)
+            with open(f"{work}/sim/summary.json") as f:
+                return json.load(f)["time_split_s"]["time_steps"]
+
         for ranks in ranks_list:
-            timed_run([heart, "simulate", "--config", CONFIG, "--out", f"{work}/sim{ranks}"], ranks)
-            with open(f"{work}/sim{ranks}/summary.json") as f:
-                forward = json.load(f)["time_split_s"]["time_steps"]
+            after = None  # a bracket's last beat opens the next one
             for (name, groups, start), solver in itertools.product(
                     (("3", [], [120, 69, 34]), ("17", [SEVENTEEN], TRUTH)), solvers):
                 if name not in cases:
@@ -53,14 +61,18 @@ def main():
                 sets += ["--set", "estimation.tolerance=1",
                          "--set", f"estimation.initial_kpa={start}",
                          "--set", f"estimation.tangent_solver={solver}"]
+                before = after or forward_beat(ranks)
                 _, rss = timed_run([heart, "estimate", "--config", CONFIG, *sets, "--observations",
                                     f"{work}/obs/observations.csv", "--out", out], ranks)
+                after = forward_beat(ranks)
+                forward = (before + after) / 2
                 with open(f"{out}/estimate.json") as f:
                     e = json.load(f)
                 split, n = e["time_split_s"], e["forward_beats"]
                 evaluation = split["beats"] / n
                 tangent = split["tangent_assembly"] + split["tangent_solve"]
-                lines.append(f"| {name} | {ranks} | {solver} | {forward:.1f} | {evaluation:.1f} | "
+                lines.append(f"| {name} | {ranks} | {solver} | {before:.1f} / {after:.1f}"
+                             f" | {evaluation:.1f} | "
                              f"{evaluation / forward:.2f} | {(split['beats'] - tangent) / n:.1f} | "
                              f"{split['tangent_assembly'] / n:.1f} | {split['tangent_solve'] / n:.1f}"
                              f" | {e['factorisations'] / n:.0f} | {split['optimiser']:.3f} | {rss:.0f} |")

@@ -389,9 +389,12 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
     }
     if (it == _newton.max_iterations)
       break;
-    // A refactorisation costs about eight iterations: worth it only when
-    // the stale Jacobian contracts slowly.
-    if (!_factorised or r > 0.25 * r_last)
+    // A refactorisation costs about seven iterations: worth it only when
+    // the stale Jacobian contracts slowly. A beat alone costs the same with
+    // a factor 4 (more factorisations, fewer iterations), but with a tangent
+    // every step ends on an exact factorisation anyway (for the next step's
+    // Newton), and one made within the step is then mostly extra.
+    if (!_factorised or r > 0.5 * r_last)
       factorise(t, dt);
     r_last = r;
     {

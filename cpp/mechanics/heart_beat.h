@@ -20,8 +20,8 @@
 //
 // Newton is modified: K, its factorisation and the x_c are kept from one
 // iteration and one step to the next, and rebuilt when an iteration reduces
-// the residual by less than a factor 4 or the time step changes. The residual and
-// the balance are always exact, so the converged step is the same.
+// the residual by less than a factor 2 or the time step changes. The residual
+// and the balance are always exact, so the converged step is the same.
 #include "activation/activation.h"
 #include "circulation/circulation.h"
 #include "geometry/cavity_volumes.h"
