@@ -61,7 +61,7 @@ def main():
                 sets += ["--set", "estimation.tolerance=1",
                          "--set", f"estimation.initial_kpa={start}",
                          "--set", f"estimation.tangent_solver={solver}"]
-                before = after or forward_beat(ranks)
+                before = after if after is not None else forward_beat(ranks)
                 _, rss = timed_run([heart, "estimate", "--config", CONFIG, *sets, "--observations",
                                     f"{work}/obs/observations.csv", "--out", out], ranks)
                 after = forward_beat(ranks)
