@@ -7,7 +7,9 @@ contours, and its bad inputs.
   2 mm of the end-systolic ones, every surface closer to them than after the
   placement alone, an overlay per slice at end-diastole and end-systole, a
   label image of the pools per slice;
-- the tracking: 25 phases, observations of the surface nodes and the volumes
+- the tracking: the base's descent from end-diastole within 3 mm RMS of the
+  analyst's mitral valve points' over the 25 phases; 25 phases, observations
+  of the surface nodes and the volumes
   from the first phase at the 24 later ones, on the time grid of
   patient.toml: its cycle the
   mean of the slices' R-R intervals and its times the slices' mean phase
@@ -124,6 +126,22 @@ def mean_displacement(observations):
                for us in by_time.values())
 
 
+def mitral_heights(contours, axis):
+    """Per phase, the mean height on `axis` (mm) of the analyst's mitral valve
+    points, from GPFile_PHASE.txt (whose last column is not always the phase
+    on the valve's rows)."""
+    heights = {}
+    for file in glob.glob(f"{contours}/GPFile_*.txt"):
+        phase = int(os.path.basename(file)[len("GPFile_"):-len(".txt")])
+        with open(file) as f:
+            next(f)
+            h = [float(x) * axis[0] + float(y) * axis[1] + float(z) * axis[2]
+                 for x, y, z, kind, *_ in (line.split() for line in f) if kind == "MITRAL_VALVE"]
+        if h:
+            heights[phase] = sum(h) / len(h)
+    return dict(sorted(heights.items()))
+
+
 def fit(work, name, dicom, contours, *settings, launcher=()):
     out = f"{work}/{name}"
     result = subprocess.run([*launcher, HEART, "fit", "--dicom", dicom, "--reference",
@@ -185,6 +203,18 @@ def patient_fit(work, dicom, contours):
     check(len(changes) == 24 and all(abs(c[1] - (v - lv[0])) <= 1e-9 * lv[0]
                                      for c, v in zip(changes, lv[1:])),
           "volumes.csv is not the LV volume's change from the first phase at the 24 others")
+    # The base follows the valve planes: its descent towards the apex from
+    # end-diastole against that of the analyst's mitral valve points (their
+    # mean on the long axis), at every phase that has them; the edges alone
+    # leave the base where it was (6.7 mm RMS off, 1.8 of the analyst's
+    # 12.6 mm at end-systole).
+    axis = summary["transform"]["long_axis"]
+    mitral = mitral_heights(contours, axis)
+    descent = summary["base_descent_mm"]
+    misses = [descent[p] - (mitral[0] - h) for p, h in mitral.items()]
+    rms = (sum(m * m for m in misses) / len(misses)) ** 0.5
+    check(len(misses) == 25 and rms < 3.0,
+          f"base descent {rms:.2f} mm RMS from the analyst's mitral points' at {len(misses)} phases")
     with open(f"{out}/patient.toml") as f:
         patient = f.read()
     for line in (f"dt_ms = {dt!r}", 'origin = "end-diastole"', 'base = "robin"'):

@@ -13,7 +13,8 @@ images fitted back by heart fit.
   overlays at end-diastole and at the true end-systole and the pools' label
   images, and the
   fitted LV surfaces lie within half a pixel (mean) of the true ones; the
-  NIfTI files give the same fit;
+  base, which the beat holds along its normal, tracked within a pixel of
+  where it was at every phase; the NIfTI files give the same fit;
 - the unloading: the written mesh preloaded is the fitted heart, its wall
   volume kept, the preload's share of the LV the truth's;
 - breath-holds: slices displaced in their planes by known shifts, found
@@ -158,6 +159,12 @@ def round_trip(work, img, truth):
         check(fitted[surface]["mean"] < min(placed[surface]["mean"], 2 * half_pixel),
               f"{surface}: {fitted[surface]['mean']:.2f} mm from the truth, "
               f"{placed[surface]['mean']:.2f} after the placement")
+    # The beat's base slides in its plane (boundary.base = "sliding" holds
+    # its normal displacement at zero): the base tracked by block matching
+    # stays within a pixel of where it was.
+    descent = fit["base_descent_mm"]
+    check(len(descent) == phases and max(abs(d) for d in descent) < 2 * half_pixel,
+          f"the base, held in the beat, tracked as descending by {descent} mm")
     # The same images from their NIfTI files: the same fit, but for the
     # DICOM's 16-bit rounding and NIfTI's single-precision geometry.
     nifti_out = f"{work}/fit_nifti"

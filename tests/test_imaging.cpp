@@ -7,6 +7,7 @@
 #include "imaging/cine_examination.h"
 #include "imaging/cine_timing.h"
 #include "imaging/guide_points.h"
+#include "imaging/patch_tracking.h"
 #include "imaging/slice_edges.h"
 
 #include <algorithm>
@@ -141,6 +142,51 @@ TEST(SliceEdges, SteepestChangeIsTheBlurredStepItself)
   // Falling the other way, from the bright side.
   const Vec3 y = {30, 8, 0};
   EXPECT_NEAR(30 - edges.steepest(y, -1.0 * along, 30 - 22.42, 3, false), 20.5, 0.25);
+}
+
+TEST(PatchTracking, RecoversAKnownInPlaneMotion)
+{
+  // Smooth blobs on an oblique slice of unequal pixel sides, moved between
+  // the two phases by D in its plane: the match is D, to a tenth of a pixel.
+  CineSlice slice;
+  SliceGeometry& g = slice.geometry;
+  const double c = std::cos(0.5), s = std::sin(0.5);
+  g.origin = {-30, 12, 5}, g.row = {c, s, 0}, g.column = {0, 0, 1}, g.normal = cross(g.row, g.column);
+  g.spacing = {1.4, 1.2}, g.size = {64, 72}, g.thickness = 6;
+  const std::array<std::array<double, 3>, 5> blobs = {{{20, 30, 300}, {34, 40, 200}, {26, 50, 250},
+                                                       {44, 26, 150}, {50, 52, 220}}};
+  const Vec3 D = 2.3 * g.row - 1.7 * g.column;
+  const auto image = [&](const Vec3& shift)
+  {
+    std::vector<float> frame(g.size[0] * g.size[1]);
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i)
+      {
+        const Vec3 x = g.point(i, j) - shift;
+        double v = 30;
+        for (const auto& [u, w, a] : blobs)
+        {
+          const Vec3 r = x - g.point(u / g.spacing[0], w / g.spacing[1]);
+          v += a * std::exp(-dot(r, r) / (2 * 3.0 * 3.0));
+        }
+        frame[i + g.size[0] * j] = static_cast<float>(v);
+      }
+    return frame;
+  };
+  slice.frames = {image({0, 0, 0}), image(D), std::vector<float>(g.size[0] * g.size[1], 80.f)};
+  slice.trigger_ms = {0, 40, 80};
+  // A point 2 mm off the plane: its projection is matched.
+  const Vec3 x = g.point(34 / 1.4, 40 / 1.2) + 2.0 * g.normal;
+  const auto forwards = match_patch(slice, 0, 1, x, 16, 5, 0.9);
+  ASSERT_TRUE(forwards);
+  EXPECT_LT(norm(forwards->displacement - D), 0.12) << norm(forwards->displacement - D);
+  EXPECT_NEAR(dot(forwards->displacement, g.normal), 0, 1e-12);
+  const auto backwards = match_patch(slice, 1, 0, x + D, 16, 5, 0.9);
+  ASSERT_TRUE(backwards);
+  EXPECT_LT(norm(backwards->displacement + D), 0.12);
+  // Nothing to match in a uniform image, nor beyond it.
+  EXPECT_FALSE(match_patch(slice, 0, 2, x, 16, 5, 0.9));
+  EXPECT_FALSE(match_patch(slice, 0, 1, g.point(2, 2), 16, 5, 0.9));
 }
 
 TEST(CineExamination, ReadsTheSharedExaminationAsItsReadmeDescribes)

@@ -543,11 +543,39 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     // The tracked surfaces of every phase, for end-systole's overlays and
     // distances once it is known.
     std::vector<std::array<std::vector<Triangle>, 4>> tracked_surfaces;
-    const auto keep_surfaces = [&](int) { tracked_surfaces.push_back(all_surfaces()); };
-    const TrackedMotion tracked = track_motion(*deform, model, exam, pools.mixture,
-                                               options.track_iterations, timing.phase_ms,
-                                               observed_surfaces(config), reference_nodes, motion,
-                                               keep_surfaces);
+    // The base's mean height on the long axis (towards the base), mm.
+    const std::vector<std::int32_t> base = base_nodes(model);
+    const auto base_height = [&]
+    {
+      const auto x = model.mesh->geometry().x();
+      double sums[2] = {0, double(base.size())};
+      for (std::int32_t n : base)
+        sums[0] += dot(Vec3{x[3 * n], x[3 * n + 1], x[3 * n + 2]}, placement.long_axis);
+      MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm);
+      return sums[0] / sums[1] / units::mm;
+    };
+    std::vector<double> base_descent;
+    const double base_first = base_height();
+    const auto keep_surfaces = [&](int)
+    {
+      tracked_surfaces.push_back(all_surfaces());
+      base_descent.push_back(base_first - base_height());
+    };
+    std::optional<AnnulusTracking> annulus;
+    if (config.real("fit.annulus_patch_mm") > 0)
+      annulus.emplace(model, exam, AnnulusTrackingOptions::from_config(config));
+    const TrackedMotion tracked = track_motion(
+        *deform, model, exam, pools.mixture, options.track_iterations, timing.phase_ms,
+        observed_surfaces(config), reference_nodes, motion, annulus ? &*annulus : nullptr,
+        keep_surfaces);
+    summary["base_descent_mm"] = base_descent;
+    if (annulus)
+    {
+      std::vector<std::size_t> followed;
+      for (int phase = 0; phase < exam.phases(); ++phase)
+        followed.push_back(annulus->followed(phase));
+      summary["annulus_points"] = followed;
+    }
     motion.close();
     results.write_paraview_view("motion.xdmf", "motion_paraview.xdmf");
     results.write_text("observations.csv", tracked.observations.displacement_csv());

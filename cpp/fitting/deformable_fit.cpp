@@ -199,6 +199,22 @@ FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges,
                   ++pulls[d];
                   found[0] += 1, found[1] += std::abs(edge);
                 });
+  if (!_targets.empty())
+  {
+    std::vector<std::int32_t> dof_of_node(_model.mesh->geometry().x().size() / 3, -1);
+    for (std::size_t d = 0; d < _node_of_dof.size(); ++d)
+      dof_of_node[_node_of_dof[d]] = static_cast<std::int32_t>(d);
+    const auto u = _u->x()->array();
+    for (const PointTarget& p : _targets)
+    {
+      const std::int32_t d = dof_of_node[p.node];
+      Vec3 x;
+      for (int i = 0; i < 3; ++i)
+        x[i] = (_reference[3 * p.node + i] + u[3 * d + i]) / units::mm;
+      pull[d] = pull[d] + (p.force_kpa_per_mm * units::kpa) * (p.target - x);
+      ++pulls[d];
+    }
+  }
   for (std::size_t d = 0; d < pull.size(); ++d)
     for (int i = 0; i < 3 && pulls[d] > 0; ++i)
       force[3 * d + i] = pull[d][i] / pulls[d];

@@ -28,6 +28,14 @@ struct DeformableFitOptions
   static DeformableFitOptions from_config(const Config& config);
 };
 
+/// A surface node pulled towards a point (mm), besides its edges.
+struct PointTarget
+{
+  std::int32_t node;       ///< owned geometry node
+  Vec3 target;             ///< mm
+  double force_kpa_per_mm; ///< the pull per mm between the node and the point
+};
+
 /// One iteration's state: the surface nodes that found an edge and their
 /// mean distance to it.
 struct FitIteration
@@ -51,6 +59,10 @@ public:
   /// is a ComputationError. Collective.
   std::vector<FitIteration> fit(const CineExamination& exam, const IntensityMixture& classes,
                                 int phase, int iterations);
+
+  /// The points the nodes are pulled to in the next fits (replacing the
+  /// last ones).
+  void set_point_targets(std::vector<PointTarget> targets) { _targets = std::move(targets); }
 
   /// The mesh's nodes back at `positions` (earlier coordinates of the mesh
   /// geometry, as the placement left them), at rest there.
@@ -101,5 +113,6 @@ private:
   std::vector<double> _reference;      ///< node coordinates of the rest shape
   std::vector<double> _origin_volumes; ///< signed cell volumes of the first rest shape
   std::vector<std::int32_t> _node_of_dof; ///< geometry node of each (local) dof block
+  std::vector<PointTarget> _targets;
 };
 } // namespace heart

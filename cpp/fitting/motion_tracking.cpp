@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <iterator>
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 namespace heart
@@ -46,6 +47,7 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
                            const std::vector<double>& phase_ms,
                            const std::vector<HeartSurface>& observed,
                            std::span<const double> reference, dolfinx::io::XDMFFile& motion,
+                           const AnnulusTracking* annulus,
                            const std::function<void(int phase)>& at_phase)
 {
   auto x = model.mesh->geometry().x();
@@ -59,7 +61,11 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
   {
     const double t = phase_ms[phase];
     if (phase > 0)
+    {
+      if (annulus)
+        deform.set_point_targets(annulus->advance(model, phase));
       deform.fit(exam, classes, phase, iterations);
+    }
     const Volumes& v = tracked.volumes.emplace_back(measure_volumes(model));
     // The displacement from the first phase, at every node.
     deform.displacement_since(first, u);
@@ -85,11 +91,14 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
         tracked.observations.displacements.push_back(
             {t, {all[r], all[r + 1], all[r + 2]}, {all[r + 3], all[r + 4], all[r + 5]}});
     }
-    spdlog::info("phase {} ({:.0f} ms): LV cavity {:.1f} ml, RV cavity {:.1f} ml", phase, t,
-                 v.lv_cavity / units::ml, v.rv_cavity / units::ml);
+    spdlog::info("phase {} ({:.0f} ms): LV cavity {:.1f} ml, RV cavity {:.1f} ml{}", phase, t,
+                 v.lv_cavity / units::ml, v.rv_cavity / units::ml,
+                 annulus ? fmt::format(", {} base points followed", annulus->followed(phase))
+                         : std::string());
     if (at_phase)
       at_phase(phase);
   }
+  deform.set_point_targets({});
   std::copy(first.begin(), first.end(), x.begin());
   return tracked;
 }

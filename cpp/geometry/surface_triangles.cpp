@@ -38,17 +38,30 @@ std::vector<std::int32_t> surface_facets(const HeartModel& model, HeartSurface s
   return facets;
 }
 
-std::vector<std::int32_t> surface_nodes(const HeartModel& model, HeartSurface surface)
+namespace
 {
-  const auto& mesh = *model.mesh;
+/// The owned geometry nodes of the facets, sorted.
+std::vector<std::int32_t> owned_nodes(const mesh::Mesh& mesh, const std::vector<std::int32_t>& facets)
+{
   const std::int32_t owned = mesh.geometry().index_map()->size_local();
   std::vector<std::int32_t> nodes;
-  for (std::int32_t n : mesh::entities_to_geometry(mesh, 2, surface_facets(model, surface), false))
+  for (std::int32_t n : mesh::entities_to_geometry(mesh, 2, facets, false))
     if (n < owned)
       nodes.push_back(n);
   std::sort(nodes.begin(), nodes.end());
   nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
   return nodes;
+}
+} // namespace
+
+std::vector<std::int32_t> surface_nodes(const HeartModel& model, HeartSurface surface)
+{
+  return owned_nodes(*model.mesh, surface_facets(model, surface));
+}
+
+std::vector<std::int32_t> base_nodes(const HeartModel& model)
+{
+  return owned_nodes(*model.mesh, model.boundary->find(tags::base));
 }
 
 std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface surface)

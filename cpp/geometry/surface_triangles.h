@@ -17,6 +17,9 @@ std::vector<std::int32_t> surface_facets(const HeartModel& model, HeartSurface s
 /// The owned geometry nodes of `surface`, sorted.
 std::vector<std::int32_t> surface_nodes(const HeartModel& model, HeartSurface surface);
 
+/// The owned geometry nodes of the base, sorted.
+std::vector<std::int32_t> base_nodes(const HeartModel& model);
+
 /// The facets of `surface` in mm. Collective.
 std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface surface);
 

@@ -305,6 +305,27 @@ const std::vector<ConfigKey>& config_schema()
        "rounds of estimating each slice's in-plane shift (its breath-hold) from the fitted "
        "end-diastolic heart, correcting it and fitting again from the placement (0: none)",
        0.0, 50.0},
+      {"fit.annulus_patch_mm", 12.0, "mm",
+       "side of the image patch around each base node near a long-axis slice that is block-"
+       "matched from phase to phase, the base pulled to the matches, so that the tracking "
+       "follows the valve planes' descent along the walls (0: the base follows the edges only)",
+       0.0, {}},
+      {"fit.annulus_search_mm", 5.0, "mm",
+       "reach of the base's block matching from one phase to the next along each axis of the "
+       "slice",
+       0.0, {}, true},
+      {"fit.annulus_spread_mm", 15.0, "mm",
+       "each base node moves as the matched base points near it, with Gaussian weights of "
+       "this standard deviation of the distance",
+       0.0, {}, true},
+      {"fit.annulus_force_kpa_per_mm", 0.06, "kPa/mm",
+       "pull on each base node per mm from where the matched base points move it (twice the "
+       "edges' pull: the edges and the elastic wall's shortening hold the base back)",
+       0.0, {}, true},
+      {"fit.annulus_min_correlation", 0.6, "",
+       "a base point whose best match correlates less (normalised cross-correlation) is no "
+       "longer followed",
+       -1.0, 1.0},
       {"fit.edge_window_mm", 2.0, "mm",
        "an edge is the steepest change of intensity within this distance of where the "
        "intensity crosses the level between two tissue classes (0: that crossing)",
