@@ -91,6 +91,9 @@ DeformableFit::DeformableFit(HeartModel& model, const DeformableFitOptions& opti
 
   _origin_volumes = signed_volumes(*mesh, mesh->geometry().x());
   _node_of_dof = p1_dof_nodes(*_V);
+  _dof_of_node.assign(mesh->geometry().x().size() / 3, -1);
+  for (std::size_t d = 0; d < _node_of_dof.size(); ++d)
+    _dof_of_node[_node_of_dof[d]] = static_cast<std::int32_t>(d);
   rereference();
 }
 
@@ -201,13 +204,10 @@ FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges,
                 });
   if (!_targets.empty())
   {
-    std::vector<std::int32_t> dof_of_node(_model.mesh->geometry().x().size() / 3, -1);
-    for (std::size_t d = 0; d < _node_of_dof.size(); ++d)
-      dof_of_node[_node_of_dof[d]] = static_cast<std::int32_t>(d);
     const auto u = _u->x()->array();
     for (const PointTarget& p : _targets)
     {
-      const std::int32_t d = dof_of_node[p.node];
+      const std::int32_t d = _dof_of_node[p.node];
       Vec3 x;
       for (int i = 0; i < 3; ++i)
         x[i] = (_reference[3 * p.node + i] + u[3 * d + i]) / units::mm;

@@ -113,6 +113,7 @@ private:
   std::vector<double> _reference;      ///< node coordinates of the rest shape
   std::vector<double> _origin_volumes; ///< signed cell volumes of the first rest shape
   std::vector<std::int32_t> _node_of_dof; ///< geometry node of each (local) dof block
+  std::vector<std::int32_t> _dof_of_node; ///< its inverse, for the point targets
   std::vector<PointTarget> _targets;
 };
 } // namespace heart

@@ -1,4 +1,5 @@
 #include "imaging/patch_tracking.h"
+#include "imaging/bilinear.h"
 
 #include <cmath>
 
@@ -6,19 +7,6 @@ namespace heart
 {
 namespace
 {
-/// The bilinear intensity of a phase at continuous pixel (i, j); nullopt
-/// outside the pixel centres.
-std::optional<double> bilinear(const CineSlice& slice, int phase, double i, double j)
-{
-  const auto& size = slice.geometry.size;
-  const int i0 = static_cast<int>(std::floor(i)), j0 = static_cast<int>(std::floor(j));
-  if (i0 < 0 || j0 < 0 || i0 + 1 >= size[0] || j0 + 1 >= size[1])
-    return std::nullopt;
-  const double s = i - i0, t = j - j0;
-  return (1 - t) * ((1 - s) * slice.value(phase, i0, j0) + s * slice.value(phase, i0 + 1, j0))
-         + t * ((1 - s) * slice.value(phase, i0, j0 + 1) + s * slice.value(phase, i0 + 1, j0 + 1));
-}
-
 /// The patch's intensities, centred on pixel (i, j), row by row; empty if it
 /// leaves the image.
 std::vector<double> patch(const CineSlice& slice, int phase, double i, double j, int half)
@@ -28,7 +16,7 @@ std::vector<double> patch(const CineSlice& slice, int phase, double i, double j,
   for (int b = -half; b <= half; ++b)
     for (int a = -half; a <= half; ++a)
     {
-      const auto v = bilinear(slice, phase, i + a, j + b);
+      const auto v = bilinear(slice.frames[phase], slice.geometry.size, i + a, j + b);
       if (!v)
         return {};
       values.push_back(*v);

@@ -1,4 +1,5 @@
 #include "imaging/slice_edges.h"
+#include "imaging/bilinear.h"
 #include "imaging/itk_images.h"
 
 #include <itkSmoothingRecursiveGaussianImageFilter.h>
@@ -26,13 +27,7 @@ SliceEdges::SliceEdges(const CineSlice& slice, int phase, double sigma_mm)
 std::optional<double> SliceEdges::intensity(const Vec3& x) const
 {
   const auto p = _geometry.pixel(x);
-  const int i = static_cast<int>(std::floor(p[0])), j = static_cast<int>(std::floor(p[1]));
-  if (i < 0 || j < 0 || i + 1 >= _geometry.size[0] || j + 1 >= _geometry.size[1])
-    return std::nullopt;
-  const double s = p[0] - i, t = p[1] - j;
-  const auto at = [this](int a, int b) { return double(_smoothed[a + b * _geometry.size[0]]); };
-  return (1 - t) * ((1 - s) * at(i, j) + s * at(i + 1, j))
-         + t * ((1 - s) * at(i, j + 1) + s * at(i + 1, j + 1));
+  return bilinear(_smoothed, _geometry.size, p[0], p[1]);
 }
 
 std::optional<double> SliceEdges::crossing(const Vec3& x, const Vec3& direction, double reach_mm,
