@@ -28,7 +28,9 @@ find_library(GMSH_LIBRARY gmsh REQUIRED)
 # UFL forms -> C kernels with FFCx, at build time. Debian's FFCx lives in the
 # system interpreter, which may not be the python3 first on PATH. Forms with a
 # displacement degree (a line "DEGREE = 1") are compiled once per degree, as
-# NAME_p1 and NAME_p2. forms/material_points.py is a module the forms import.
+# NAME_p1 and NAME_p2, and those with a formulation (a line FORMULATION =
+# "displacement") also as Taylor-Hood, NAME_th, and as stabilised P1/P1,
+# NAME_ps. forms/material_points.py is a module the forms import.
 set(FFCX_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter with FFCx")
 set(FORMS laplace deformable_model)
 set(DEGREE_FORMS cavity_volume fibres mechanics)
@@ -43,13 +45,26 @@ foreach(form ${DEGREE_FORMS})
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
                ${CMAKE_SOURCE_DIR}/forms/${form}.py)
   file(READ ${CMAKE_SOURCE_DIR}/forms/${form}.py text)
-  foreach(degree 1 2)
+  # A variant: its suffix, displacement degree and formulation.
+  set(variants "p1 1 displacement" "p2 2 displacement")
+  string(FIND "${text}" "FORMULATION = \"displacement\"" mixed)
+  if(NOT mixed EQUAL -1)
+    list(APPEND variants "th 2 taylor-hood" "ps 1 p1p1-stabilised")
+  endif()
+  foreach(variant_spec ${variants})
+    separate_arguments(variant_spec)
+    list(GET variant_spec 0 variant_name)
+    list(GET variant_spec 1 degree)
+    list(GET variant_spec 2 formulation)
     string(REPLACE "DEGREE = 1" "DEGREE = ${degree}" variant "${text}")
+    string(REPLACE "FORMULATION = \"displacement\"" "FORMULATION = \"${formulation}\""
+           variant "${variant}")
     # Written through a copy that changes only with its content, so that a
     # CMake run does not make FFCx and the kernels' compile run again.
-    file(WRITE ${FORM_DIR}/${form}_p${degree}.py.in "${variant}")
-    configure_file(${FORM_DIR}/${form}_p${degree}.py.in ${FORM_DIR}/${form}_p${degree}.py COPYONLY)
-    list(APPEND FORM_FILES ${FORM_DIR}/${form}_p${degree}.py)
+    file(WRITE ${FORM_DIR}/${form}_${variant_name}.py.in "${variant}")
+    configure_file(${FORM_DIR}/${form}_${variant_name}.py.in ${FORM_DIR}/${form}_${variant_name}.py
+                   COPYONLY)
+    list(APPEND FORM_FILES ${FORM_DIR}/${form}_${variant_name}.py)
   endforeach()
 endforeach()
 set(FORM_SOURCES)

@@ -18,14 +18,31 @@
 # The fibres, the active tension and the active law's state are fields of
 # the material points (material_points.py: the points of the stress rule).
 #
-# The build compiles this file once per displacement degree (DEGREE = 1, 2).
+# Near-incompressibility has three formulations (FORMULATION):
+# "displacement", u alone with the penalty kappa/2 (J - 1)^2 in the energy;
+# and two with a pressure p of degree 1 in the perturbed Lagrangian
+# W + p (J - 1) - p^2 / (2 kappa), where the stress gains p J F^-T and the
+# constraint (J - 1) - p / kappa = 0 joins the residual, tested by q:
+# "taylor-hood", u of degree 2 (inf-sup stable), and "p1p1-stabilised", u of
+# degree 1, made stable by the Brezzi-Pitkaranta term
+# - beta h^2 / mu int grad p . grad q in the constraint (h the cell's
+# diameter, mu the law's shear modulus, pressure_stabilisation = beta / mu).
+# With compressibility = 1/kappa = 0 the wall is incompressible, J = 1
+# weakly. For homogeneous strain all three give the same stress
+# (p = kappa (J - 1), grad p = 0), but the mixed ones do not lock.
+#
+# The build compiles this file once per displacement degree (DEGREE = 1, 2)
+# and once for each mixed formulation (Taylor-Hood with DEGREE = 2,
+# p1p1-stabilised with DEGREE = 1), whose forms are the quasi-static ones.
 import material_points
-from ufl import (Coefficient, Constant, as_vector, FacetNormal,
-                 FunctionSpace, Identity, Mesh, TestFunction, TrialFunction,
-                 VectorElement, conditional, derivative, det, diff, ds, dx,
-                 exp, grad, gt, inner, inv, outer, tetrahedron, tr, variable)
+from ufl import (CellDiameter, Coefficient, Constant, as_vector, FacetNormal, FiniteElement,
+                 FunctionSpace, Identity, Mesh, MixedElement, TestFunction,
+                 TestFunctions, TrialFunction, VectorElement, conditional,
+                 derivative, det, diff, ds, dx, exp, grad, gt, inner, inv,
+                 outer, split, tetrahedron, tr, variable)
 
 DEGREE = 1
+FORMULATION = "displacement"
 # Quadrature degrees: the stress terms at the material points (every integral
 # that reads a field of the material points must use their rule); mass,
 # spring and facet terms are products of two fields of the displacement's
@@ -38,8 +55,24 @@ V = FunctionSpace(domain, VectorElement("Lagrange", tetrahedron, DEGREE))
 Qp = FunctionSpace(domain, material_points.element(DEGREE))
 Qp_vector = FunctionSpace(domain, material_points.element(DEGREE, 3))
 
-u = Coefficient(V)
-v = TestFunction(V)
+MIXED = FORMULATION != "displacement"
+if MIXED:
+    W_mixed = FunctionSpace(domain, MixedElement([
+        VectorElement("Lagrange", tetrahedron, DEGREE), FiniteElement("Lagrange", tetrahedron, 1)]))
+    w = Coefficient(W_mixed)  # (u, p)
+    u, p = split(w)
+    v, q = TestFunctions(W_mixed)
+    dw = TrialFunction(W_mixed)
+    compressibility = Constant(domain)  # 1/kappa
+    pressure_stabilisation = Constant(domain)  # beta / mu (1/Pa)
+    # The constraint's rows are volumes (m^3): scaled to forces (by mu per
+    # mm), so that Newton's stopping test on the residual's norm sees them.
+    constraint_scale = Constant(domain)
+    # J is of degree 3 (DEGREE - 1) in a cell, q and p of degree 1.
+    CONSTRAINT_QUADRATURE = max(3 * (DEGREE - 1) + 1, 2)
+else:
+    u = Coefficient(V)
+    v = TestFunction(V)
 du = TrialFunction(V)
 f0 = Coefficient(Qp_vector)
 s0 = Coefficient(Qp_vector)
@@ -90,9 +123,16 @@ def holzapfel_ogden():
             + a_fs / (2 * b_fs) * (exp(b_fs * I8fs**2) - 1))
 
 
-def first_piola(W):
-    W = W + kappa / 2 * (J - 1)**2
-    return diff(W, F) + F * (active_tension * outer(f0, f0))
+def volumetric():
+    """The energy that holds the volume: the penalty, or the pressure's
+    work on J - 1 (p is not a function of F)."""
+    if MIXED:
+        return p * (J - 1)
+    return kappa / 2 * (J - 1)**2
+
+
+def first_piola(W, fibre_stress=active_tension):
+    return diff(W + volumetric(), F) + F * (fibre_stress * outer(f0, f0))
 
 
 def base_stiffness(in_plane, normal):
@@ -106,12 +146,18 @@ def residual(P):
     N = FacetNormal(domain)
     metadata = {"quadrature_degree": QUADRATURE}
     follower = J * inv(F).T * N
-    return (inner(P, grad(v)) * dx(metadata={"quadrature_degree": STRESS_QUADRATURE})
+    R = (inner(P, grad(v)) * dx(metadata={"quadrature_degree": STRESS_QUADRATURE})
             + lv_pressure * inner(follower, v) * ds(LV_ENDOCARDIUM, metadata=metadata)
             + rv_pressure * inner(follower, v) * ds(RV_ENDOCARDIUM, metadata=metadata)
             + epi_spring * inner(u, v) * ds(EPICARDIUM, metadata=metadata)
             + inner(base_stiffness(base_spring, base_normal_spring) * u, v)
             * ds(BASE, metadata=metadata))
+    if MIXED:
+        h = CellDiameter(domain)
+        R += constraint_scale * (((J - 1) - compressibility * p) * q
+                                 - pressure_stabilisation * h**2 * inner(grad(p), grad(q))) * dx(
+                                     metadata={"quadrature_degree": CONSTRAINT_QUADRATURE})
+    return R
 
 
 # Bestel-Clement-Sorine active law in a Hill-Maxwell arrangement (paper
@@ -187,8 +233,7 @@ def motion_residual():
 
 
 def dynamic_residual(W, fibre_stress=sigma_1D):
-    P = diff(W + kappa / 2 * (J - 1)**2, F) + F * (fibre_stress * outer(f0, f0))
-    return residual(P) + viscous_residual() + motion_residual()
+    return residual(first_piola(W, fibre_stress)) + viscous_residual() + motion_residual()
 
 
 def pressure_load(tag):
@@ -255,28 +300,37 @@ P_holzapfel_ogden = first_piola(holzapfel_ogden())
 R_mooney_rivlin = residual(P_mooney_rivlin)
 R_guccione = residual(P_guccione)
 R_holzapfel_ogden = residual(P_holzapfel_ogden)
-J_mooney_rivlin = derivative(R_mooney_rivlin, u, du)
-J_guccione = derivative(R_guccione, u, du)
-J_holzapfel_ogden = derivative(R_holzapfel_ogden, u, du)
-
-Rdyn_mooney_rivlin = dynamic_residual(mooney_rivlin())
-Rdyn_guccione = dynamic_residual(guccione())
-Rdyn_holzapfel_ogden = dynamic_residual(holzapfel_ogden())
-Jdyn_mooney_rivlin = derivative(Rdyn_mooney_rivlin, u, du)
-Jdyn_guccione = derivative(Rdyn_guccione, u, du)
-Jdyn_holzapfel_ogden = derivative(Rdyn_holzapfel_ogden, u, du)
-
-energy_mooney_rivlin = mechanical_energy(mooney_rivlin())
-energy_guccione = mechanical_energy(guccione())
-energy_holzapfel_ogden = mechanical_energy(holzapfel_ogden())
-
-forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
-         R_holzapfel_ogden, J_holzapfel_ogden,
-         Rdyn_mooney_rivlin, Jdyn_mooney_rivlin, Rdyn_guccione, Jdyn_guccione,
-         Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, Rdyn_du_prev_viscous, Rdyn_du_prev_motion,
-         Rdyn_dv_prev, Rdyn_dsigma, point_volumes, lv_pressure_load, rv_pressure_load,
-         energy_mooney_rivlin, energy_guccione, energy_holzapfel_ogden]
 points = material_points.points(DEGREE)
-expressions = [(P_mooney_rivlin, points), (P_guccione, points),
-               (P_holzapfel_ogden, points), (law_update, points),
-               (fibre_strain, points), (law_partials, points)]
+if MIXED:
+    J_mooney_rivlin = derivative(R_mooney_rivlin, w, dw)
+    J_guccione = derivative(R_guccione, w, dw)
+    J_holzapfel_ogden = derivative(R_holzapfel_ogden, w, dw)
+    forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
+             R_holzapfel_ogden, J_holzapfel_ogden]
+    expressions = [(P_mooney_rivlin, points), (P_guccione, points),
+                   (P_holzapfel_ogden, points)]
+else:
+    J_mooney_rivlin = derivative(R_mooney_rivlin, u, du)
+    J_guccione = derivative(R_guccione, u, du)
+    J_holzapfel_ogden = derivative(R_holzapfel_ogden, u, du)
+
+    Rdyn_mooney_rivlin = dynamic_residual(mooney_rivlin())
+    Rdyn_guccione = dynamic_residual(guccione())
+    Rdyn_holzapfel_ogden = dynamic_residual(holzapfel_ogden())
+    Jdyn_mooney_rivlin = derivative(Rdyn_mooney_rivlin, u, du)
+    Jdyn_guccione = derivative(Rdyn_guccione, u, du)
+    Jdyn_holzapfel_ogden = derivative(Rdyn_holzapfel_ogden, u, du)
+
+    energy_mooney_rivlin = mechanical_energy(mooney_rivlin())
+    energy_guccione = mechanical_energy(guccione())
+    energy_holzapfel_ogden = mechanical_energy(holzapfel_ogden())
+
+    forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
+             R_holzapfel_ogden, J_holzapfel_ogden,
+             Rdyn_mooney_rivlin, Jdyn_mooney_rivlin, Rdyn_guccione, Jdyn_guccione,
+             Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, Rdyn_du_prev_viscous, Rdyn_du_prev_motion,
+             Rdyn_dv_prev, Rdyn_dsigma, point_volumes, lv_pressure_load, rv_pressure_load,
+             energy_mooney_rivlin, energy_guccione, energy_holzapfel_ogden]
+    expressions = [(P_mooney_rivlin, points), (P_guccione, points),
+                   (P_holzapfel_ogden, points), (law_update, points),
+                   (fibre_strain, points), (law_partials, points)]

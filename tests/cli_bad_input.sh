@@ -49,6 +49,15 @@ expect_error negative_base_normal_damping 2 "boundary.base_normal_damping_kpa_s_
   --set boundary.base_normal_damping_kpa_s_per_mm=-0.1
 expect_error unknown_base_condition 2 "fixed, sliding, robin" simulate --set boundary.base=clamped
 expect_error negative_constant 2 "material.c1_kpa" inflate --set material.c1_kpa=-1
+expect_error unknown_formulation 2 "displacement, taylor-hood" inflate --set mechanics.formulation=mini
+expect_error taylor_hood_of_degree_1 2 "needs mechanics.degree = 2" inflate \
+  --set mechanics.formulation=taylor-hood
+expect_error incompressible_without_pressure 2 "needs a pressure unknown" inflate \
+  --set material.incompressible=true
+expect_error taylor_hood_with_gamg 2 "solves the displacement formulation only" inflate \
+  --set mechanics.formulation=taylor-hood --set mechanics.degree=2 --set solver.linear=gamg
+expect_error taylor_hood_beat 2 "heart inflate so far" simulate --set geometry.kind=lv \
+  --set mesh.size_mm=9 --set mechanics.formulation=taylor-hood --set mechanics.degree=2
 expect_error non_finite_pressure 2 "'load.lv_pressure_kpa' is nan; it must be a finite number" \
   inflate --set load.lv_pressure_kpa=nan
 expect_error non_finite_constant 2 "'material.c1_kpa' is inf; it must be a finite number" \

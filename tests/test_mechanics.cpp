@@ -11,9 +11,12 @@
 #include <dolfinx/fem/utils.h>
 #include <dolfinx/la/petsc.h>
 #include <dolfinx/mesh/generation.h>
+#include <dolfinx/mesh/utils.h>
 #include <functional>
 #include <gtest/gtest.h>
 #include <numeric>
+#include <xtensor/xmath.hpp>
+#include <xtensor/xview.hpp>
 
 using namespace heart;
 using namespace dolfinx;
@@ -106,38 +109,33 @@ Diagonal closed_form_stress(const std::string& law, const std::map<std::string, 
   return P;
 }
 
-/// Solves the cube with u = (F - I) X imposed on its whole boundary and
-/// returns max |P_h - P| / |P| over the cells.
-double homogeneous_stress_error(const std::string& law, const Diagonal& stretch, double tension,
-                                bool per_segment = false)
+/// Mechanics parameters of a law, formulation and degree.
+MechanicsParameters parameters_of(const std::string& law, const std::string& formulation,
+                                  int degree)
 {
-  const HeartModel cube = unit_cube();
   MechanicsParameters parameters = MechanicsParameters::from_config(Config());
   parameters.law = law;
-  MechanicsProblem problem(cube, parameters);
-  auto g = std::make_shared<fem::Function<double>>(std::const_pointer_cast<fem::FunctionSpace>(problem.space()));
-  g->interpolate([stretch](auto&& x) -> xt::xarray<double>
-                 {
-                   xt::xarray<double> v = xt::zeros<double>({std::size_t(3), x.shape(1)});
-                   for (std::size_t i = 0; i < x.shape(1); ++i)
-                     for (int k = 0; k < 3; ++k)
-                       v(k, i) = (stretch[k] - 1) * x(k, i);
-                   return v;
-                 });
-  const auto facets = mesh::exterior_facet_indices(cube.mesh->topology());
-  auto bc = std::make_shared<const fem::DirichletBC<double>>(
-      g, fem::locate_dofs_topological(*problem.space(), 2, facets));
-  problem.set_bcs({bc});
-  bc->set(problem.u->x()->mutable_array());
-  Loads loads = {0, 0, tension};
-  if (per_segment) // the same tension, given for segment 1 (the cube's)
-    loads = {0, 0, 0, std::vector<double>(18, 0.0)}, loads.segment_tension[0] = tension;
-  apply_loads(problem, loads, 1);
-  // Tolerances near round-off: the figure checked is the stress itself.
-  NewtonSolver newton(problem, NewtonSettings{"mumps", 1e-15, 1e-9, 50});
-  newton.solve(); // may stop at round-off short of rtol
+  parameters.formulation = formulation;
+  parameters.degree = degree;
+  return parameters;
+}
 
-  const Diagonal P = closed_form_stress(law, parameters.constants, stretch, tension);
+/// The displacement degree of a formulation (displacement: P1).
+int degree_of(const std::string& formulation)
+{
+  return formulation == "taylor-hood" ? 2 : 1;
+}
+
+/// The displacement part of the problem's solution space.
+std::shared_ptr<const fem::FunctionSpace> displacement_part(const MechanicsProblem& problem)
+{
+  return problem.mixed() ? problem.solution_space()->sub({0}) : problem.solution_space();
+}
+
+/// max |P_h - P| / |P| over the cells, P = diag(expected).
+double stress_error(const MechanicsProblem& problem, const Diagonal& expected)
+{
+  const Diagonal& P = expected;
   const double scale = std::sqrt(P[0] * P[0] + P[1] * P[1] + P[2] * P[2]);
   const auto Ph = problem.first_piola_stress();
   const auto values = Ph->x()->array();
@@ -149,6 +147,54 @@ double homogeneous_stress_error(const std::string& law, const Diagonal& stretch,
   return max_over_ranks(worst);
 }
 
+/// u = fraction (F - I) X for F = diag(stretch).
+std::function<xt::xarray<double>(const xt::xtensor<double, 2>&)>
+homogeneous(const Diagonal& stretch, double fraction)
+{
+  return [stretch, fraction](const xt::xtensor<double, 2>& x) -> xt::xarray<double>
+  {
+    xt::xarray<double> v = xt::zeros<double>({std::size_t(3), x.shape(1)});
+    for (std::size_t i = 0; i < x.shape(1); ++i)
+      for (int k = 0; k < 3; ++k)
+        v(k, i) = fraction * (stretch[k] - 1) * x(k, i);
+    return v;
+  };
+}
+
+/// Solves the cube with u = (F - I) X imposed on its whole boundary and
+/// returns max |P_h - P| / |P| over the cells.
+double homogeneous_stress_error(const MechanicsParameters& parameters, const Diagonal& stretch,
+                                double tension, bool per_segment = false)
+{
+  const HeartModel cube = unit_cube();
+  MechanicsProblem problem(cube, parameters);
+  auto g = std::make_shared<fem::Function<double>>(problem.space());
+  g->interpolate(homogeneous(stretch, 1));
+  const auto facets = mesh::exterior_facet_indices(cube.mesh->topology());
+  const auto W = displacement_part(problem);
+  auto bc = std::make_shared<const fem::DirichletBC<double>>(
+      g, fem::locate_dofs_topological({*W, *problem.space()}, 2, facets), W);
+  problem.set_bcs({bc});
+  // Newton starts inside from 90 % of the field: P2's mid-edge nodes left
+  // farther behind the stretched boundary (at zero, or half-way) invert the
+  // cells next to it.
+  if (problem.mixed())
+    problem.solution->sub(0).interpolate(homogeneous(stretch, 0.9));
+  else
+    problem.u->interpolate(homogeneous(stretch, 0.9));
+  bc->set(problem.solution->x()->mutable_array());
+  Loads loads = {0, 0, tension};
+  if (per_segment) // the same tension, given for segment 1 (the cube's)
+    loads = {0, 0, 0, std::vector<double>(18, 0.0)}, loads.segment_tension[0] = tension;
+  apply_loads(problem, loads, 1);
+  // Tolerances near round-off: the figure checked is the stress itself.
+  NewtonSolver newton(problem, NewtonSettings{"mumps", 1e-15, 1e-9, 50});
+  newton.solve(); // may stop at round-off short of rtol
+
+  return stress_error(problem,
+                      closed_form_stress(parameters.law, parameters.constants, stretch, tension));
+}
+
 HeartModel coarse_lv(double size_mm, double endo_deg = 70, double epi_deg = -70)
 {
   Config c;
@@ -158,26 +204,92 @@ HeartModel coarse_lv(double size_mm, double endo_deg = 70, double epi_deg = -70)
 }
 } // namespace
 
-class HomogeneousCube : public ::testing::TestWithParam<std::string>
+class HomogeneousCube
+    : public ::testing::TestWithParam<std::tuple<std::string, std::tuple<std::string, int>>>
 {
 };
 
+// The mixed formulations with the penalty: p = kappa (J - 1) is in their
+// pressure space for a homogeneous strain, and the stabilisation vanishes
+// with grad p, so the stress is the displacement formulation's.
 TEST_P(HomogeneousCube, StressMatchesTheClosedForm)
 {
+  const auto [law, discretisation] = GetParam();
+  const auto [formulation, degree] = discretisation;
+  const MechanicsParameters parameters = parameters_of(law, formulation, degree);
   const double l = 1.1;
-  EXPECT_LT(homogeneous_stress_error(GetParam(), {l, 1 / std::sqrt(l), 1 / std::sqrt(l)}, 0), 1e-8)
+  EXPECT_LT(homogeneous_stress_error(parameters, {l, 1 / std::sqrt(l), 1 / std::sqrt(l)}, 0), 1e-8)
       << "uniaxial";
-  EXPECT_LT(homogeneous_stress_error(GetParam(), {l, l, 1 / (l * l)}, 0), 1e-8) << "equibiaxial";
+  EXPECT_LT(homogeneous_stress_error(parameters, {l, l, 1 / (l * l)}, 0), 1e-8) << "equibiaxial";
   // Not isochoric: the volumetric penalty and the active tension too.
-  EXPECT_LT(homogeneous_stress_error(GetParam(), {1.05, 1.02, 0.99}, 20 * kpa), 1e-8) << "triaxial";
-  EXPECT_LT(homogeneous_stress_error(GetParam(), {1.05, 1.02, 0.99}, 20 * kpa, true), 1e-8)
+  EXPECT_LT(homogeneous_stress_error(parameters, {1.05, 1.02, 0.99}, 20 * kpa), 1e-8)
+      << "triaxial";
+  EXPECT_LT(homogeneous_stress_error(parameters, {1.05, 1.02, 0.99}, 20 * kpa, true), 1e-8)
       << "triaxial, tension given per segment";
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryLaw, HomogeneousCube,
-                         ::testing::Values("mooney-rivlin", "guccione", "holzapfel-ogden"));
+INSTANTIATE_TEST_SUITE_P(
+    EveryLawAndFormulation, HomogeneousCube,
+    ::testing::Combine(::testing::Values("mooney-rivlin", "guccione", "holzapfel-ogden"),
+                       ::testing::Values(std::tuple{"displacement", 1},
+                                         std::tuple{"displacement", 2},
+                                         std::tuple{"taylor-hood", 2},
+                                         std::tuple{"p1p1-stabilised", 1})));
 
-class JacobianTaylorTest : public ::testing::TestWithParam<std::tuple<std::string, bool>>
+class IncompressibleCube : public ::testing::TestWithParam<std::tuple<std::string, std::string>>
+{
+};
+
+// The incompressible mixed cube stretched along its fibres by l, on
+// symmetry planes (u_x = 0 at x = 0, u_y at y = 0, u_z at z = 0) with
+// u_x = l - 1 at x = 1 and the other faces free: J = 1 makes the lateral
+// stretch 1/sqrt(l), and the free faces' zero traction fixes the pressure,
+// P_22 = P_dev,22 + p / l_2 = 0, so P_11 = P_dev,11 - l_2 P_dev,22 / l, with
+// P_dev the law's own stress (the closed forms above, without the penalty).
+TEST_P(IncompressibleCube, UniaxialStretchIsTheClosedForm)
+{
+  const auto [law, formulation] = GetParam();
+  const double l = 1.1, lateral = 1 / std::sqrt(l);
+  const HeartModel cube = unit_cube();
+  MechanicsParameters parameters = parameters_of(law, formulation, degree_of(formulation));
+  parameters.incompressible = true;
+  MechanicsProblem problem(cube, parameters);
+  const auto W = displacement_part(problem);
+  const auto held = [&](int k, double at, double value)
+  {
+    const auto facets = mesh::locate_entities_boundary(
+        *cube.mesh, 2,
+        [k, at](const xt::xtensor<double, 2>& x) -> xt::xtensor<bool, 1>
+        { return xt::abs(xt::row(x, k) - at) < 1e-12; });
+    auto Wk = W->sub({k});
+    return std::make_shared<const fem::DirichletBC<double>>(
+        value, fem::locate_dofs_topological(*Wk, 2, facets), Wk);
+  };
+  problem.set_bcs({held(0, 0, 0), held(1, 0, 0), held(2, 0, 0), held(0, 1, l - 1)});
+  // From 90 % of the solution (in one step from rest the soft exponential
+  // laws invert cells); the pressure starts at zero.
+  problem.solution->sub(0).interpolate(homogeneous({l, lateral, lateral}, 0.9));
+  const NewtonReport report
+      = NewtonSolver(problem, NewtonSettings{"mumps", 1e-14, 1e-10, 50}).solve();
+  ASSERT_TRUE(report.converged) << report.reason;
+
+  const auto corner = value_at_node(*problem.u, {1, 1, 1});
+  EXPECT_NEAR(corner[0], l - 1, 1e-10);
+  EXPECT_NEAR(corner[1], lateral - 1, 1e-10) << "J = 1";
+  EXPECT_NEAR(corner[2], lateral - 1, 1e-10) << "J = 1";
+  std::map<std::string, double> deviatoric = parameters.constants;
+  deviatoric["kappa"] = 0;
+  const Diagonal P = closed_form_stress(law, deviatoric, {l, lateral, lateral}, 0);
+  EXPECT_LT(stress_error(problem, {P[0] - lateral * P[1] / l, 0, 0}), 1e-8);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryLawAndMixedFormulation, IncompressibleCube,
+                         ::testing::Combine(::testing::Values("mooney-rivlin", "guccione",
+                                                              "holzapfel-ogden"),
+                                            ::testing::Values("taylor-hood", "p1p1-stabilised")));
+
+class JacobianTaylorTest
+    : public ::testing::TestWithParam<std::tuple<std::string, bool, std::string>>
 {
 };
 
@@ -186,10 +298,9 @@ class JacobianTaylorTest : public ::testing::TestWithParam<std::tuple<std::strin
 // time step) the active fibre stress included.
 TEST_P(JacobianTaylorTest, RemainderIsSecondOrder)
 {
-  const auto [law, dynamic] = GetParam();
+  const auto [law, dynamic, formulation] = GetParam();
   const HeartModel m = coarse_lv(9);
-  MechanicsParameters parameters = MechanicsParameters::from_config(Config());
-  parameters.law = law;
+  MechanicsParameters parameters = parameters_of(law, formulation, degree_of(formulation));
   parameters.constants["epi_spring"] = 1e5;
   parameters.constants["epi_damping"] = 1e3;
   const auto smooth = [](double a, double b, double c)
@@ -226,13 +337,30 @@ TEST_P(JacobianTaylorTest, RemainderIsSecondOrder)
   // A 10 % dilatation with a ripple of a few percent: large strains, and
   // every fibre and sheet in tension, away from the tension-only switch of
   // Holzapfel-Ogden where the residual is only once differentiable.
-  problem.u->interpolate(smooth(0.001, 0.0001, 0.1));
-  fem::Function<double> direction(std::const_pointer_cast<fem::FunctionSpace>(problem.space()));
-  direction.interpolate(smooth(-0.01, 0.003, 0.02));
+  // Taylor-Hood's pressure (Pa) varies too.
+  const auto pressure = [](double a, double b)
+  {
+    return [=](auto&& x) -> xt::xarray<double>
+    { return a + b * xt::row(x, 0) * xt::row(x, 1) * 1e4; };
+  };
+  fem::Function<double> direction(problem.solution_space());
+  if (problem.mixed())
+  {
+    problem.solution->sub(0).interpolate(smooth(0.001, 0.0001, 0.1));
+    problem.solution->sub(1).interpolate(pressure(-2 * kpa, 0.5 * kpa));
+    direction.sub(0).interpolate(smooth(-0.01, 0.003, 0.02));
+    direction.sub(1).interpolate(pressure(3 * kpa, -1 * kpa));
+  }
+  else
+  {
+    problem.u->interpolate(smooth(0.001, 0.0001, 0.1));
+    direction.interpolate(smooth(-0.01, 0.003, 0.02));
+  }
 
-  const auto& V = *problem.space();
-  la::Vector<double> r0(V.dofmap()->index_map, 3), r(V.dofmap()->index_map, 3),
-      jd(V.dofmap()->index_map, 3);
+  const auto& V = *problem.solution_space();
+  const int bs = V.dofmap()->index_map_bs();
+  la::Vector<double> r0(V.dofmap()->index_map, bs), r(V.dofmap()->index_map, bs),
+      jd(V.dofmap()->index_map, bs);
   problem.residual(r0);
   la::petsc::Matrix A(problem.create_matrix("aij"), false);
   problem.jacobian(A.mat());
@@ -240,11 +368,12 @@ TEST_P(JacobianTaylorTest, RemainderIsSecondOrder)
   la::petsc::Vector jd_petsc(la::petsc::create_vector_wrap(jd), false);
   MatMult(A.mat(), d_petsc.vec(), jd_petsc.vec());
 
-  const std::vector<double> u0(problem.u->x()->array().begin(), problem.u->x()->array().end());
+  const auto solution = problem.solution->x();
+  const std::vector<double> u0(solution->array().begin(), solution->array().end());
   std::vector<double> remainder;
   for (double eps : {1e-3, 5e-4, 2.5e-4})
   {
-    auto u = problem.u->x()->mutable_array();
+    auto u = solution->mutable_array();
     const auto d = direction.x()->array();
     for (std::size_t i = 0; i < u.size(); ++i)
       u[i] = u0[i] + eps * d[i];
@@ -255,15 +384,21 @@ TEST_P(JacobianTaylorTest, RemainderIsSecondOrder)
     remainder.push_back(la::norm(r));
   }
   for (std::size_t k = 1; k < remainder.size(); ++k)
-    EXPECT_NEAR(std::log2(remainder[k - 1] / remainder[k]), 2.0, 0.1) << law << " " << dynamic;
+    EXPECT_NEAR(std::log2(remainder[k - 1] / remainder[k]), 2.0, 0.1)
+        << law << " " << dynamic << " " << formulation;
 }
 
 // Quasi-static, and a time step of the beat (inertia, viscosity, damping and
-// the BCS fibre stress).
+// the BCS fibre stress); the mixed formulations quasi-static.
 INSTANTIATE_TEST_SUITE_P(EveryLaw, JacobianTaylorTest,
                          ::testing::Combine(::testing::Values("mooney-rivlin", "guccione",
                                                               "holzapfel-ogden"),
-                                            ::testing::Bool()));
+                                            ::testing::Bool(), ::testing::Values("displacement")));
+INSTANTIATE_TEST_SUITE_P(Mixed, JacobianTaylorTest,
+                         ::testing::Combine(::testing::Values("mooney-rivlin", "guccione",
+                                                              "holzapfel-ogden"),
+                                            ::testing::Values(false),
+                                            ::testing::Values("taylor-hood", "p1p1-stabilised")));
 
 TEST(LvInflation, PressureVolumeCurveIsMonotoneSmoothAndStartsAtTheAnalyticVolume)
 {
@@ -367,6 +502,44 @@ TEST(LvInflation, GamgAndMumpsAgree)
     volume[k] = measure_volumes(m, problem.u).lv_cavity;
   }
   EXPECT_NEAR(volume[1] / volume[0], 1, 1e-8);
+}
+
+// A Guccione LV with kappa = 1e4 C: P2 with the penalty inverts elements
+// within the ten load steps of 2 kPa unless its increments are halved (27
+// times on the command line at this size); the mixed formulations do not
+// need to halve them. Incompressible, the wall keeps its volume exactly:
+// the constraint tested by q = 1 (grad q = 0) is int J = int 1. With the
+// penalty it changes by int p / kappa, a wall pressure of a few kPa over
+// kappa = 8.8 MPa.
+TEST(LvInflation, MixedFormulationsInflateANearlyIncompressibleGuccioneWallWithoutHalving)
+{
+  const HeartModel m = coarse_lv(9);
+  const auto wall_volume_change = [&](const std::string& formulation, int degree,
+                                      bool incompressible)
+  {
+    MechanicsParameters parameters = parameters_of("guccione", formulation, degree);
+    parameters.incompressible = incompressible;
+    parameters.constants["kappa"] = 1e4 * parameters.constants.at("guccione_C");
+    MechanicsProblem problem(m, parameters);
+    problem.set_bcs(base_condition(problem, "sliding"));
+    NewtonSolver newton(problem, NewtonSettings{});
+    const double v0 = measure_volumes(m, problem.u).myocardium;
+    ramp_loads(problem, newton, {2 * kpa, 0, 0}, 10, 1.0, [](const ConvergedStep&) {});
+    return measure_volumes(m, problem.u).myocardium / v0 - 1;
+  };
+  EXPECT_THROW(wall_volume_change("displacement", 2, false), ComputationError);
+  for (const std::string formulation : {"taylor-hood", "p1p1-stabilised"})
+  {
+    const double penalty = wall_volume_change(formulation, degree_of(formulation), false),
+                 incompressible = wall_volume_change(formulation, degree_of(formulation), true);
+    int rank;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    if (rank == 0)
+      std::printf("%s: wall volume change, penalty %.3e, incompressible %.3e\n",
+                  formulation.c_str(), penalty, incompressible);
+    EXPECT_LT(std::abs(penalty), 1e-3) << formulation;
+    EXPECT_LT(std::abs(incompressible), 1e-10) << formulation;
+  }
 }
 
 namespace

@@ -36,9 +36,12 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
   MechanicsProblem problem(model, parameters);
   problem.set_bcs(base_condition(problem, config.string("boundary.base")));
   NewtonSolver newton(problem, settings);
-  const std::int64_t dofs = problem.space()->dofmap()->index_map->size_global() * 3;
-  spdlog::info("inflating: {} law, P{}, {} dofs, base {}", parameters.law, parameters.degree, dofs,
-               config.string("boundary.base"));
+  const auto& dofmap = *problem.solution_space()->dofmap();
+  const std::int64_t dofs = dofmap.index_map->size_global() * dofmap.index_map_bs();
+  spdlog::info("inflating: {} law, {}, {} dofs, base {}", parameters.law,
+               problem.mixed() ? std::string("Taylor-Hood P2/P1")
+                               : fmt::format("P{}", parameters.degree),
+               dofs, config.string("boundary.base"));
 
   // Output: displacement frames on P1 (XDMF needs the mesh's own degree).
   fem::Function<double> u_out(p1_vector_space(model.mesh));
@@ -99,6 +102,7 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
   nlohmann::json summary = {
       {"law", parameters.law},
       {"degree", parameters.degree},
+      {"formulation", parameters.formulation},
       {"dofs", dofs},
       {"steps", steps},
       {"apex",

@@ -68,6 +68,18 @@ const std::vector<ConfigKey>& config_schema()
       // Trans R Soc A 367 (2009), table 1.
       {"mechanics.degree", std::int64_t(1), "",
        "polynomial degree of the displacement (1 or 2)", 1.0, 2.0},
+      {"mechanics.formulation", std::string("displacement"), "",
+       "the unknowns: 'displacement' (u alone, the volume held by the "
+       "penalty kappa/2 (J - 1)^2; P1 locks), or u and a pressure of degree "
+       "1, which do not lock: 'taylor-hood' (u of degree 2; needs "
+       "mechanics.degree = 2) or 'p1p1-stabilised' (u of degree 1, "
+       "Brezzi-Pitkaranta stabilised); the mixed ones for heart inflate only "
+       "so far",
+       {}, {}, false, {"displacement", "taylor-hood", "p1p1-stabilised"}},
+      {"mechanics.pressure_stabilisation", 0.1, "",
+       "p1p1-stabilised: beta of the pressure stabilisation - beta h^2 / mu "
+       "int grad p . grad q (h the cell diameter, mu the law's shear modulus)",
+       0.0, {}, true},
       {"material.law", std::string("mooney-rivlin"), "", "passive law", {}, {},
        false, {"mooney-rivlin", "guccione", "holzapfel-ogden"}},
       {"material.c1_kpa", 5.0, "kPa", "Mooney-Rivlin c1 (I1bar - 3)", 0.0, {}},
@@ -88,6 +100,10 @@ const std::vector<ConfigKey>& config_schema()
       {"material.kappa_kpa", 1000.0, "kPa",
        "bulk modulus of the volumetric penalty kappa/2 (J - 1)^2", 0.0, {},
        true},
+      {"material.incompressible", false, "",
+       "with a pressure unknown (mechanics.formulation): J = 1 exactly (the "
+       "pressure a Lagrange multiplier) instead of the penalty of "
+       "material.kappa_kpa"},
       {"active.tension_kpa", 0.0, "kPa",
        "uniform active fibre tension T_a (second Piola-Kirchhoff T_a f0 x f0)",
        0.0, {}},

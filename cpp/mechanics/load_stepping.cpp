@@ -24,7 +24,8 @@ void ramp_loads(MechanicsProblem& problem, NewtonSolver& newton, const Loads& lo
 {
   const double nominal = 1.0 / steps;
   double s = 0, ds = nominal;
-  std::vector<double> start(problem.u->x()->array().begin(), problem.u->x()->array().end());
+  const auto solution = problem.solution->x();
+  std::vector<double> start(solution->array().begin(), solution->array().end());
   while (s < 1 - 1e-12)
   {
     ds = std::min(ds, 1 - s);
@@ -33,14 +34,14 @@ void ramp_loads(MechanicsProblem& problem, NewtonSolver& newton, const Loads& lo
     if (report.converged)
     {
       s += ds;
-      std::copy(problem.u->x()->array().begin(), problem.u->x()->array().end(), start.begin());
+      std::copy(solution->array().begin(), solution->array().end(), start.begin());
       on_step({s, {s * loads.lv_pressure, s * loads.rv_pressure, s * loads.active_tension},
                report.iterations});
       ds = nominal;
       continue;
     }
     // Back to the last converged state, with half the increment.
-    std::copy(start.begin(), start.end(), problem.u->x()->mutable_array().begin());
+    std::copy(start.begin(), start.end(), solution->mutable_array().begin());
     if (ds / 2 < min_step_fraction * nominal)
       throw ComputationError(fmt::format(
           "Newton did not converge at load factor {:.4g} (LV {:.4g} kPa, RV {:.4g} kPa, "

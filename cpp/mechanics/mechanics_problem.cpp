@@ -1,4 +1,5 @@
 #include "mechanics/mechanics_problem.h"
+#include "io/errors.h"
 #include "io/units.h"
 #include "geometry/boundary_tags.h"
 #include "mechanics/active_law.h"
@@ -10,6 +11,8 @@
 #include <fmt/format.h>
 #include <mechanics_p1.h>
 #include <mechanics_p2.h>
+#include <mechanics_ps.h>
+#include <mechanics_th.h>
 
 namespace heart
 {
@@ -17,35 +20,73 @@ using namespace dolfinx;
 
 namespace
 {
-/// The generated forms of one degree and law.
+/// The generated forms of one variant (p1, p2, th: Taylor-Hood, ps:
+/// stabilised P1/P1) and law; the mixed ones have no forms of the beat
+/// (null).
 struct GeneratedForms
 {
-  ufcx_form *R, *J, *Rdyn, *Jdyn, *energy;
+  ufcx_form *R, *J;
   ufcx_expression* P;
   ufcx_function_space* (*space)(const char*);
+  ufcx_form *Rdyn = nullptr, *Jdyn = nullptr, *energy = nullptr;
 };
 
+#define QUASI_STATIC_FORMS(p, law)                                                         \
+  form_mechanics_##p##_R_##law, form_mechanics_##p##_J_##law,                              \
+      expression_mechanics_##p##_P_##law, functionspace_form_mechanics_##p##_R_##law
 #define GENERATED_FORMS(p, law)                                                            \
   GeneratedForms                                                                           \
   {                                                                                        \
-    form_mechanics_##p##_R_##law, form_mechanics_##p##_J_##law,                            \
-        form_mechanics_##p##_Rdyn_##law, form_mechanics_##p##_Jdyn_##law,                  \
-        form_mechanics_##p##_energy_##law, expression_mechanics_##p##_P_##law,             \
-        functionspace_form_mechanics_##p##_R_##law                                         \
+    QUASI_STATIC_FORMS(p, law), form_mechanics_##p##_Rdyn_##law,                           \
+        form_mechanics_##p##_Jdyn_##law, form_mechanics_##p##_energy_##law                 \
   }
 
-GeneratedForms generated(int degree, const std::string& law)
+GeneratedForms generated(const std::string& variant, const std::string& law)
 {
-  const std::map<std::pair<int, std::string>, GeneratedForms> forms = {
-      {{1, "mooney-rivlin"}, GENERATED_FORMS(p1, mooney_rivlin)},
-      {{1, "guccione"}, GENERATED_FORMS(p1, guccione)},
-      {{1, "holzapfel-ogden"}, GENERATED_FORMS(p1, holzapfel_ogden)},
-      {{2, "mooney-rivlin"}, GENERATED_FORMS(p2, mooney_rivlin)},
-      {{2, "guccione"}, GENERATED_FORMS(p2, guccione)},
-      {{2, "holzapfel-ogden"}, GENERATED_FORMS(p2, holzapfel_ogden)}};
-  return forms.at({degree, law});
+  const std::map<std::pair<std::string, std::string>, GeneratedForms> forms = {
+      {{"p1", "mooney-rivlin"}, GENERATED_FORMS(p1, mooney_rivlin)},
+      {{"p1", "guccione"}, GENERATED_FORMS(p1, guccione)},
+      {{"p1", "holzapfel-ogden"}, GENERATED_FORMS(p1, holzapfel_ogden)},
+      {{"p2", "mooney-rivlin"}, GENERATED_FORMS(p2, mooney_rivlin)},
+      {{"p2", "guccione"}, GENERATED_FORMS(p2, guccione)},
+      {{"p2", "holzapfel-ogden"}, GENERATED_FORMS(p2, holzapfel_ogden)},
+      {{"th", "mooney-rivlin"}, GeneratedForms{QUASI_STATIC_FORMS(th, mooney_rivlin)}},
+      {{"th", "guccione"}, GeneratedForms{QUASI_STATIC_FORMS(th, guccione)}},
+      {{"th", "holzapfel-ogden"}, GeneratedForms{QUASI_STATIC_FORMS(th, holzapfel_ogden)}},
+      {{"ps", "mooney-rivlin"}, GeneratedForms{QUASI_STATIC_FORMS(ps, mooney_rivlin)}},
+      {{"ps", "guccione"}, GeneratedForms{QUASI_STATIC_FORMS(ps, guccione)}},
+      {{"ps", "holzapfel-ogden"}, GeneratedForms{QUASI_STATIC_FORMS(ps, holzapfel_ogden)}}};
+  return forms.at({variant, law});
 }
 #undef GENERATED_FORMS
+#undef QUASI_STATIC_FORMS
+
+/// The variant of the forms: a mixed formulation, or the displacement's
+/// degree.
+std::string variant(const std::string& formulation, int degree)
+{
+  if (formulation == "taylor-hood")
+    return "th";
+  if (formulation == "p1p1-stabilised")
+    return "ps";
+  return fmt::format("p{}", degree);
+}
+
+/// The displacement degree of a mixed formulation.
+const std::map<std::string, int> mixed_degree = {{"taylor-hood", 2}, {"p1p1-stabilised", 1}};
+
+/// The law's shear modulus at rest (Pa), which scales the pressure
+/// stabilisation: 2 (c1 + c2) for Mooney-Rivlin; C b_t / 2 for Guccione (its
+/// transverse shear: W = C/2 Q near rest); a for Holzapfel-Ogden (its
+/// isotropic part is neo-Hookean near rest).
+double shear_modulus(const std::string& law, const std::map<std::string, double>& k)
+{
+  if (law == "mooney-rivlin")
+    return 2 * (k.at("c1") + k.at("c2"));
+  if (law == "guccione")
+    return k.at("guccione_C") * k.at("bt") / 2;
+  return k.at("a");
+}
 } // namespace
 
 MechanicsParameters MechanicsParameters::from_config(const Config& c)
@@ -53,6 +94,9 @@ MechanicsParameters MechanicsParameters::from_config(const Config& c)
   MechanicsParameters p;
   p.degree = c.integer("mechanics.degree");
   p.law = c.string("material.law");
+  p.formulation = c.string("mechanics.formulation");
+  p.incompressible = c.boolean("material.incompressible");
+  p.pressure_stabilisation = c.real("mechanics.pressure_stabilisation");
   using units::kpa;
   constexpr double per_mm = 1 / units::mm;
   const std::pair<const char*, const char*> kpa_keys[] = {
@@ -89,11 +133,40 @@ MechanicsParameters MechanicsParameters::from_config(const Config& c)
 
 MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParameters& p,
                                    const DynamicTerms* dynamic)
-    : _model(model), _degree(p.degree), _law(p.law)
+    : _model(model), _degree(p.degree), _law(p.law), _variant(variant(p.formulation, p.degree))
 {
-  const GeneratedForms g = generated(p.degree, p.law);
-  _V = displacement_space(model, p.degree);
-  u = std::make_shared<fem::Function<double>>(_V);
+  const bool with_pressure = mixed_degree.count(p.formulation) > 0;
+  if (with_pressure and p.degree != mixed_degree.at(p.formulation))
+    throw InputError(fmt::format("mechanics.formulation = \"{}\" needs mechanics.degree = {} "
+                                 "(it is {})",
+                                 p.formulation, mixed_degree.at(p.formulation), p.degree));
+  if (with_pressure and dynamic)
+    throw InputError(fmt::format("mechanics.formulation = \"{}\" is for heart inflate so far: "
+                                 "the beat and the estimation need \"displacement\"",
+                                 p.formulation));
+  if (p.incompressible and !with_pressure)
+    throw InputError("material.incompressible = true needs a pressure unknown: set "
+                     "mechanics.formulation = \"taylor-hood\" or \"p1p1-stabilised\" (the "
+                     "displacement formulation holds the volume by the penalty "
+                     "material.kappa_kpa)");
+  const GeneratedForms g = generated(_variant, p.law);
+  if (with_pressure)
+  {
+    auto W = std::make_shared<fem::FunctionSpace>(
+        fem::create_functionspace(g.space, "w", model.mesh));
+    auto [V, entries] = W->sub({0})->collapse();
+    _W = W;
+    _V = std::make_shared<const fem::FunctionSpace>(std::move(V));
+    _displacement_entries = std::move(entries);
+    solution = std::make_shared<fem::Function<double>>(_W);
+    solution->name = "displacement and pressure";
+    u = std::make_shared<fem::Function<double>>(_V);
+  }
+  else
+  {
+    _W = _V = displacement_space(model, p.degree);
+    solution = u = std::make_shared<fem::Function<double>>(_V);
+  }
   u->name = "displacement";
   // The beat's law lives at the points of this degree with their fibres.
   if (dynamic)
@@ -115,8 +188,22 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
     _constants[load] = std::make_shared<fem::Constant<double>>(0.0);
   _constants["base_normal"] = std::make_shared<fem::Constant<double>>(
       std::vector<double>(model.base_normal.begin(), model.base_normal.end()));
+  if (with_pressure)
+  {
+    _constants["compressibility"] = std::make_shared<fem::Constant<double>>(
+        p.incompressible ? 0.0 : 1 / p.constants.at("kappa"));
+    const double mu = shear_modulus(p.law, p.constants);
+    // Taylor-Hood is stable without.
+    _constants["pressure_stabilisation"] = std::make_shared<fem::Constant<double>>(
+        p.formulation == "p1p1-stabilised" ? p.pressure_stabilisation / mu : 0.0);
+    _constants["constraint_scale"] = std::make_shared<fem::Constant<double>>(mu / units::mm);
+  }
 
-  _coefficients = {{"u", u}, {"f0", _fibres.f0}, {"s0", _fibres.s0}, {"n0", _fibres.n0},
+  _coefficients = {{"u", u},
+                   {"w", solution},
+                   {"f0", _fibres.f0},
+                   {"s0", _fibres.s0},
+                   {"n0", _fibres.n0},
                    {"active_tension", active_tension}};
   if (dynamic)
   {
@@ -127,8 +214,18 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
                           {"ec_rate_prev", a.ec_rate}});
     _constants.insert(a.constants().begin(), a.constants().end());
   }
-  _R = bind(dynamic ? *g.Rdyn : *g.R, {_V});
-  _J = bind(dynamic ? *g.Jdyn : *g.J, {_V, _V});
+  _R = bind(dynamic ? *g.Rdyn : *g.R, {_W});
+  _J = bind(dynamic ? *g.Jdyn : *g.J, {_W, _W});
+}
+
+void MechanicsProblem::displacement_changed()
+{
+  if (!mixed())
+    return;
+  const auto w = solution->x()->array();
+  auto d = u->x()->mutable_array();
+  for (std::size_t i = 0; i < _displacement_entries.size(); ++i)
+    d[i] = w[_displacement_entries[i]];
 }
 
 std::shared_ptr<fem::Form<double>>
@@ -166,12 +263,12 @@ void MechanicsProblem::residual(la::Vector<double>& b) const
   b.set(0);
   fem::assemble_vector(b.mutable_array(), *_R);
   b.scatter_rev(std::plus<double>());
-  fem::set_bc<double>(b.mutable_array(), _bcs, u->x()->array(), -1.0);
+  fem::set_bc<double>(b.mutable_array(), _bcs, solution->x()->array(), -1.0);
 }
 
 Mat MechanicsProblem::create_matrix(const std::string& type) const
 {
-  return fem::petsc::create_matrix(*_J, type);
+  return fem::petsc::create_matrix(*_J, mixed() ? "aij" : type);
 }
 
 void MechanicsProblem::jacobian(Mat A) const
@@ -180,29 +277,28 @@ void MechanicsProblem::jacobian(Mat A) const
   fem::assemble_matrix(la::petsc::Matrix::set_block_fn(A, ADD_VALUES), *_J, _bcs);
   MatAssemblyBegin(A, MAT_FLUSH_ASSEMBLY);
   MatAssemblyEnd(A, MAT_FLUSH_ASSEMBLY);
-  fem::set_diagonal<double>(la::petsc::Matrix::set_fn(A, INSERT_VALUES), *_V, _bcs);
+  fem::set_diagonal<double>(la::petsc::Matrix::set_fn(A, INSERT_VALUES), *_W, _bcs);
   MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY);
   MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY);
 }
 
 std::shared_ptr<fem::Function<double>> MechanicsProblem::first_piola_stress() const
 {
-  const GeneratedForms g = generated(_degree, _law);
-  const std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
-      = {{"u", u}, {"f0", _fibres.f0}, {"s0", _fibres.s0}, {"n0", _fibres.n0},
-         {"active_tension", active_tension}};
+  const GeneratedForms g = generated(_variant, _law);
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
                                                                                _constants.end());
   auto P = std::make_shared<fem::Function<double>>(dg0_space(_model.mesh, 9));
-  _points->cell_means(_points->evaluate(fem::create_expression<double>(*g.P, w, c, _model.mesh)),
-                      *P);
+  _points->cell_means(
+      _points->evaluate(fem::create_expression<double>(*g.P, _coefficients, c, _model.mesh)), *P);
   return P;
 }
 
 double MechanicsProblem::mechanical_energy(std::shared_ptr<const fem::Function<double>> displacement,
                                            std::shared_ptr<const fem::Function<double>> velocity) const
 {
-  const GeneratedForms g = generated(_degree, _law);
+  const GeneratedForms g = generated(_variant, _law);
+  if (!g.energy)
+    throw std::logic_error("no energy form for a mixed formulation");
   const std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
       = {{"u", displacement}, {"v_state", velocity}, {"f0", _fibres.f0}, {"s0", _fibres.s0},
          {"n0", _fibres.n0}};
@@ -221,7 +317,8 @@ std::shared_ptr<fem::FunctionSpace> displacement_space(const HeartModel& model, 
 {
   // Every law of a degree has the same space.
   return std::make_shared<fem::FunctionSpace>(
-      fem::create_functionspace(generated(degree, "mooney-rivlin").space, "u", model.mesh));
+      fem::create_functionspace(generated(variant("displacement", degree), "mooney-rivlin").space,
+                                "u", model.mesh));
 }
 
 std::vector<std::shared_ptr<const fem::DirichletBC<double>>>
@@ -229,10 +326,17 @@ base_condition(const MechanicsProblem& problem, const std::string& kind)
 {
   const HeartModel& model = problem.model();
   const std::vector<std::int32_t> base = model.boundary->find(tags::base);
-  auto V = problem.space();
+  // One condition per held component of the displacement, which is the
+  // solution or, for Taylor-Hood, its first part.
+  const auto W = problem.solution_space();
+  const auto held = [&](int k)
+  {
+    auto Wk = problem.mixed() ? W->sub({0})->sub({k}) : W->sub({k});
+    return std::make_shared<const fem::DirichletBC<double>>(
+        0.0, fem::locate_dofs_topological(*Wk, 2, base), Wk);
+  };
   if (kind == "fixed")
-    return {std::make_shared<const fem::DirichletBC<double>>(
-        std::vector<double>{0, 0, 0}, fem::locate_dofs_topological(*V, 2, base), V)};
+    return {held(0), held(1), held(2)};
   if (kind == "robin")
     return {};
   // Sliding holds the z component of the base dofs: a condition on u . n
@@ -243,8 +347,6 @@ base_condition(const MechanicsProblem& problem, const std::string& kind)
         "boundary.base = \"sliding\" holds the base along z, but this mesh's base normal is "
         "({:.4f}, {:.4f}, {:.4f}): use boundary.base = \"robin\" (springs in all directions)",
         n[0], n[1], n[2]));
-  auto Vz = V->sub({2});
-  return {std::make_shared<const fem::DirichletBC<double>>(
-      0.0, fem::locate_dofs_topological(*Vz, 2, base), Vz)};
+  return {held(2)};
 }
 } // namespace heart

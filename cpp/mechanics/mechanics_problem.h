@@ -17,11 +17,18 @@
 
 namespace heart
 {
-/// Material, degree and springs: what fixes the forms.
+/// Material, degree, formulation and springs: what fixes the forms.
 struct MechanicsParameters
 {
   int degree = 1;
   std::string law = "mooney-rivlin";
+  /// "displacement", or with a pressure of degree 1 "taylor-hood" (degree 2)
+  /// or "p1p1-stabilised" (degree 1).
+  std::string formulation = "displacement";
+  /// With a pressure: J = 1 exactly instead of the penalty kappa.
+  bool incompressible = false;
+  /// p1p1-stabilised: beta of the term beta h^2 / mu int grad p . grad q.
+  double pressure_stabilisation = 0;
   /// Constants of forms/mechanics.py by name, SI (Pa, Pa/m).
   std::map<std::string, double> constants;
 
@@ -42,16 +49,26 @@ struct DynamicTerms
 class MechanicsProblem
 {
 public:
-  /// Quasi-static (no `dynamic`) or one backward-Euler step of the beat.
+  /// Quasi-static (no `dynamic`) or one backward-Euler step of the beat
+  /// (the displacement formulation only).
   MechanicsProblem(const HeartModel& model, const MechanicsParameters& parameters,
                    const DynamicTerms* dynamic = nullptr);
 
   const HeartModel& model() const { return _model; }
+  /// The displacement's space.
   std::shared_ptr<const dolfinx::fem::FunctionSpace> space() const { return _V; }
   int degree() const { return _degree; }
+  bool mixed() const { return _W != _V; }
 
-  /// The unknown displacement (m).
+  /// The unknowns Newton solves for: the displacement, or for a mixed
+  /// formulation the displacement and the pressure (Pa) in one function.
+  std::shared_ptr<dolfinx::fem::Function<double>> solution;
+  std::shared_ptr<const dolfinx::fem::FunctionSpace> solution_space() const { return _W; }
+  /// The displacement (m): `solution` itself, or for a mixed formulation its
+  /// part, copied out by displacement_changed().
   std::shared_ptr<dolfinx::fem::Function<double>> u;
+  /// Brings u up to date with `solution` (nothing to do without a pressure).
+  void displacement_changed();
   /// Active fibre tension per material point (Pa).
   std::shared_ptr<dolfinx::fem::Function<double>> active_tension;
 
@@ -68,9 +85,9 @@ public:
     return _bcs;
   }
 
-  /// R(u), with the rows of the Dirichlet dofs set to u - g.
+  /// R(solution), with the rows of the Dirichlet dofs set to u - g.
   void residual(dolfinx::la::Vector<double>& b) const;
-  /// dR/du, with identity rows and columns at the Dirichlet dofs.
+  /// dR/d(solution), with identity rows and columns at the Dirichlet dofs.
   void jacobian(Mat A) const;
   /// A generated form of forms/mechanics.py on `spaces` (test, then trial),
   /// bound to the problem's coefficients, constants and facet tags.
@@ -78,7 +95,8 @@ public:
   bind(const ufcx_form& form,
        const std::vector<std::shared_ptr<const dolfinx::fem::FunctionSpace>>& spaces) const;
   /// A matrix for the Jacobian: "baij" (3 x 3 blocks, the fastest to
-  /// assemble and factorise) or "aij" (what GAMG in PETSc 3.18 needs).
+  /// assemble and factorise; aij for a mixed formulation, whose unknowns
+  /// come in no blocks) or "aij" (what GAMG in PETSc 3.18 needs).
   Mat create_matrix(const std::string& type) const;
 
   /// Stored elastic energy (passive law, penalty, springs) of `displacement`
@@ -94,8 +112,10 @@ public:
 private:
   const HeartModel& _model;
   int _degree;
-  std::string _law;
-  std::shared_ptr<dolfinx::fem::FunctionSpace> _V;
+  std::string _law, _variant;
+  std::shared_ptr<const dolfinx::fem::FunctionSpace> _V, _W;
+  /// Mixed: the displacement's entries of `solution`, in u's order.
+  std::vector<std::int32_t> _displacement_entries;
   std::shared_ptr<const MaterialPoints> _points;
   PointFibres _fibres;
   std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>> _constants;
@@ -108,7 +128,8 @@ private:
 std::shared_ptr<dolfinx::fem::FunctionSpace> displacement_space(const HeartModel& model,
                                                                 int degree);
 
-/// The Dirichlet conditions of [boundary] base: "fixed" (all components),
+/// The Dirichlet conditions on the displacement part of the problem's
+/// solution, of [boundary] base: "fixed" (all components),
 /// "sliding" (the component along the base normal, which must be z) or
 /// "robin" (none: the base springs hold it).
 std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<double>>>

@@ -92,6 +92,11 @@ NewtonSolver::NewtonSolver(MechanicsProblem& problem, const NewtonSettings& sett
     : _problem(problem), _settings(settings), _A(problem.create_matrix(settings.linear == "mumps" ? "baij" : "aij"), false),
       _ksp(problem.space()->mesh()->comm())
 {
+  if (settings.linear != "mumps" and problem.mixed())
+    throw InputError(fmt::format("solver.linear = \"{}\" solves the displacement formulation "
+                                 "only: use \"mumps\" with mechanics.formulation = "
+                                 "\"taylor-hood\"",
+                                 settings.linear));
   // Configured on the KSP itself, not in PETSc's global options database, so
   // that solvers of different kinds do not see each other's settings.
   KSP ksp = _ksp.ksp();
@@ -123,12 +128,19 @@ NewtonSolver::~NewtonSolver()
 
 NewtonReport NewtonSolver::solve()
 {
-  const auto& V = *_problem.space();
+  const NewtonReport report = iterate();
+  _problem.displacement_changed();
+  return report;
+}
+
+NewtonReport NewtonSolver::iterate()
+{
+  const auto& V = *_problem.solution_space();
   la::Vector<double> b(V.dofmap()->index_map, V.dofmap()->index_map_bs());
   la::Vector<double> du(V.dofmap()->index_map, V.dofmap()->index_map_bs());
   la::petsc::Vector b_petsc(la::petsc::create_vector_wrap(b), false);
   la::petsc::Vector du_petsc(la::petsc::create_vector_wrap(du), false);
-  auto u = _problem.u->x()->mutable_array();
+  auto u = _problem.solution->x()->mutable_array();
 
   _problem.residual(b);
   double r0 = la::norm(b), r = r0;

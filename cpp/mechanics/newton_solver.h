@@ -40,10 +40,13 @@ public:
   NewtonSolver(const NewtonSolver&) = delete;
   NewtonSolver& operator=(const NewtonSolver&) = delete;
 
-  /// Solves R(u) = 0 from the current u. On failure u holds the last iterate.
+  /// Solves R(solution) = 0 from the current solution (u brought up to
+  /// date). On failure it holds the last iterate.
   NewtonReport solve();
 
 private:
+  NewtonReport iterate();
+
   MechanicsProblem& _problem;
   NewtonSettings _settings;
   dolfinx::la::petsc::Matrix _A;
