@@ -54,8 +54,6 @@ expect_error taylor_hood_of_degree_1 2 "needs mechanics.degree = 2" inflate \
   --set mechanics.formulation=taylor-hood
 expect_error incompressible_without_pressure 2 "needs a pressure unknown" inflate \
   --set material.incompressible=true
-expect_error taylor_hood_with_gamg 2 "solves the displacement formulation only" inflate \
-  --set mechanics.formulation=taylor-hood --set mechanics.degree=2 --set solver.linear=gamg
 expect_error taylor_hood_beat 2 "heart inflate so far" simulate --set geometry.kind=lv \
   --set mesh.size_mm=9 --set mechanics.formulation=taylor-hood --set mechanics.degree=2
 expect_error non_finite_pressure 2 "'load.lv_pressure_kpa' is nan; it must be a finite number" \

@@ -504,6 +504,31 @@ TEST(LvInflation, GamgAndMumpsAgree)
   EXPECT_NEAR(volume[1] / volume[0], 1, 1e-8);
 }
 
+// With a pressure unknown the displacement block carries no volumetric
+// stiffness, an elasticity operator GAMG handles: GMRES with the block
+// preconditioner reaches MUMPS's inflated state at the default kappa =
+// 1000 kPa, where GAMG on the displacement formulation does not converge.
+TEST(LvInflation, BlockPreconditionedGmresAndMumpsAgreeForTheMixedFormulations)
+{
+  const HeartModel m = coarse_lv(6);
+  for (const std::string formulation : {"p1p1-stabilised", "taylor-hood"})
+  {
+    double volume[2];
+    for (int k = 0; k < 2; ++k)
+    {
+      MechanicsProblem problem(m, parameters_of("mooney-rivlin", formulation,
+                                                degree_of(formulation)));
+      problem.set_bcs(base_condition(problem, "fixed"));
+      NewtonSettings settings;
+      settings.linear = k == 0 ? "mumps" : "gamg";
+      NewtonSolver newton(problem, settings);
+      ramp_loads(problem, newton, {2 * kpa, 0, 5 * kpa}, 4, 1.0 / 64, [](const ConvergedStep&) {});
+      volume[k] = measure_volumes(m, problem.u).lv_cavity;
+    }
+    EXPECT_NEAR(volume[1] / volume[0], 1, 1e-8) << formulation;
+  }
+}
+
 // A Guccione LV with kappa = 1e4 C: P2 with the penalty inverts elements
 // within the ten load steps of 2 kPa unless its increments are halved (27
 // times on the command line at this size); the mixed formulations do not

@@ -207,8 +207,11 @@ const std::vector<ConfigKey>& config_schema()
        "Robin springs on the epicardium (pericardium)", 0.0, {}},
       {"solver.linear", std::string("mumps"), "",
        "linear solver of Newton: 'mumps' (direct LU) or 'gamg' (GMRES with "
-       "algebraic multigrid and the rigid-body near-null space; it converges for a "
-       "compressible wall only: at the default kappa GMRES stalls on P1's near-incompressibility)",
+       "algebraic multigrid and the rigid-body near-null space; for the displacement "
+       "formulation it converges for a compressible wall only, at the default kappa GMRES "
+       "stalls on its near-incompressibility; for a mixed formulation a Schur-complement "
+       "block preconditioner with the multigrid on the displacement block, which converges "
+       "at any kappa)",
        {}, {}, false, {"mumps", "gamg"}},
       {"solver.rtol", 1e-10, "", "Newton: residual norm relative to the first",
        0.0, 1.0, true},

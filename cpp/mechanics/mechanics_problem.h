@@ -69,6 +69,8 @@ public:
   std::shared_ptr<dolfinx::fem::Function<double>> u;
   /// Brings u up to date with `solution` (nothing to do without a pressure).
   void displacement_changed();
+  /// Mixed: the entry of `solution` of each of u's (local, unrolled).
+  const std::vector<std::int32_t>& displacement_entries() const { return _displacement_entries; }
   /// Active fibre tension per material point (Pa).
   std::shared_ptr<dolfinx::fem::Function<double>> active_tension;
 

@@ -1,7 +1,9 @@
 #include "mechanics/newton_solver.h"
 #include "io/errors.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <dolfinx/common/IndexMap.h>
 #include <fmt/format.h>
 #include <petscksp.h>
@@ -12,48 +14,145 @@ using namespace dolfinx;
 
 namespace
 {
-/// The six rigid-body modes of a vector P1/P2 space, for GAMG.
-MatNullSpace rigid_body_modes(const fem::FunctionSpace& V)
+/// The six rigid-body modes for GAMG, on `rows` owned rows: row k is the
+/// displacement component component[k] of the node at point[k].
+MatNullSpace rigid_body_modes(MPI_Comm comm, const std::vector<std::array<double, 3>>& point,
+                              const std::vector<int>& component)
 {
-  const auto map = V.dofmap()->index_map;
-  const int bs = V.dofmap()->index_map_bs();
-  const std::int32_t n = map->size_local();
-  const std::vector<double> x = V.tabulate_dof_coordinates(false);
-  std::vector<la::Vector<double>> modes;
-  for (int k = 0; k < 6; ++k)
-    modes.emplace_back(map, bs);
-  for (std::int32_t i = 0; i < n; ++i)
+  const PetscInt rows = point.size();
+  std::vector<Vec> modes(6);
+  for (Vec& m : modes)
+    VecCreateMPI(comm, rows, PETSC_DETERMINE, &m);
+  PetscInt first;
+  VecGetOwnershipRange(modes[0], &first, nullptr);
+  for (PetscInt k = 0; k < rows; ++k)
   {
-    const double* p = &x[3 * i];
-    for (int d = 0; d < 3; ++d)
-      modes[d].mutable_array()[bs * i + d] = 1;
-    // Rotations about x, y, z.
-    modes[3].mutable_array()[bs * i + 1] = -p[2];
-    modes[3].mutable_array()[bs * i + 2] = p[1];
-    modes[4].mutable_array()[bs * i + 0] = p[2];
-    modes[4].mutable_array()[bs * i + 2] = -p[0];
-    modes[5].mutable_array()[bs * i + 0] = -p[1];
-    modes[5].mutable_array()[bs * i + 1] = p[0];
+    const auto& p = point[k];
+    const int d = component[k];
+    // Translations, then rotations about x, y, z: row j is e_j x p.
+    const double rotation[3][3] = {{0, -p[2], p[1]}, {p[2], 0, -p[0]}, {-p[1], p[0], 0}};
+    const PetscInt row = first + k;
+    for (int j = 0; j < 3; ++j)
+    {
+      VecSetValue(modes[j], row, j == d ? 1.0 : 0.0, INSERT_VALUES);
+      VecSetValue(modes[3 + j], row, rotation[j][d], INSERT_VALUES);
+    }
   }
   // PETSc wants an orthonormal basis.
-  std::vector<Vec> vecs;
-  for (auto& m : modes)
-    vecs.push_back(la::petsc::create_vector_wrap(m));
-  for (std::size_t k = 0; k < vecs.size(); ++k)
+  for (std::size_t k = 0; k < modes.size(); ++k)
   {
+    VecAssemblyBegin(modes[k]);
+    VecAssemblyEnd(modes[k]);
     for (std::size_t j = 0; j < k; ++j)
     {
-      PetscScalar d;
-      VecDot(vecs[k], vecs[j], &d);
-      VecAXPY(vecs[k], -d, vecs[j]);
+      PetscScalar dot;
+      VecDot(modes[k], modes[j], &dot);
+      VecAXPY(modes[k], -dot, modes[j]);
     }
-    VecNormalize(vecs[k], nullptr);
+    VecNormalize(modes[k], nullptr);
   }
   MatNullSpace space;
-  MatNullSpaceCreate(map->comm(), PETSC_FALSE, vecs.size(), vecs.data(), &space);
-  for (Vec& v : vecs)
-    VecDestroy(&v);
+  MatNullSpaceCreate(comm, PETSC_FALSE, modes.size(), modes.data(), &space);
+  for (Vec& m : modes)
+    VecDestroy(&m);
   return space;
+}
+
+/// The rigid-body modes of a vector space (its owned dofs in order).
+MatNullSpace rigid_body_modes(const fem::FunctionSpace& V)
+{
+  const std::int32_t nodes = V.dofmap()->index_map->size_local();
+  const int bs = V.dofmap()->index_map_bs();
+  const std::vector<double> x = V.tabulate_dof_coordinates(false);
+  std::vector<std::array<double, 3>> point;
+  std::vector<int> component;
+  for (std::int32_t i = 0; i < nodes; ++i)
+    for (int d = 0; d < bs; ++d)
+    {
+      point.push_back({x[3 * i], x[3 * i + 1], x[3 * i + 2]});
+      component.push_back(d);
+    }
+  return rigid_body_modes(V.mesh()->comm(), point, component);
+}
+
+/// GMRES on a mixed formulation's (u, p) system, preconditioned by the
+/// block factorisation of its Schur complement: GAMG with the rigid-body
+/// modes on the displacement block A (without the volumetric stiffness,
+/// which the pressure carries, it is an elasticity operator that multigrid
+/// handles), and Jacobi on C - B diag(A)^-1 B^T for the pressure.
+void use_block_preconditioner(KSP ksp, const MechanicsProblem& problem)
+{
+  const auto map = problem.solution_space()->dofmap()->index_map; // block size 1
+  const std::int32_t owned = map->size_local();
+  const std::int64_t first = map->local_range()[0];
+  // The displacement's owned entries of the solution, in order (fieldsplit
+  // wants them sorted), with the node and component of each.
+  const auto& V = *problem.space();
+  const std::size_t u_owned = V.dofmap()->index_map->size_local() * 3;
+  const std::vector<std::int32_t>& entries = problem.displacement_entries();
+  std::vector<std::int32_t> order(u_owned);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](std::int32_t a, std::int32_t b) { return entries[a] < entries[b]; });
+  const std::vector<double> x = V.tabulate_dof_coordinates(false);
+  std::vector<PetscInt> u_rows, p_rows;
+  std::vector<std::array<double, 3>> point;
+  std::vector<int> component;
+  // Three components of a node in a row make blocks of 3 for GAMG.
+  bool node_blocks = true;
+  for (std::size_t k = 0; k < u_owned; ++k)
+  {
+    const std::int32_t c = order[k];
+    u_rows.push_back(first + entries[c]);
+    point.push_back({x[3 * (c / 3)], x[3 * (c / 3) + 1], x[3 * (c / 3) + 2]});
+    component.push_back(c % 3);
+    node_blocks = node_blocks and c % 3 == int(k % 3) and c / 3 == order[k - k % 3] / 3;
+  }
+  std::vector<char> displacement(owned, 0);
+  for (std::size_t i = 0; i < u_owned; ++i)
+    displacement[entries[i]] = 1;
+  for (std::int32_t i = 0; i < owned; ++i)
+    if (!displacement[i])
+      p_rows.push_back(first + i);
+  MPI_Comm comm = map->comm();
+  int blocks = node_blocks;
+  MPI_Allreduce(MPI_IN_PLACE, &blocks, 1, MPI_INT, MPI_MIN, comm);
+  IS u_is, p_is;
+  ISCreateGeneral(comm, u_rows.size(), u_rows.data(), PETSC_COPY_VALUES, &u_is);
+  if (blocks)
+    ISSetBlockSize(u_is, 3);
+  ISCreateGeneral(comm, p_rows.size(), p_rows.data(), PETSC_COPY_VALUES, &p_is);
+  MatNullSpace modes = rigid_body_modes(comm, point, component);
+  PetscObjectCompose((PetscObject)u_is, "nearnullspace", (PetscObject)modes);
+  MatNullSpaceDestroy(&modes);
+
+  KSPSetType(ksp, KSPGMRES);
+  KSPGMRESSetRestart(ksp, 100);
+  KSPSetTolerances(ksp, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 1000);
+  PC pc;
+  KSPGetPC(ksp, &pc);
+  PCSetType(pc, PCFIELDSPLIT);
+  PCFieldSplitSetIS(pc, "u", u_is);
+  PCFieldSplitSetIS(pc, "p", p_is);
+  ISDestroy(&u_is);
+  ISDestroy(&p_is);
+  PCFieldSplitSetType(pc, PC_COMPOSITE_SCHUR);
+  PCFieldSplitSetSchurFactType(pc, PC_FIELDSPLIT_SCHUR_FACT_FULL);
+  PCFieldSplitSetSchurPre(pc, PC_FIELDSPLIT_SCHUR_PRE_SELFP, nullptr);
+  // The blocks' solvers exist only once the operator is known: they read
+  // these options, prefixed to this solver's blocks alone.
+  for (auto [key, value] : {std::pair{"-mechanics_fieldsplit_u_ksp_type", "preonly"},
+                            {"-mechanics_fieldsplit_u_pc_type", "gamg"},
+                            // plain aggregation, as for the displacement formulation
+                            {"-mechanics_fieldsplit_u_pc_gamg_agg_nsmooths", "0"},
+                            {"-mechanics_fieldsplit_p_ksp_type", "preonly"},
+                            {"-mechanics_fieldsplit_p_pc_type", "jacobi"}})
+  {
+    PetscBool set;
+    PetscOptionsHasName(nullptr, nullptr, key, &set);
+    if (!set) // PETSC_OPTIONS may refine them
+      PetscOptionsSetValue(nullptr, key, value);
+  }
 }
 } // namespace
 
@@ -92,16 +191,18 @@ NewtonSolver::NewtonSolver(MechanicsProblem& problem, const NewtonSettings& sett
     : _problem(problem), _settings(settings), _A(problem.create_matrix(settings.linear == "mumps" ? "baij" : "aij"), false),
       _ksp(problem.space()->mesh()->comm())
 {
-  if (settings.linear != "mumps" and problem.mixed())
-    throw InputError(fmt::format("solver.linear = \"{}\" solves the displacement formulation "
-                                 "only: use \"mumps\" with mechanics.formulation = "
-                                 "\"taylor-hood\"",
-                                 settings.linear));
   // Configured on the KSP itself, not in PETSc's global options database, so
   // that solvers of different kinds do not see each other's settings.
   KSP ksp = _ksp.ksp();
   if (settings.linear == "mumps")
     use_direct_solver(ksp, "mechanics_");
+  else if (problem.mixed())
+  {
+    // The prefix first: the blocks' solvers take it when they are made.
+    KSPSetOptionsPrefix(ksp, "mechanics_");
+    use_block_preconditioner(ksp, problem);
+    KSPSetFromOptions(ksp);
+  }
   else
   {
     KSPSetType(ksp, KSPGMRES);
