@@ -301,19 +301,17 @@ R_mooney_rivlin = residual(P_mooney_rivlin)
 R_guccione = residual(P_guccione)
 R_holzapfel_ogden = residual(P_holzapfel_ogden)
 points = material_points.points(DEGREE)
+# Newton's unknown and its direction.
+unknown, direction = (w, dw) if MIXED else (u, du)
+J_mooney_rivlin = derivative(R_mooney_rivlin, unknown, direction)
+J_guccione = derivative(R_guccione, unknown, direction)
+J_holzapfel_ogden = derivative(R_holzapfel_ogden, unknown, direction)
 if MIXED:
-    J_mooney_rivlin = derivative(R_mooney_rivlin, w, dw)
-    J_guccione = derivative(R_guccione, w, dw)
-    J_holzapfel_ogden = derivative(R_holzapfel_ogden, w, dw)
     forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
              R_holzapfel_ogden, J_holzapfel_ogden]
     expressions = [(P_mooney_rivlin, points), (P_guccione, points),
                    (P_holzapfel_ogden, points)]
 else:
-    J_mooney_rivlin = derivative(R_mooney_rivlin, u, du)
-    J_guccione = derivative(R_guccione, u, du)
-    J_holzapfel_ogden = derivative(R_holzapfel_ogden, u, du)
-
     Rdyn_mooney_rivlin = dynamic_residual(mooney_rivlin())
     Rdyn_guccione = dynamic_residual(guccione())
     Rdyn_holzapfel_ogden = dynamic_residual(holzapfel_ogden())

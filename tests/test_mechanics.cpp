@@ -482,6 +482,23 @@ TEST(LvInflation, ApexDisplacementConvergesUnderRefinementAndFromP1ToP2)
   EXPECT_LT(std::abs(h2 - q2), std::abs(h1 - q2));
 }
 
+namespace
+{
+/// The LV cavity (m^3) of the model inflated to 2 kPa with an active
+/// tension of 5 kPa on a fixed base, with Newton's linear solver `linear`.
+double inflated_lv_cavity(const HeartModel& m, const MechanicsParameters& parameters,
+                          const std::string& linear)
+{
+  MechanicsProblem problem(m, parameters);
+  problem.set_bcs(base_condition(problem, "fixed"));
+  NewtonSettings settings;
+  settings.linear = linear;
+  NewtonSolver newton(problem, settings);
+  ramp_loads(problem, newton, {2 * kpa, 0, 5 * kpa}, 4, 1.0 / 64, [](const ConvergedStep&) {});
+  return measure_volumes(m, problem.u).lv_cavity;
+}
+} // namespace
+
 // The iterative linear solver (GMRES + GAMG with rigid-body modes) reaches
 // the same inflated state as the direct one. Compressible (kappa = 20 kPa):
 // for the default kappa, GAMG on P1 near-incompressibility does not converge.
@@ -490,18 +507,9 @@ TEST(LvInflation, GamgAndMumpsAgree)
   const HeartModel m = coarse_lv(6); // at 9 mm the coarse levels degenerate
   MechanicsParameters parameters = MechanicsParameters::from_config(Config());
   parameters.constants["kappa"] = 20 * kpa;
-  double volume[2];
-  for (int k = 0; k < 2; ++k)
-  {
-    MechanicsProblem problem(m, parameters);
-    problem.set_bcs(base_condition(problem, "fixed"));
-    NewtonSettings settings;
-    settings.linear = k == 0 ? "mumps" : "gamg";
-    NewtonSolver newton(problem, settings);
-    ramp_loads(problem, newton, {2 * kpa, 0, 5 * kpa}, 4, 1.0 / 64, [](const ConvergedStep&) {});
-    volume[k] = measure_volumes(m, problem.u).lv_cavity;
-  }
-  EXPECT_NEAR(volume[1] / volume[0], 1, 1e-8);
+  EXPECT_NEAR(inflated_lv_cavity(m, parameters, "gamg")
+                  / inflated_lv_cavity(m, parameters, "mumps"),
+              1, 1e-8);
 }
 
 // With a pressure unknown the displacement block carries no volumetric
@@ -513,19 +521,12 @@ TEST(LvInflation, BlockPreconditionedGmresAndMumpsAgreeForTheMixedFormulations)
   const HeartModel m = coarse_lv(6);
   for (const std::string formulation : {"p1p1-stabilised", "taylor-hood"})
   {
-    double volume[2];
-    for (int k = 0; k < 2; ++k)
-    {
-      MechanicsProblem problem(m, parameters_of("mooney-rivlin", formulation,
-                                                degree_of(formulation)));
-      problem.set_bcs(base_condition(problem, "fixed"));
-      NewtonSettings settings;
-      settings.linear = k == 0 ? "mumps" : "gamg";
-      NewtonSolver newton(problem, settings);
-      ramp_loads(problem, newton, {2 * kpa, 0, 5 * kpa}, 4, 1.0 / 64, [](const ConvergedStep&) {});
-      volume[k] = measure_volumes(m, problem.u).lv_cavity;
-    }
-    EXPECT_NEAR(volume[1] / volume[0], 1, 1e-8) << formulation;
+    const MechanicsParameters parameters
+        = parameters_of("mooney-rivlin", formulation, degree_of(formulation));
+    EXPECT_NEAR(inflated_lv_cavity(m, parameters, "gamg")
+                    / inflated_lv_cavity(m, parameters, "mumps"),
+                1, 1e-8)
+        << formulation;
   }
 }
 

@@ -75,7 +75,7 @@ MatNullSpace rigid_body_modes(const fem::FunctionSpace& V)
   return rigid_body_modes(V.mesh()->comm(), point, component);
 }
 
-/// GMRES on a mixed formulation's (u, p) system, preconditioned by the
+/// The preconditioner of GMRES on a mixed formulation's (u, p) system, the
 /// block factorisation of its Schur complement: GAMG with the rigid-body
 /// modes on the displacement block A (without the volumetric stiffness,
 /// which the pressure carries, it is an elasticity operator that multigrid
@@ -126,9 +126,6 @@ void use_block_preconditioner(KSP ksp, const MechanicsProblem& problem)
   PetscObjectCompose((PetscObject)u_is, "nearnullspace", (PetscObject)modes);
   MatNullSpaceDestroy(&modes);
 
-  KSPSetType(ksp, KSPGMRES);
-  KSPGMRESSetRestart(ksp, 100);
-  KSPSetTolerances(ksp, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 1000);
   PC pc;
   KSPGetPC(ksp, &pc);
   PCSetType(pc, PCFIELDSPLIT);
@@ -196,27 +193,27 @@ NewtonSolver::NewtonSolver(MechanicsProblem& problem, const NewtonSettings& sett
   KSP ksp = _ksp.ksp();
   if (settings.linear == "mumps")
     use_direct_solver(ksp, "mechanics_");
-  else if (problem.mixed())
-  {
-    // The prefix first: the blocks' solvers take it when they are made.
-    KSPSetOptionsPrefix(ksp, "mechanics_");
-    use_block_preconditioner(ksp, problem);
-    KSPSetFromOptions(ksp);
-  }
   else
   {
+    // The prefix first: a mixed formulation's block solvers take it when
+    // they are made.
+    KSPSetOptionsPrefix(ksp, "mechanics_");
     KSPSetType(ksp, KSPGMRES);
     KSPGMRESSetRestart(ksp, 100);
     KSPSetTolerances(ksp, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 1000);
-    PC pc;
-    KSPGetPC(ksp, &pc);
-    PCSetType(pc, PCGAMG);
-    // Smoothed aggregation fails in its eigenvalue estimate on these
-    // (non-symmetric) Jacobians; plain aggregation works.
-    PCGAMGSetNSmooths(pc, 0);
-    _near_null_space = rigid_body_modes(*problem.space());
-    MatSetNearNullSpace(_A.mat(), _near_null_space);
-    KSPSetOptionsPrefix(ksp, "mechanics_");
+    if (problem.mixed())
+      use_block_preconditioner(ksp, problem);
+    else
+    {
+      PC pc;
+      KSPGetPC(ksp, &pc);
+      PCSetType(pc, PCGAMG);
+      // Smoothed aggregation fails in its eigenvalue estimate on these
+      // (non-symmetric) Jacobians; plain aggregation works.
+      PCGAMGSetNSmooths(pc, 0);
+      _near_null_space = rigid_body_modes(*problem.space());
+      MatSetNearNullSpace(_A.mat(), _near_null_space);
+    }
     KSPSetFromOptions(ksp);
   }
 }
