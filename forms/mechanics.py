@@ -33,7 +33,9 @@
 #
 # The build compiles this file once per displacement degree (DEGREE = 1, 2)
 # and once for each mixed formulation (Taylor-Hood with DEGREE = 2,
-# p1p1-stabilised with DEGREE = 1), whose forms are the quasi-static ones.
+# p1p1-stabilised with DEGREE = 1). In the beat, the previous displacement
+# and velocity are fields of the displacement's space: the pressure has no
+# history (the residual does not read the previous pressure).
 import material_points
 from ufl import (CellDiameter, Coefficient, Constant, as_vector, FacetNormal, FiniteElement,
                  FunctionSpace, Identity, Mesh, MixedElement, TestFunction,
@@ -275,7 +277,11 @@ v_state = Coefficient(V)
 # (point_volumes). Each matrix is assembled once per step and shared
 # by all parameters; those of the motion terms (inertia, dampers) only when
 # dt changes. The passive law and the penalty depend on u alone, so the
-# residual's input derivatives do not depend on the material law.
+# residual's input derivatives do not depend on the material law. With a
+# pressure, the step's solution is (u, p): the matrices' rows are those of
+# (v, q) (the constraint's rows of dR/dsigma and dR/du_prev are zero), the
+# columns those of the previous displacement's space, and e_1D' reads the
+# displacement part of (u', p') alone.
 state_test = TestFunction(Qp_vector)
 Rdyn_du_prev_viscous = derivative(viscous_residual(), u_prev, du)
 Rdyn_du_prev_motion = derivative(motion_residual(), u_prev, du)
@@ -306,29 +312,24 @@ unknown, direction = (w, dw) if MIXED else (u, du)
 J_mooney_rivlin = derivative(R_mooney_rivlin, unknown, direction)
 J_guccione = derivative(R_guccione, unknown, direction)
 J_holzapfel_ogden = derivative(R_holzapfel_ogden, unknown, direction)
-if MIXED:
-    forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
-             R_holzapfel_ogden, J_holzapfel_ogden]
-    expressions = [(P_mooney_rivlin, points), (P_guccione, points),
-                   (P_holzapfel_ogden, points)]
-else:
-    Rdyn_mooney_rivlin = dynamic_residual(mooney_rivlin())
-    Rdyn_guccione = dynamic_residual(guccione())
-    Rdyn_holzapfel_ogden = dynamic_residual(holzapfel_ogden())
-    Jdyn_mooney_rivlin = derivative(Rdyn_mooney_rivlin, u, du)
-    Jdyn_guccione = derivative(Rdyn_guccione, u, du)
-    Jdyn_holzapfel_ogden = derivative(Rdyn_holzapfel_ogden, u, du)
+Rdyn_mooney_rivlin = dynamic_residual(mooney_rivlin())
+Rdyn_guccione = dynamic_residual(guccione())
+Rdyn_holzapfel_ogden = dynamic_residual(holzapfel_ogden())
+Jdyn_mooney_rivlin = derivative(Rdyn_mooney_rivlin, unknown, direction)
+Jdyn_guccione = derivative(Rdyn_guccione, unknown, direction)
+Jdyn_holzapfel_ogden = derivative(Rdyn_holzapfel_ogden, unknown, direction)
 
+forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
+         R_holzapfel_ogden, J_holzapfel_ogden,
+         Rdyn_mooney_rivlin, Jdyn_mooney_rivlin, Rdyn_guccione, Jdyn_guccione,
+         Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, Rdyn_du_prev_viscous, Rdyn_du_prev_motion,
+         Rdyn_dv_prev, Rdyn_dsigma, point_volumes, lv_pressure_load, rv_pressure_load]
+expressions = [(P_mooney_rivlin, points), (P_guccione, points), (P_holzapfel_ogden, points)]
+# The energy and the law's expressions read the displacement alone: the
+# mixed formulations take them from the displacement forms of their degree.
+if not MIXED:
     energy_mooney_rivlin = mechanical_energy(mooney_rivlin())
     energy_guccione = mechanical_energy(guccione())
     energy_holzapfel_ogden = mechanical_energy(holzapfel_ogden())
-
-    forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
-             R_holzapfel_ogden, J_holzapfel_ogden,
-             Rdyn_mooney_rivlin, Jdyn_mooney_rivlin, Rdyn_guccione, Jdyn_guccione,
-             Rdyn_holzapfel_ogden, Jdyn_holzapfel_ogden, Rdyn_du_prev_viscous, Rdyn_du_prev_motion,
-             Rdyn_dv_prev, Rdyn_dsigma, point_volumes, lv_pressure_load, rv_pressure_load,
-             energy_mooney_rivlin, energy_guccione, energy_holzapfel_ogden]
-    expressions = [(P_mooney_rivlin, points), (P_guccione, points),
-                   (P_holzapfel_ogden, points), (law_update, points),
-                   (fibre_strain, points), (law_partials, points)]
+    forms += [energy_mooney_rivlin, energy_guccione, energy_holzapfel_ogden]
+    expressions += [(law_update, points), (fibre_strain, points), (law_partials, points)]

@@ -54,8 +54,9 @@ expect_error taylor_hood_of_degree_1 2 "needs mechanics.degree = 2" inflate \
   --set mechanics.formulation=taylor-hood
 expect_error incompressible_without_pressure 2 "needs a pressure unknown" inflate \
   --set material.incompressible=true
-expect_error taylor_hood_beat 2 "heart inflate so far" simulate --set geometry.kind=lv \
-  --set mesh.size_mm=9 --set mechanics.formulation=taylor-hood --set mechanics.degree=2
+expect_error stabilised_beat_of_degree_2 2 "needs mechanics.degree = 1" simulate \
+  --set geometry.kind=lv --set mesh.size_mm=9 --set mechanics.formulation=p1p1-stabilised \
+  --set mechanics.degree=2
 expect_error non_finite_pressure 2 "'load.lv_pressure_kpa' is nan; it must be a finite number" \
   inflate --set load.lv_pressure_kpa=nan
 expect_error non_finite_constant 2 "'material.c1_kpa' is inf; it must be a finite number" \

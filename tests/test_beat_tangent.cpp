@@ -184,6 +184,26 @@ TEST(BeatTangent, AtTheMaterialPointsOfP2MatchesCentralDifferencesFallingAsHSqua
   expect_second_order(beat, run(beat, theta, true), 0);
 }
 
+// The mixed formulations: the step's unknowns are the displacement and the
+// pressure field, and the tangent solves with their Jacobian.
+TEST(BeatTangent, OfTheStabilisedMixedFormulationMatchesCentralDifferencesFallingAsHSquared)
+{
+  const Config config = beat_config("0", "refinement", {"mechanics.formulation=p1p1-stabilised"});
+  const HeartModel model = coarse_lv(config);
+  ObservedBeat beat(model, config, observed_points());
+  expect_second_order(beat, run(beat, theta, true), 0);
+}
+
+TEST(BeatTangent, OfTaylorHoodMatchesCentralDifferencesFallingAsHSquared)
+{
+  const Config config = beat_config("0", "refinement",
+                                    {"mechanics.formulation=taylor-hood", "mechanics.degree=2",
+                                     "solver.atol=1e-11"});
+  const HeartModel model = coarse_lv(config);
+  ObservedBeat beat(model, config, observed_points());
+  expect_second_order(beat, run(beat, theta, true), 0);
+}
+
 TEST(BeatTangent, WithTheStrainRateKinksMatchesCentralDifferencesAlmostEverywhere)
 {
   const Config config = beat_config("1");

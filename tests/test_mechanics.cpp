@@ -319,20 +319,18 @@ TEST_P(JacobianTaylorTest, RemainderIsSecondOrder)
   };
   // The time step of a beat: the previous displacement and velocity, and an
   // active law mid-contraction with the series element.
-  auto W = displacement_space(m, parameters.degree);
-  auto u_prev = std::make_shared<fem::Function<double>>(W),
-       v_prev = std::make_shared<fem::Function<double>>(W);
-  u_prev->interpolate(smooth(0.0005, 0.0001, 0.08));
-  v_prev->interpolate(smooth(0.01, -0.02, 0.3));
   ActiveLaw active(m, parameters.degree, {1.0, 200.0, 1 / 5e6, 0.02});
   for (auto [f, value] : {std::pair{active.activation, 20.0}, {active.sigma0, 120 * kpa},
                           {active.k0, 60 * kpa}, {active.kc, 30 * kpa}, {active.tauc, 40 * kpa},
                           {active.ec, -0.01}, {active.ec_rate, 0.5}})
     f->x()->set(value);
-  const DynamicTerms terms = {u_prev, v_prev, &active};
-  MechanicsProblem problem(m, parameters, dynamic ? &terms : nullptr);
+  MechanicsProblem problem(m, parameters, dynamic ? &active : nullptr);
   if (dynamic)
+  {
+    problem.u_prev->interpolate(smooth(0.0005, 0.0001, 0.08));
+    problem.v_prev->interpolate(smooth(0.01, -0.02, 0.3));
     problem.set("dt", 5e-3);
+  }
   apply_loads(problem, {1.5 * kpa, 0, 10 * kpa}, 1);
   // A 10 % dilatation with a ripple of a few percent: large strains, and
   // every fibre and sheet in tension, away from the tension-only switch of
@@ -389,7 +387,7 @@ TEST_P(JacobianTaylorTest, RemainderIsSecondOrder)
 }
 
 // Quasi-static, and a time step of the beat (inertia, viscosity, damping and
-// the BCS fibre stress); the mixed formulations quasi-static.
+// the BCS fibre stress), for every formulation.
 INSTANTIATE_TEST_SUITE_P(EveryLaw, JacobianTaylorTest,
                          ::testing::Combine(::testing::Values("mooney-rivlin", "guccione",
                                                               "holzapfel-ogden"),
@@ -397,7 +395,7 @@ INSTANTIATE_TEST_SUITE_P(EveryLaw, JacobianTaylorTest,
 INSTANTIATE_TEST_SUITE_P(Mixed, JacobianTaylorTest,
                          ::testing::Combine(::testing::Values("mooney-rivlin", "guccione",
                                                               "holzapfel-ogden"),
-                                            ::testing::Values(false),
+                                            ::testing::Bool(),
                                             ::testing::Values("taylor-hood", "p1p1-stabilised")));
 
 TEST(LvInflation, PressureVolumeCurveIsMonotoneSmoothAndStartsAtTheAnalyticVolume)

@@ -161,6 +161,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   const bool artery = !beat.prescribed_pressures();
   const BeatTimings& split = beat.timings();
   nlohmann::json summary = {
+      {"formulation", config.string("mechanics.formulation")},
       {"steps", beats * steps_per_beat},
       {"newton_iterations", newton},
       {"factorisations", split.factorisations},

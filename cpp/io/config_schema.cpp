@@ -73,8 +73,7 @@ const std::vector<ConfigKey>& config_schema()
        "penalty kappa/2 (J - 1)^2; P1 locks), or u and a pressure of degree "
        "1, which do not lock: 'taylor-hood' (u of degree 2; needs "
        "mechanics.degree = 2) or 'p1p1-stabilised' (u of degree 1, "
-       "Brezzi-Pitkaranta stabilised); the mixed ones for heart inflate only "
-       "so far",
+       "Brezzi-Pitkaranta stabilised)",
        {}, {}, false, {"displacement", "taylor-hood", "p1p1-stabilised"}},
       {"mechanics.pressure_stabilisation", 0.1, "",
        "p1p1-stabilised: beta of the pressure stabilisation - beta h^2 / mu "

@@ -14,8 +14,6 @@
 #include <dolfinx/fem/petsc.h>
 #include <dolfinx/fem/utils.h>
 #include <fmt/format.h>
-#include <mechanics_p1.h>
-#include <mechanics_p2.h>
 #include <spdlog/spdlog.h>
 
 namespace heart
@@ -112,12 +110,7 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
   }
   set_contractility(s0, k0);
 
-  // The dynamic problem reads u_prev and v_prev, which live on its own space.
-  auto V = displacement_space(model, _parameters.degree);
-  for (auto* f : {&_u_prev, &_v_prev})
-    *f = std::make_shared<fem::Function<double>>(V);
-  const DynamicTerms dynamic = {_u_prev, _v_prev, _law.get()};
-  _problem = std::make_unique<MechanicsProblem>(model, _parameters, &dynamic);
+  _problem = std::make_unique<MechanicsProblem>(model, _parameters, _law.get());
   _problem->set_bcs(base_condition(*_problem, config.string("boundary.base")));
 
   _cavities = {global_count(model, tags::lv_endocardium) > 0,
@@ -125,10 +118,11 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
   _circulation = {Circulation(circulation(config, "lv")), Circulation(circulation(config, "rv"))};
   _prescribed = read_prescribed_pressures(config, _cavities[1]);
 
-  // dR/dp and dV/du of each cavity.
+  // dR/dp and dV/du of each cavity: dV/du on the displacement's space
+  // (forms/cavity_volume.py), placed in the solution's.
+  const StepForms step = _problem->step_forms();
+  const ufcx_form* load[2] = {step.lv_pressure_load, step.rv_pressure_load};
   const bool p2 = _parameters.degree == 2;
-  const ufcx_form* load[2] = {p2 ? form_mechanics_p2_lv_pressure_load : form_mechanics_p1_lv_pressure_load,
-                              p2 ? form_mechanics_p2_rv_pressure_load : form_mechanics_p1_rv_pressure_load};
   const ufcx_form* dvol[2]
       = {p2 ? form_cavity_volume_p2_lv_cavity_derivative : form_cavity_volume_p1_lv_cavity_derivative,
          p2 ? form_cavity_volume_p2_rv_cavity_derivative : form_cavity_volume_p1_rv_cavity_derivative};
@@ -138,10 +132,10 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
       = {{"base_point", vector(model.base_point)}, {"base_normal", vector(model.base_normal)}};
   const std::map<fem::IntegralType, const mesh::MeshTags<int>*> facets
       = {{fem::IntegralType::exterior_facet, model.boundary.get()}};
+  const auto V = _problem->space();
   for (int c = 0; c < 2; ++c)
   {
-    _pressure_load[c] = std::make_shared<fem::Form<double>>(
-        fem::create_form<double>(*load[c], {V}, {{"u", _problem->u}}, {}, facets));
+    _pressure_load[c] = _problem->bind(*load[c], {_problem->solution_space()});
     _volume_derivative[c] = std::make_shared<fem::Form<double>>(
         fem::create_form<double>(*dvol[c], {V}, {{"u", _problem->u}}, plane, facets));
   }
@@ -149,11 +143,10 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
   _K = std::make_unique<la::petsc::Matrix>(_problem->create_matrix("baij"), false);
   _ksp = std::make_unique<la::petsc::KrylovSolver>(model.mesh->comm());
   use_direct_solver(_ksp->ksp(), "beat_");
-  const auto map = V->dofmap()->index_map;
   for (int c = 0; c < 2; ++c)
   {
-    _g.emplace_back(map, 3);
-    _x.emplace_back(map, 3);
+    _g.push_back(_problem->solution_vector());
+    _x.push_back(_problem->solution_vector());
   }
   _tangent_solver = config.string("estimation.tangent_solver");
 }
@@ -182,8 +175,8 @@ void HeartBeat::bind_step(const BeatState& s, double t, double dt)
     _law->load(s.active);
     _activation.fill(*_law->activation, t);
   }
-  copy(s.u, *_u_prev);
-  copy(s.v, *_v_prev);
+  copy(s.u, *_problem->u_prev);
+  copy(s.v, *_problem->v_prev);
   _law->set_time_step(dt); // the law's dt is the forms' dt
 }
 
@@ -229,7 +222,8 @@ BeatState HeartBeat::preload(const Config& config)
   const auto u = quasi_static.u->x()->array();
   s.u.assign(u.begin(), u.end());
   s.v.assign(u.size(), 0.0);
-  copy(s.u, *_problem->u);
+  s.p = quasi_static.pressure_part(quasi_static.solution->x()->array());
+  _problem->set_solution(s.u, s.p);
   s.active = _law->relaxed(_problem->u);
   const Volumes v = _volumes->measure();
   s.cavity[0].volume = v.lv_cavity;
@@ -240,21 +234,29 @@ BeatState HeartBeat::preload(const Config& config)
 void HeartBeat::assemble_cavity_vectors(std::vector<la::Vector<double>>& L,
                                         std::vector<la::Vector<double>>& g) const
 {
+  const auto assembled = [](la::Vector<double>& b, const fem::Form<double>& form)
+  {
+    b.set(0);
+    fem::assemble_vector(b.mutable_array(), form);
+    b.scatter_rev(std::plus<double>());
+  };
+  la::Vector<double> dV_du(_problem->space()->dofmap()->index_map, 3);
   for (int c = 0; c < 2; ++c)
-    for (auto [vec, form] : {std::pair{&L[c], _pressure_load[c]}, std::pair{&g[c], _volume_derivative[c]}})
-    {
-      if (!_cavities[c])
-        continue;
-      vec->set(0);
-      fem::assemble_vector(vec->mutable_array(), *form);
-      vec->scatter_rev(std::plus<double>());
-      fem::set_bc<double>(vec->mutable_array(), _problem->bcs(), 0.0);
-    }
+  {
+    if (!_cavities[c])
+      continue;
+    assembled(L[c], *_pressure_load[c]);
+    assembled(dV_du, *_volume_derivative[c]);
+    g[c].set(0);
+    _problem->join(dV_du.array(), {}, g[c].mutable_array());
+    for (auto* b : {&L[c], &g[c]})
+      fem::set_bc<double>(b->mutable_array(), _problem->bcs(), 0.0);
+  }
 }
 
 void HeartBeat::factorise(double t, double dt)
 {
-  std::vector<la::Vector<double>> L(2, la::Vector<double>(_x[0].map(), 3)), g(L);
+  std::vector<la::Vector<double>> L(2, _problem->solution_vector()), g(L);
   {
     Stopwatch watch(_timings.assembly);
     _problem->jacobian(_K->mat());
@@ -311,20 +313,21 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
 {
   const double t = s.t + dt;
   bind_step(s, t, dt);
-  // Newton starts from the motion continued at constant velocity.
-  auto u0 = _problem->u->x()->mutable_array();
+  // Newton starts from the motion continued at constant velocity (and the
+  // pressure field where it was).
+  std::vector<double> u0(s.u.size());
   for (std::size_t i = 0; i < u0.size(); ++i)
     u0[i] = s.u[i] + dt * s.v[i];
+  _problem->set_solution(u0, s.p);
   if (_factorised and _factorised->dt != dt)
     _factorised.reset();
-  const auto map = _x[0].map();
-  la::Vector<double> R(map, 3), x0(map, 3);
+  la::Vector<double> R = _problem->solution_vector(), x0 = _problem->solution_vector();
 
   std::array<double, 2> p = {pressure_guess(0, s.cavity[0], t), pressure_guess(1, s.cavity[1], t)};
   std::array<Outflow, 2> q{};
   std::array<double, 2> volume{};
   double R0 = -1, r_last = INFINITY, scale = 1;
-  std::vector<double> last_du(s.u.size());
+  std::vector<double> last_du(R.array().size());
   double last_dp[2] = {0, 0};
   int backtracks = 0;
   for (int it = 0; it <= _newton.max_iterations; ++it)
@@ -356,9 +359,10 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
       // rebuild the Jacobian there.
       ++backtracks;
       scale /= 2;
-      auto u = _problem->u->x()->mutable_array();
-      for (std::size_t i = 0; i < u.size(); ++i)
-        u[i] -= scale * last_du[i];
+      auto w = _problem->solution->x()->mutable_array();
+      for (std::size_t i = 0; i < w.size(); ++i)
+        w[i] -= scale * last_du[i];
+      _problem->displacement_changed();
       for (int c = 0; c < 2; ++c)
         p[c] -= scale * last_dp[c];
       _factorised.reset();
@@ -376,6 +380,7 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
       next.t = t;
       const auto u = _problem->u->x()->array();
       next.u.assign(u.begin(), u.end());
+      next.p = _problem->pressure_part(_problem->solution->x()->array());
       next.v = difference_quotient(u, s.u, dt);
       {
         Stopwatch watch(_timings.active_law);
@@ -413,16 +418,17 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
       if (_cavities[c] and _prescribed.empty())
         rhs[c] = -G[c] + la::inner_product(_g[c], x0);
     const std::array<double, 2> dp = solve_2x2(S, rhs);
-    auto u = _problem->u->x()->mutable_array();
+    auto w = _problem->solution->x()->mutable_array();
     const auto X0 = x0.array();
-    for (std::size_t i = 0; i < u.size(); ++i)
+    for (std::size_t i = 0; i < w.size(); ++i)
     {
       last_du[i] = -X0[i];
       for (int c = 0; c < 2; ++c)
         if (_cavities[c])
           last_du[i] -= _x[c].array()[i] * dp[c];
-      u[i] += last_du[i];
+      w[i] += last_du[i];
     }
+    _problem->displacement_changed();
     for (int c = 0; c < 2; ++c)
     {
       last_dp[c] = _cavities[c] ? dp[c] : 0;
@@ -455,7 +461,7 @@ BeatState HeartBeat::advance_adaptively(const BeatState& s, double dt, int halvi
 
 void HeartBeat::show(const BeatState& s)
 {
-  copy(s.u, *_problem->u);
+  _problem->set_solution(s.u, s.p);
   _law->load(s.active);
   _activation.fill(*_law->activation, s.t);
 }

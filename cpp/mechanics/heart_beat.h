@@ -1,15 +1,16 @@
 #pragma once
 // The electromechanics of a heart beat (paper section 5): the dynamic
-// mechanics of forms/mechanics.py (backward Euler), the BCS active law driven
+// mechanics of forms/mechanics.py (backward Euler, in any formulation), the BCS active law driven
 // by the electrical input, and for each cavity its circulation.
 //
 // The state of a step is one BeatState; HeartBeat::advance maps it to the
 // state one step later and changes nothing else that the future depends on.
 //
-// Coupling: each cavity pressure p_c is an unknown beside u, with the
-// discrete volume balance G_c = V_c(u) - V_c^n + dt Q_c(p_c) = 0 (Q the
-// outflow of the valves and Windkessel). Newton on (u, p) by a Schur
-// complement on the mechanics Jacobian K:
+// Coupling: each cavity pressure p_c is an unknown beside u (the mechanics'
+// unknowns: the displacement, and with a mixed formulation the pressure
+// field), with the discrete volume balance G_c = V_c(u) - V_c^n + dt Q_c(p_c)
+// = 0 (Q the outflow of the valves and Windkessel). Newton on (u, p) by a
+// Schur complement on the mechanics Jacobian K:
 //   K x_0 = R,  K x_c = dR/dp_c,  du = -x_0 - sum_c x_c dp_c,
 //   sum_d (dt Q_c' delta_cd - dV_c/du . x_d) dp_d = -G_c + dV_c/du . x_0,
 // one factorisation and 1 + (number of cavities) solves per iteration. While
@@ -68,6 +69,10 @@ struct BeatState
   /// Displacement (m) and velocity (m/s): dofs of the displacement space,
   /// ghosts included.
   std::vector<double> u, v;
+  /// A mixed formulation's pressure field (Pa, dofs of its space, ghosts
+  /// included; empty without one). The next step's residual does not read
+  /// it: Newton starts from it.
+  std::vector<double> p;
   ActiveState active;
   std::array<CavityState, 2> cavity; ///< LV, RV
   /// Newton iterations of the step that reached this state (a report).
@@ -187,7 +192,6 @@ private:
   const HeartModel& _model;
   MechanicsParameters _parameters;
   std::unique_ptr<ActiveLaw> _law;
-  std::shared_ptr<dolfinx::fem::Function<double>> _u_prev, _v_prev;
   std::unique_ptr<MechanicsProblem> _problem;
   std::vector<Circulation> _circulation;
   std::vector<TimeSeries> _prescribed; ///< cavity pressures, if prescribed

@@ -64,6 +64,7 @@ BeatState zero_tangent(const BeatState& s)
   d.t = s.t;
   d.u = zeros(s.u);
   d.v = zeros(s.v);
+  d.p = zeros(s.p);
   d.active = {zeros(s.active.kc), zeros(s.active.tauc), zeros(s.active.ec),
               zeros(s.active.ec_rate), {}};
   d.cavity = {CavityState{0, 0, 0, 0, 0, Phase::filling}, CavityState{0, 0, 0, 0, 0, Phase::filling}};
@@ -76,14 +77,12 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
                                           double dt)
 {
   bind_step(s, next.t, dt);
-  copy(next.u, *_problem->u);
+  _problem->set_solution(next.u, next.p);
   _problem->set("lv_pressure", _cavities[0] ? next.cavity[0].pressure : 0);
   _problem->set("rv_pressure", _cavities[1] ? next.cavity[1].pressure : 0);
-  const auto map = _x[0].map();
-
   // The right-hand sides with the exact K of the converged step: the L_c
   // (x_c = K^-1 L_c), then each parameter's b (y = K^-1 b), and the g_c.
-  std::vector<la::Vector<double>> B(2, la::Vector<double>(map, 3)), g(B);
+  std::vector<la::Vector<double>> B(2, _problem->solution_vector()), g(B);
   {
     Stopwatch watch(_timings.tangent_assembly);
     if (!_K_exact)
@@ -95,7 +94,7 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
     _linearisation->assemble(dt);
     for (std::size_t j = 0; j < ds.size(); ++j)
     {
-      B.emplace_back(map, 3);
+      B.push_back(_problem->solution_vector());
       _linearisation->residual_derivative(
           ds[j].u, ds[j].v, {ds[j].active, directions[j].sigma0, directions[j].k0}, B.back());
     }
@@ -110,7 +109,7 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
       q[c] = _circulation[c].outflow(next.cavity[c].pressure, s.cavity[c].distal_pressure, dt);
   const auto S = pressure_system(q, g, x, dt);
 
-  la::Vector<double> u_dot(map, 3);
+  la::Vector<double> u_dot = _problem->solution_vector();
   std::vector<BeatState> dnext(ds.size());
   for (std::size_t j = 0; j < ds.size(); ++j)
   {
@@ -134,7 +133,8 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
         if (_cavities[c])
           U[i] -= x[c].array()[i] * dp[c];
     }
-    dn.u.assign(U.begin(), U.end());
+    dn.u = _problem->displacement_part(U);
+    dn.p = _problem->pressure_part(U);
     dn.v = difference_quotient(dn.u, d.u, dt);
     {
       Stopwatch watch(_timings.tangent_assembly);
@@ -171,7 +171,7 @@ std::vector<la::Vector<double>> HeartBeat::solve_exact(const std::vector<la::Vec
                                                        double t, double dt)
 {
   Stopwatch watch(_timings.tangent_solve);
-  std::vector<la::Vector<double>> X(B.size(), la::Vector<double>(B.front().map(), 3));
+  std::vector<la::Vector<double>> X(B.size(), _problem->solution_vector());
   // Only a factorisation Newton made in this step is near enough to K: an
   // older one contracts by a few percent per sweep at best.
   if (_tangent_solver == "refinement" and _factorised and _factorised->t == t

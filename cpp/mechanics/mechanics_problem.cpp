@@ -21,45 +21,60 @@ using namespace dolfinx;
 namespace
 {
 /// The generated forms of one variant (p1, p2, th: Taylor-Hood, ps:
-/// stabilised P1/P1) and law; the mixed ones have no forms of the beat
-/// (null).
+/// stabilised P1/P1) and law; the energy is the displacement
+/// formulation's only (null otherwise).
 struct GeneratedForms
 {
   ufcx_form *R, *J;
   ufcx_expression* P;
   ufcx_function_space* (*space)(const char*);
-  ufcx_form *Rdyn = nullptr, *Jdyn = nullptr, *energy = nullptr;
+  ufcx_form *Rdyn, *Jdyn, *energy;
 };
 
-#define QUASI_STATIC_FORMS(p, law)                                                         \
-  form_mechanics_##p##_R_##law, form_mechanics_##p##_J_##law,                              \
-      expression_mechanics_##p##_P_##law, functionspace_form_mechanics_##p##_R_##law
-#define GENERATED_FORMS(p, law)                                                            \
+#define MIXED_FORMS(p, law)                                                                \
   GeneratedForms                                                                           \
   {                                                                                        \
-    QUASI_STATIC_FORMS(p, law), form_mechanics_##p##_Rdyn_##law,                           \
-        form_mechanics_##p##_Jdyn_##law, form_mechanics_##p##_energy_##law                 \
+    form_mechanics_##p##_R_##law, form_mechanics_##p##_J_##law,                            \
+        expression_mechanics_##p##_P_##law, functionspace_form_mechanics_##p##_R_##law,    \
+        form_mechanics_##p##_Rdyn_##law, form_mechanics_##p##_Jdyn_##law, nullptr          \
   }
+#define DISPLACEMENT_FORMS(p, law)                                                         \
+  [] {                                                                                     \
+    GeneratedForms g = MIXED_FORMS(p, law);                                                \
+    g.energy = form_mechanics_##p##_energy_##law;                                          \
+    return g;                                                                              \
+  }()
 
 GeneratedForms generated(const std::string& variant, const std::string& law)
 {
   const std::map<std::pair<std::string, std::string>, GeneratedForms> forms = {
-      {{"p1", "mooney-rivlin"}, GENERATED_FORMS(p1, mooney_rivlin)},
-      {{"p1", "guccione"}, GENERATED_FORMS(p1, guccione)},
-      {{"p1", "holzapfel-ogden"}, GENERATED_FORMS(p1, holzapfel_ogden)},
-      {{"p2", "mooney-rivlin"}, GENERATED_FORMS(p2, mooney_rivlin)},
-      {{"p2", "guccione"}, GENERATED_FORMS(p2, guccione)},
-      {{"p2", "holzapfel-ogden"}, GENERATED_FORMS(p2, holzapfel_ogden)},
-      {{"th", "mooney-rivlin"}, GeneratedForms{QUASI_STATIC_FORMS(th, mooney_rivlin)}},
-      {{"th", "guccione"}, GeneratedForms{QUASI_STATIC_FORMS(th, guccione)}},
-      {{"th", "holzapfel-ogden"}, GeneratedForms{QUASI_STATIC_FORMS(th, holzapfel_ogden)}},
-      {{"ps", "mooney-rivlin"}, GeneratedForms{QUASI_STATIC_FORMS(ps, mooney_rivlin)}},
-      {{"ps", "guccione"}, GeneratedForms{QUASI_STATIC_FORMS(ps, guccione)}},
-      {{"ps", "holzapfel-ogden"}, GeneratedForms{QUASI_STATIC_FORMS(ps, holzapfel_ogden)}}};
+      {{"p1", "mooney-rivlin"}, DISPLACEMENT_FORMS(p1, mooney_rivlin)},
+      {{"p1", "guccione"}, DISPLACEMENT_FORMS(p1, guccione)},
+      {{"p1", "holzapfel-ogden"}, DISPLACEMENT_FORMS(p1, holzapfel_ogden)},
+      {{"p2", "mooney-rivlin"}, DISPLACEMENT_FORMS(p2, mooney_rivlin)},
+      {{"p2", "guccione"}, DISPLACEMENT_FORMS(p2, guccione)},
+      {{"p2", "holzapfel-ogden"}, DISPLACEMENT_FORMS(p2, holzapfel_ogden)},
+      {{"th", "mooney-rivlin"}, MIXED_FORMS(th, mooney_rivlin)},
+      {{"th", "guccione"}, MIXED_FORMS(th, guccione)},
+      {{"th", "holzapfel-ogden"}, MIXED_FORMS(th, holzapfel_ogden)},
+      {{"ps", "mooney-rivlin"}, MIXED_FORMS(ps, mooney_rivlin)},
+      {{"ps", "guccione"}, MIXED_FORMS(ps, guccione)},
+      {{"ps", "holzapfel-ogden"}, MIXED_FORMS(ps, holzapfel_ogden)}};
   return forms.at({variant, law});
 }
-#undef GENERATED_FORMS
-#undef QUASI_STATIC_FORMS
+#undef DISPLACEMENT_FORMS
+#undef MIXED_FORMS
+
+#define STEP_FORMS(p)                                                                      \
+  StepForms                                                                                \
+  {                                                                                        \
+    form_mechanics_##p##_lv_pressure_load, form_mechanics_##p##_rv_pressure_load,          \
+        form_mechanics_##p##_Rdyn_du_prev_viscous, form_mechanics_##p##_Rdyn_du_prev_motion, \
+        form_mechanics_##p##_Rdyn_dv_prev, form_mechanics_##p##_Rdyn_dsigma                \
+  }
+const std::map<std::string, StepForms> step_forms_of = {
+    {"p1", STEP_FORMS(p1)}, {"p2", STEP_FORMS(p2)}, {"th", STEP_FORMS(th)}, {"ps", STEP_FORMS(ps)}};
+#undef STEP_FORMS
 
 /// The variant of the forms: a mixed formulation, or the displacement's
 /// degree.
@@ -132,7 +147,7 @@ MechanicsParameters MechanicsParameters::from_config(const Config& c)
 }
 
 MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParameters& p,
-                                   const DynamicTerms* dynamic)
+                                   const ActiveLaw* dynamic)
     : _model(model), _degree(p.degree), _law(p.law), _variant(variant(p.formulation, p.degree))
 {
   const bool with_pressure = mixed_degree.count(p.formulation) > 0;
@@ -140,10 +155,6 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
     throw InputError(fmt::format("mechanics.formulation = \"{}\" needs mechanics.degree = {} "
                                  "(it is {})",
                                  p.formulation, mixed_degree.at(p.formulation), p.degree));
-  if (with_pressure and dynamic)
-    throw InputError(fmt::format("mechanics.formulation = \"{}\" is for heart inflate so far: "
-                                 "the beat and the estimation need \"displacement\"",
-                                 p.formulation));
   if (p.incompressible and !with_pressure)
     throw InputError("material.incompressible = true needs a pressure unknown: set "
                      "mechanics.formulation = \"taylor-hood\" or \"p1p1-stabilised\" (the "
@@ -158,6 +169,7 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
     _W = W;
     _V = std::make_shared<const fem::FunctionSpace>(std::move(V));
     _displacement_entries = std::move(entries);
+    _pressure_entries = W->sub({1})->collapse().second;
     solution = std::make_shared<fem::Function<double>>(_W);
     solution->name = "displacement and pressure";
     u = std::make_shared<fem::Function<double>>(_V);
@@ -171,8 +183,8 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
   // The beat's law lives at the points of this degree with their fibres.
   if (dynamic)
   {
-    _points = dynamic->active_law->points();
-    _fibres = dynamic->active_law->fibres();
+    _points = dynamic->points();
+    _fibres = dynamic->fibres();
   }
   else
   {
@@ -207,8 +219,10 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
                    {"active_tension", active_tension}};
   if (dynamic)
   {
-    const ActiveLaw& a = *dynamic->active_law;
-    _coefficients.insert({{"u_prev", dynamic->u_prev}, {"v_prev", dynamic->v_prev},
+    const ActiveLaw& a = *dynamic;
+    u_prev = std::make_shared<fem::Function<double>>(_V);
+    v_prev = std::make_shared<fem::Function<double>>(_V);
+    _coefficients.insert({{"u_prev", u_prev}, {"v_prev", v_prev},
                           {"activation", a.activation}, {"sigma0", a.sigma0}, {"k0", a.k0},
                           {"kc_prev", a.kc}, {"tauc_prev", a.tauc}, {"ec_prev", a.ec},
                           {"ec_rate_prev", a.ec_rate}});
@@ -220,13 +234,57 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
 
 void MechanicsProblem::displacement_changed()
 {
-  if (!mixed())
-    return;
-  const auto w = solution->x()->array();
-  auto d = u->x()->mutable_array();
-  for (std::size_t i = 0; i < _displacement_entries.size(); ++i)
-    d[i] = w[_displacement_entries[i]];
+  if (mixed())
+    std::ranges::copy(displacement_part(solution->x()->array()), u->x()->mutable_array().begin());
 }
+
+la::Vector<double> MechanicsProblem::solution_vector() const
+{
+  return la::Vector<double>(_W->dofmap()->index_map, _W->dofmap()->index_map_bs());
+}
+
+namespace
+{
+std::vector<double> gathered(std::span<const double> w, const std::vector<std::int32_t>& entries)
+{
+  std::vector<double> part(entries.size());
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    part[i] = w[entries[i]];
+  return part;
+}
+} // namespace
+
+std::vector<double> MechanicsProblem::displacement_part(std::span<const double> w) const
+{
+  return mixed() ? gathered(w, _displacement_entries) : std::vector<double>(w.begin(), w.end());
+}
+
+std::vector<double> MechanicsProblem::pressure_part(std::span<const double> w) const
+{
+  return gathered(w, _pressure_entries);
+}
+
+void MechanicsProblem::join(std::span<const double> u_part, std::span<const double> p_part,
+                            std::span<double> w) const
+{
+  if (!mixed())
+  {
+    std::ranges::copy(u_part, w.begin());
+    return;
+  }
+  for (std::size_t i = 0; i < _displacement_entries.size(); ++i)
+    w[_displacement_entries[i]] = u_part[i];
+  for (std::size_t i = 0; i < p_part.size(); ++i)
+    w[_pressure_entries[i]] = p_part[i];
+}
+
+void MechanicsProblem::set_solution(std::span<const double> u_part, std::span<const double> p_part)
+{
+  join(u_part, p_part, solution->x()->mutable_array());
+  displacement_changed();
+}
+
+StepForms MechanicsProblem::step_forms() const { return step_forms_of.at(_variant); }
 
 std::shared_ptr<fem::Form<double>>
 MechanicsProblem::bind(const ufcx_form& form,

@@ -13,6 +13,7 @@
 #include <dolfinx/la/Vector.h>
 #include <map>
 #include <petscmat.h>
+#include <span>
 #include <ufcx.h>
 
 namespace heart
@@ -37,22 +38,22 @@ struct MechanicsParameters
 
 class ActiveLaw;
 
-/// What turns the quasi-static problem into a time step of the beat: the
-/// previous displacement and velocity, and the active law whose fibre stress
-/// replaces the given active tension.
-struct DynamicTerms
+/// The generated forms of a beat's time step that do not depend on the
+/// material law (forms/mechanics.py): dR/dp of each cavity pressure, and the
+/// residual's derivatives in the step's inputs.
+struct StepForms
 {
-  std::shared_ptr<const dolfinx::fem::Function<double>> u_prev, v_prev;
-  const ActiveLaw* active_law;
+  const ufcx_form *lv_pressure_load, *rv_pressure_load;
+  const ufcx_form *du_prev_viscous, *du_prev_motion, *dv_prev, *dsigma;
 };
 
 class MechanicsProblem
 {
 public:
-  /// Quasi-static (no `dynamic`) or one backward-Euler step of the beat
-  /// (the displacement formulation only).
+  /// Quasi-static, or with an active law one backward-Euler step of the
+  /// beat, whose fibre stress replaces the given active tension.
   MechanicsProblem(const HeartModel& model, const MechanicsParameters& parameters,
-                   const DynamicTerms* dynamic = nullptr);
+                   const ActiveLaw* active_law = nullptr);
 
   const HeartModel& model() const { return _model; }
   /// The displacement's space.
@@ -71,6 +72,22 @@ public:
   void displacement_changed();
   /// Mixed: the entry of `solution` of each of u's (local, unrolled).
   const std::vector<std::int32_t>& displacement_entries() const { return _displacement_entries; }
+  /// A vector of the solution's space.
+  dolfinx::la::Vector<double> solution_vector() const;
+  /// The displacement's and the pressure's dofs (ghosts included) of an
+  /// array of the solution's space; the pressure's are empty without one.
+  std::vector<double> displacement_part(std::span<const double> w) const;
+  std::vector<double> pressure_part(std::span<const double> w) const;
+  /// Sets the parts of an array of the solution's space (an empty `p`
+  /// leaves the pressure's entries as they are).
+  void join(std::span<const double> u, std::span<const double> p, std::span<double> w) const;
+  /// Sets the solution, and u, to these parts.
+  void set_solution(std::span<const double> u, std::span<const double> p);
+  /// A beat's step: the previous displacement and velocity (null when
+  /// quasi-static), fields of the displacement's space.
+  std::shared_ptr<dolfinx::fem::Function<double>> u_prev, v_prev;
+  /// The law-independent forms of the beat's steps in this formulation.
+  StepForms step_forms() const;
   /// Active fibre tension per material point (Pa).
   std::shared_ptr<dolfinx::fem::Function<double>> active_tension;
 
@@ -116,8 +133,9 @@ private:
   int _degree;
   std::string _law, _variant;
   std::shared_ptr<const dolfinx::fem::FunctionSpace> _V, _W;
-  /// Mixed: the displacement's entries of `solution`, in u's order.
-  std::vector<std::int32_t> _displacement_entries;
+  /// Mixed: the displacement's and the pressure's entries of `solution`,
+  /// in the order of their collapsed spaces.
+  std::vector<std::int32_t> _displacement_entries, _pressure_entries;
   std::shared_ptr<const MaterialPoints> _points;
   PointFibres _fibres;
   std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>> _constants;

@@ -3,8 +3,6 @@
 
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/petsc.h>
-#include <mechanics_p1.h>
-#include <mechanics_p2.h>
 
 namespace heart
 {
@@ -23,21 +21,20 @@ StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const Acti
       _u_prev_dot(problem.space()->dofmap()->index_map, 3),
       _v_prev_dot(problem.space()->dofmap()->index_map, 3)
 {
-  const bool p2 = problem.degree() == 2;
-  auto V = problem.space();
-  _dR_du_prev_viscous = problem.bind(
-      p2 ? *form_mechanics_p2_Rdyn_du_prev_viscous : *form_mechanics_p1_Rdyn_du_prev_viscous, {V, V});
-  _dR_du_prev_motion = problem.bind(
-      p2 ? *form_mechanics_p2_Rdyn_du_prev_motion : *form_mechanics_p1_Rdyn_du_prev_motion, {V, V});
-  _dR_dv_prev = problem.bind(p2 ? *form_mechanics_p2_Rdyn_dv_prev : *form_mechanics_p1_Rdyn_dv_prev,
-                             {V, V});
-  _dR_dsigma = problem.bind(p2 ? *form_mechanics_p2_Rdyn_dsigma : *form_mechanics_p1_Rdyn_dsigma,
-                            {V, law.kc->function_space()});
+  // Rows of the solution's space, columns of the previous displacement's
+  // and velocity's (or of the points').
+  const StepForms forms = problem.step_forms();
+  const auto W = problem.solution_space(), V = problem.space();
+  _dR_du_prev_viscous = problem.bind(*forms.du_prev_viscous, {W, V});
+  _dR_du_prev_motion = problem.bind(*forms.du_prev_motion, {W, V});
+  _dR_dv_prev = problem.bind(*forms.dv_prev, {W, V});
+  _dR_dsigma = problem.bind(*forms.dsigma, {W, law.kc->function_space()});
   // 3 x 3 blocks (twice as fast to assemble) where rows and columns are
   // displacements.
-  for (auto [A, a, type] : {std::tuple{&_R_u_prev_viscous, _dR_du_prev_viscous, "baij"},
-                            std::tuple{&_R_u_prev_motion, _dR_du_prev_motion, "baij"},
-                            std::tuple{&_R_v_prev, _dR_dv_prev, "baij"},
+  const char* displacements = problem.mixed() ? "aij" : "baij";
+  for (auto [A, a, type] : {std::tuple{&_R_u_prev_viscous, _dR_du_prev_viscous, displacements},
+                            std::tuple{&_R_u_prev_motion, _dR_du_prev_motion, displacements},
+                            std::tuple{&_R_v_prev, _dR_dv_prev, displacements},
                             std::tuple{&_R_sigma, _dR_dsigma, "aij"}})
     *A = std::make_unique<la::petsc::Matrix>(fem::petsc::create_matrix(*a, type), false);
   const MaterialPoints& points = *law.points();

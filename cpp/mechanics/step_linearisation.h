@@ -37,14 +37,15 @@ public:
   void assemble(double dt);
 
   /// b = dR/du_prev u_prev' + dR/dv_prev v_prev' + dR/dsigma dsigma/dlaw
-  /// law', zero at the Dirichlet dofs. Collective.
+  /// law' (u_prev', v_prev' of the displacement's space, b of the
+  /// solution's), zero at the Dirichlet dofs. Collective.
   void residual_derivative(const std::vector<double>& u_prev_dot,
                            const std::vector<double>& v_prev_dot, const LawInputDirection& law_dot,
                            dolfinx::la::Vector<double>& b);
 
   /// The derivatives of the law's new k_c, tau_c and e_c for the
-  /// displacement's u_dot and the inputs' law_dot (ghosts included; no
-  /// rate or fibre stress). Collective.
+  /// solution's u_dot (of the solution's space) and the inputs' law_dot
+  /// (ghosts included; no rate or fibre stress). Collective.
   ActiveState state_derivative(dolfinx::la::Vector<double>& u_dot, const LawInputDirection& law_dot);
 
 private:
