@@ -27,11 +27,14 @@ add_test(NAME heart_beat COMMAND heart_beat_tests)
 add_test(NAME heart_beat_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_beat_tests>
                                       --gtest_filter=-TimeConvergence.*:HealthyBeat.*)
 
-# The tangent of a beat against finite differences, serial and on two ranks.
+# The tangent of a beat against finite differences, serial and on two ranks
+# (Taylor-Hood, the longest, serially: its two parts, P2 and a pressure
+# field, are each checked on two ranks).
 add_executable(beat_tangent_tests test_main.cpp test_beat_tangent.cpp)
 target_link_libraries(beat_tangent_tests PRIVATE heartlib GTest::gtest)
 add_test(NAME beat_tangent COMMAND beat_tangent_tests)
-add_test(NAME beat_tangent_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:beat_tangent_tests>)
+add_test(NAME beat_tangent_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:beat_tangent_tests>
+         --gtest_filter=-BeatTangent.OfTaylorHood*)
 
 # The images: geometry, and the shared examination where it is (skipped
 # otherwise).

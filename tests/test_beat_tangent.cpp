@@ -143,6 +143,17 @@ void expect_second_order(ObservedBeat& beat, const Figures& base, std::size_t j)
     EXPECT_NEAR(medium[q] / fine[q], 16, 3) << "group " << j + 1 << ", quantity " << q;
   }
 }
+/// max |a - b| / max |b|.
+double relative_difference(const std::vector<double>& a, const std::vector<double>& b)
+{
+  double error = 0, scale = 0;
+  for (std::size_t i = 0; i < b.size(); ++i)
+  {
+    error = std::max(error, std::abs(a[i] - b[i]));
+    scale = std::max(scale, std::abs(b[i]));
+  }
+  return error / scale;
+}
 } // namespace
 
 TEST(BeatTangent, MatchesCentralDifferencesOfWholeBeatsFallingAsHSquared)
@@ -214,6 +225,30 @@ TEST(BeatTangent, WithTheStrainRateKinksMatchesCentralDifferencesAlmostEverywher
     EXPECT_LT(e, 1e-4);
 }
 
+// GMRES with the block preconditioner (solver.linear = "gamg") gives the
+// direct solver's beat and tangent: the refinement on GMRES's solves, or
+// GMRES with the exact K, to 1e-12 of the residual.
+TEST(BeatTangent, OfGmresIsTheDirectSolversBeatAndTangent)
+{
+  const auto tangent = [](const std::string& linear)
+  {
+    const Config config = beat_config("0", "refinement",
+                                      {"mechanics.formulation=p1p1-stabilised",
+                                       "solver.linear=" + linear});
+    const HeartModel model = coarse_lv(config);
+    ObservedBeat beat(model, config, observed_points());
+    return run(beat, theta, true);
+  };
+  const Figures direct = tangent("mumps"), iterative = tangent("gamg");
+  EXPECT_EQ(iterative.phases, direct.phases);
+  EXPECT_LT(relative_difference(iterative.displacement, direct.displacement), 1e-8);
+  EXPECT_LT(relative_difference(iterative.volume, direct.volume), 1e-8);
+  EXPECT_LT(relative_difference(iterative.pressure, direct.pressure), 1e-8);
+  for (std::size_t j = 0; j < theta.size(); ++j)
+    EXPECT_LT(relative_difference(iterative.d_displacement[j], direct.d_displacement[j]), 1e-8)
+        << "group " << j + 1;
+}
+
 // The refinement serves the steps where Newton factorised (fewer
 // factorisations than "lu"), and its tangent is the fresh factorisation's.
 TEST(BeatTangent, RefinementAndFreshFactorisationGiveTheSameTangent)
@@ -231,13 +266,5 @@ TEST(BeatTangent, RefinementAndFreshFactorisationGiveTheSameTangent)
   }
   EXPECT_LT(factorisations[0], factorisations[1]);
   for (std::size_t j = 0; j < theta.size(); ++j)
-  {
-    double error = 0, scale = 0;
-    for (std::size_t i = 0; i < d[0][j].size(); ++i)
-    {
-      error = std::max(error, std::abs(d[0][j][i] - d[1][j][i]));
-      scale = std::max(scale, std::abs(d[1][j][i]));
-    }
-    EXPECT_LT(error, 1e-8 * scale) << "group " << j + 1;
-  }
+    EXPECT_LT(relative_difference(d[0][j], d[1][j]), 1e-8) << "group " << j + 1;
 }

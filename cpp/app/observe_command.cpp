@@ -96,7 +96,7 @@ void run_observe(const Config& config, const std::optional<std::filesystem::path
                           {"noise_std_mm", sd_mm},
                           {"noise_std_ml", sd_ml}};
   for (double s : configured_segment_sigma0(config))
-    truth["segment_sigma0_kpa"].push_back(s / 1e3);
+    truth["segment_sigma0_kpa"].push_back(s / units::kpa);
   if (displacements)
     results.write_text("observations.csv", o.displacement_csv());
   if (volumes)

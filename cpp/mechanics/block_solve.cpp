@@ -1,5 +1,7 @@
 #include "mechanics/block_solve.h"
 #include "io/errors.h"
+#include "mechanics/dof_vectors.h"
+#include "mechanics/newton_solver.h"
 
 #include <algorithm>
 #include <dolfinx/common/IndexMap.h>
@@ -15,6 +17,19 @@ void solve_block(KSP ksp, const std::vector<la::Vector<double>>& B,
 {
   PC pc;
   KSPGetPC(ksp, &pc);
+  PCType type;
+  PCGetType(pc, &type);
+  if (std::string(type) != PCLU)
+  {
+    for (std::size_t j = 0; j < B.size(); ++j)
+    {
+      la::Vector<double> b = B[j];
+      auto b_petsc = wrap(b), x_petsc = wrap(X[j]);
+      solve_checked(ksp, b_petsc.vec(), x_petsc.vec(), fmt::format("{}, column {}", what, j));
+      X[j].scatter_fwd();
+    }
+    return;
+  }
   if (KSPSetUp(ksp) != 0)
     throw ComputationError(fmt::format("{}: the factorisation failed in PETSc", what));
   MPI_Comm comm = B.front().map()->comm();

@@ -142,13 +142,23 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
   _volumes = std::make_unique<CavityVolumes>(model, _problem->u);
   _K = std::make_unique<la::petsc::Matrix>(_problem->create_matrix("baij"), false);
   _ksp = std::make_unique<la::petsc::KrylovSolver>(model.mesh->comm());
-  use_direct_solver(_ksp->ksp(), "beat_");
+  if (_newton.linear == "mumps")
+    use_direct_solver(_ksp->ksp(), "beat_");
+  else // the tangent's solves too: at 1e-12 its error is the direct solver's
+         // (1e-8 of the derivative, 3e-8 at 1e-10), for 20 % more time in a beat
+    _near_null_space = use_iterative_solver(_ksp->ksp(), *_problem, "beat_", 1e-12);
   for (int c = 0; c < 2; ++c)
   {
     _g.push_back(_problem->solution_vector());
     _x.push_back(_problem->solution_vector());
   }
   _tangent_solver = config.string("estimation.tangent_solver");
+}
+
+HeartBeat::~HeartBeat()
+{
+  if (_near_null_space)
+    MatNullSpaceDestroy(&_near_null_space);
 }
 
 void HeartBeat::set_contractility(const std::vector<double>& sigma0, const std::vector<double>& k0)
@@ -275,6 +285,8 @@ void HeartBeat::keep_factorisation(Mat K, const std::vector<la::Vector<double>>&
   {
     Mat A;
     MatConvert(K, MATAIJ, MAT_INITIAL_MATRIX, &A);
+    if (_near_null_space)
+      MatSetNearNullSpace(A, _near_null_space);
     _K_factorised = std::make_unique<la::petsc::Matrix>(A, false);
   }
   else

@@ -23,6 +23,8 @@
 // iteration and one step to the next, and rebuilt when an iteration reduces
 // the residual by less than a factor 2 or the time step changes. The residual
 // and the balance are always exact, so the converged step is the same.
+// With solver.linear = "gamg" the "factorisation" is GMRES's preconditioner
+// (newton_solver.h), made from the kept K, and every solve is GMRES with K.
 #include "activation/activation.h"
 #include "circulation/circulation.h"
 #include "geometry/cavity_volumes.h"
@@ -107,6 +109,7 @@ class HeartBeat
 public:
   /// An InputError if an input file is missing or malformed.
   HeartBeat(const HeartModel& model, const Config& config);
+  ~HeartBeat();
 
   /// Quasi-static inflation of the relaxed heart to the atrial pressures:
   /// the state before the first beat, at rest, t = 0.
@@ -203,6 +206,9 @@ private:
   /// The Jacobian as assembled (3 x 3 blocks) and as factorised.
   std::unique_ptr<dolfinx::la::petsc::Matrix> _K, _K_factorised;
   std::unique_ptr<dolfinx::la::petsc::KrylovSolver> _ksp;
+  /// GAMG's rigid-body modes (solver.linear = "gamg", the displacement
+  /// formulation), set on the matrix it solves with.
+  MatNullSpace _near_null_space = nullptr;
   /// The kept factorisation: the step it was made in (its end time) and that
   /// step's dt; with it, dV_c/du and x_c = K^-1 dR/dp_c.
   struct Factorised

@@ -80,7 +80,7 @@ MatNullSpace rigid_body_modes(const fem::FunctionSpace& V)
 /// modes on the displacement block A (without the volumetric stiffness,
 /// which the pressure carries, it is an elasticity operator that multigrid
 /// handles), and Jacobi on C - B diag(A)^-1 B^T for the pressure.
-void use_block_preconditioner(KSP ksp, const MechanicsProblem& problem)
+void use_block_preconditioner(KSP ksp, const MechanicsProblem& problem, const std::string& prefix)
 {
   const auto map = problem.solution_space()->dofmap()->index_map; // block size 1
   const std::int32_t owned = map->size_local();
@@ -138,20 +138,51 @@ void use_block_preconditioner(KSP ksp, const MechanicsProblem& problem)
   PCFieldSplitSetSchurPre(pc, PC_FIELDSPLIT_SCHUR_PRE_SELFP, nullptr);
   // The blocks' solvers exist only once the operator is known: they read
   // these options, prefixed to this solver's blocks alone.
-  for (auto [key, value] : {std::pair{"-mechanics_fieldsplit_u_ksp_type", "preonly"},
-                            {"-mechanics_fieldsplit_u_pc_type", "gamg"},
+  for (auto [key, value] : {std::pair{"fieldsplit_u_ksp_type", "preonly"},
+                            {"fieldsplit_u_pc_type", "gamg"},
                             // plain aggregation, as for the displacement formulation
-                            {"-mechanics_fieldsplit_u_pc_gamg_agg_nsmooths", "0"},
-                            {"-mechanics_fieldsplit_p_ksp_type", "preonly"},
-                            {"-mechanics_fieldsplit_p_pc_type", "jacobi"}})
+                            {"fieldsplit_u_pc_gamg_agg_nsmooths", "0"},
+                            {"fieldsplit_p_ksp_type", "preonly"},
+                            {"fieldsplit_p_pc_type", "jacobi"}})
   {
+    const std::string option = "-" + prefix + key;
     PetscBool set;
-    PetscOptionsHasName(nullptr, nullptr, key, &set);
+    PetscOptionsHasName(nullptr, nullptr, option.c_str(), &set);
     if (!set) // PETSC_OPTIONS may refine them
-      PetscOptionsSetValue(nullptr, key, value);
+      PetscOptionsSetValue(nullptr, option.c_str(), value);
   }
 }
 } // namespace
+
+MatNullSpace use_iterative_solver(KSP ksp, const MechanicsProblem& problem, const std::string& prefix,
+                                  double rtol)
+{
+  // The prefix first: a mixed formulation's block solvers take it when they
+  // are made.
+  KSPSetOptionsPrefix(ksp, prefix.c_str());
+  KSPSetType(ksp, KSPGMRES);
+  KSPGMRESSetRestart(ksp, 100);
+  // Preconditioned on the right, so that the tolerance bounds the true
+  // residual, not the preconditioner's view of it.
+  KSPSetPCSide(ksp, PC_RIGHT);
+  KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED);
+  KSPSetTolerances(ksp, rtol, PETSC_DEFAULT, PETSC_DEFAULT, 1000);
+  MatNullSpace modes = nullptr;
+  if (problem.mixed())
+    use_block_preconditioner(ksp, problem, prefix);
+  else
+  {
+    PC pc;
+    KSPGetPC(ksp, &pc);
+    PCSetType(pc, PCGAMG);
+    // Smoothed aggregation fails in its eigenvalue estimate on these
+    // (non-symmetric) Jacobians; plain aggregation works.
+    PCGAMGSetNSmooths(pc, 0);
+    modes = rigid_body_modes(*problem.space());
+  }
+  KSPSetFromOptions(ksp);
+  return modes;
+}
 
 void use_direct_solver(KSP ksp, const std::string& prefix)
 {
@@ -193,29 +224,8 @@ NewtonSolver::NewtonSolver(MechanicsProblem& problem, const NewtonSettings& sett
   KSP ksp = _ksp.ksp();
   if (settings.linear == "mumps")
     use_direct_solver(ksp, "mechanics_");
-  else
-  {
-    // The prefix first: a mixed formulation's block solvers take it when
-    // they are made.
-    KSPSetOptionsPrefix(ksp, "mechanics_");
-    KSPSetType(ksp, KSPGMRES);
-    KSPGMRESSetRestart(ksp, 100);
-    KSPSetTolerances(ksp, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 1000);
-    if (problem.mixed())
-      use_block_preconditioner(ksp, problem);
-    else
-    {
-      PC pc;
-      KSPGetPC(ksp, &pc);
-      PCSetType(pc, PCGAMG);
-      // Smoothed aggregation fails in its eigenvalue estimate on these
-      // (non-symmetric) Jacobians; plain aggregation works.
-      PCGAMGSetNSmooths(pc, 0);
-      _near_null_space = rigid_body_modes(*problem.space());
-      MatSetNearNullSpace(_A.mat(), _near_null_space);
-    }
-    KSPSetFromOptions(ksp);
-  }
+  else if ((_near_null_space = use_iterative_solver(ksp, problem, "mechanics_", 1e-10)))
+    MatSetNearNullSpace(_A.mat(), _near_null_space);
 }
 
 NewtonSolver::~NewtonSolver()

@@ -11,6 +11,16 @@ namespace heart
 /// Makes `ksp` a MUMPS LU solve (options prefixed `prefix` may refine it).
 void use_direct_solver(KSP ksp, const std::string& prefix);
 
+/// Makes `ksp` GMRES to the relative residual `rtol` for the Jacobians of
+/// `problem` (options prefixed `prefix` may refine it): for a mixed
+/// formulation with a Schur-complement
+/// block preconditioner, GAMG on the displacement block; otherwise GAMG,
+/// whose rigid-body modes it returns, to be set on the operator
+/// (MatSetNearNullSpace) and destroyed by the caller (null for a mixed
+/// formulation).
+MatNullSpace use_iterative_solver(KSP ksp, const MechanicsProblem& problem, const std::string& prefix,
+                                  double rtol);
+
 /// Solves with `ksp` into x for b; a ComputationError saying why (`what`
 /// names the system) when PETSc fails or the solver diverges. Collective.
 void solve_checked(KSP ksp, Vec b, Vec x, const std::string& what);
