@@ -160,8 +160,11 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
 
   const bool artery = !beat.prescribed_pressures();
   const BeatTimings& split = beat.timings();
+  const auto& dofmap = *beat.problem().solution_space()->dofmap();
+  const std::int64_t dofs = dofmap.index_map->size_global() * dofmap.index_map_bs();
   nlohmann::json summary = {
       {"formulation", config.string("mechanics.formulation")},
+      {"dofs", dofs},
       {"steps", beats * steps_per_beat},
       {"newton_iterations", newton},
       {"factorisations", split.factorisations},
