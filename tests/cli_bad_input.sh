@@ -54,6 +54,11 @@ expect_error taylor_hood_of_degree_1 2 "needs mechanics.degree = 2" inflate \
   --set mechanics.formulation=taylor-hood
 expect_error incompressible_without_pressure 2 "needs a pressure unknown" inflate \
   --set material.incompressible=true
+# An iterative solver that does not converge (held to 3 iterations) names
+# its reason.
+PETSC_OPTIONS="-beat_ksp_max_it 3" expect_error beat_gmres_diverges 1 "DIVERGED_ITS" simulate \
+  --set geometry.kind=lv --set mesh.size_mm=9 --set mechanics.formulation=p1p1-stabilised \
+  --set solver.linear=gamg --set time.max_halvings=0
 expect_error stabilised_beat_of_degree_2 2 "needs mechanics.degree = 1" simulate \
   --set geometry.kind=lv --set mesh.size_mm=9 --set mechanics.formulation=p1p1-stabilised \
   --set mechanics.degree=2

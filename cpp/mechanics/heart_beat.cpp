@@ -274,7 +274,7 @@ void HeartBeat::factorise(double t, double dt)
   }
   Stopwatch watch(_timings.linear_solve);
   keep_factorisation(_K->mat(), g, t, dt);
-  solve_block(_ksp->ksp(), L, _x, "the pressure load's response");
+  solve_block(_ksp->ksp(), L, _x, fmt::format("time {:.4f} s: the pressure load's response", t));
 }
 
 void HeartBeat::keep_factorisation(Mat K, const std::vector<la::Vector<double>>& g, double t,

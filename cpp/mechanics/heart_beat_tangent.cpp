@@ -29,6 +29,7 @@
 
 #include <dolfinx/fem/petsc.h>
 #include <algorithm>
+#include <fmt/format.h>
 
 namespace heart
 {
@@ -179,7 +180,7 @@ std::vector<la::Vector<double>> HeartBeat::solve_exact(const std::vector<la::Vec
     return X;
   // A fresh factorisation of K, which Newton keeps with its g_c and x_c.
   keep_factorisation(_K_exact->mat(), g, t, dt);
-  solve_block(_ksp->ksp(), B, X, "the tangent");
+  solve_block(_ksp->ksp(), B, X, fmt::format("time {:.4f} s: the tangent", t));
   for (int c = 0; c < 2; ++c)
     std::ranges::copy(X[c].array(), _x[c].mutable_array().begin());
   return X;
