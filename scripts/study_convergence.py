@@ -15,9 +15,9 @@ usage: study_convergence.py BUILD_DIR OUTPUT_FILE [P1_COARSEST_MM P2_COARSEST_MM
 import json
 import math
 import os
-import sys
 import tempfile
 
+from convergence_study import richardson, study_main
 from timed_run import machine, timed_run, write_table
 
 RATIO = 1.35
@@ -51,17 +51,9 @@ def run(heart, work, formulation, degree, size):
     return figures, seconds
 
 
-def richardson(f1, f2, f3):
-    """Observed order and extrapolated value of three results, coarse to fine;
-    None where the differences do not shrink (not yet asymptotic)."""
-    d1, d2 = f2 - f1, f3 - f2
-    if d2 == 0 or d1 * d2 <= 0 or abs(d2) >= abs(d1):
-        return None, None
-    p = math.log(abs(d1) / abs(d2)) / math.log(RATIO)
-    return p, f3 + d2 / (RATIO**p - 1)
-
-
-def measure(build, output, coarsest):
+def measure(build, output, args):
+    coarsest = {1: float(args[0]) if len(args) > 0 else 5.0,
+                2: float(args[1]) if len(args) > 1 else 9.0}
     heart = os.path.join(build, "heart")
     runs = []
     with tempfile.TemporaryDirectory() as work:
@@ -99,7 +91,7 @@ def tabulate(raw, output):
         cells = []
         for name in names:
             values = [f[q] for (n, _), (f, _) in runs.items() if n == name]
-            p, x = richardson(*values)
+            p, x = richardson(*values, RATIO)
             cells += ["not asymptotic", "-"] if p is None else [f"{p:.2f}", f"{x:.3f}"]
             if name == "P2":  # the reference: its extrapolation, else its finest run
                 reference[q] = values[-1] if p is None else x
@@ -115,16 +107,5 @@ def tabulate(raw, output):
     write_table(output, lines)
 
 
-def main():
-    if sys.argv[1] == "--tabulate":
-        with open(sys.argv[2]) as f:
-            tabulate(json.load(f), sys.argv[3])
-        return
-    build, output = sys.argv[1:3]
-    coarsest = {1: float(sys.argv[3]) if len(sys.argv) > 3 else 5.0,
-                2: float(sys.argv[4]) if len(sys.argv) > 4 else 9.0}
-    tabulate(measure(build, output, coarsest), output)
-
-
 if __name__ == "__main__":
-    main()
+    study_main(measure, tabulate)

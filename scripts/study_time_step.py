@@ -14,9 +14,9 @@ usage: study_time_step.py BUILD_DIR OUTPUT_FILE
 import json
 import math
 import os
-import sys
 import tempfile
 
+from convergence_study import richardson, study_main
 from timed_run import machine, timed_run, write_table
 
 STEPS_MS = [10.0, 5.0, 2.5, 1.25]
@@ -37,7 +37,7 @@ def run(heart, work, formulation, dt_ms):
             "apex (mm)": s["apex_displacement_mm"]["endo"]}, seconds
 
 
-def measure(build, output):
+def measure(build, output, args):
     heart = os.path.join(build, "heart")
     runs = []
     with tempfile.TemporaryDirectory() as work:
@@ -50,16 +50,6 @@ def measure(build, output):
     with open(output + ".json", "w") as f:
         json.dump(runs, f, indent=1)
     return runs
-
-
-def extrapolation(values):
-    """Observed order of the last three halvings and the Richardson value of
-    the finest two; None where the differences do not shrink."""
-    d1, d2 = values[-2] - values[-3], values[-1] - values[-2]
-    if d2 == 0 or d1 * d2 <= 0 or abs(d2) >= abs(d1):
-        return None, None
-    p = math.log2(abs(d1) / abs(d2))
-    return p, values[-1] + d2 / (2**p - 1)
 
 
 def tabulate(runs, output):
@@ -81,7 +71,7 @@ def tabulate(runs, output):
                       key=lambda r: -r["dt_ms"])
         for q in QUANTITIES:
             values = [r["figures"][q] for r in mine]
-            p, x = extrapolation(values)
+            p, x = richardson(*values[-3:], 2)
             if p is None:
                 lines.append(f"| {formulation} | {q} | not asymptotic | - | "
                              + " | ".join("-" for _ in STEPS_MS) + " | - |")
@@ -96,14 +86,5 @@ def tabulate(runs, output):
     write_table(output, lines)
 
 
-def main():
-    if sys.argv[1] == "--tabulate":
-        with open(sys.argv[2]) as f:
-            tabulate(json.load(f), sys.argv[3])
-        return
-    build, output = sys.argv[1:3]
-    tabulate(measure(build, output), output)
-
-
 if __name__ == "__main__":
-    main()
+    study_main(measure, tabulate)

@@ -431,15 +431,9 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
         rhs[c] = -G[c] + la::inner_product(_g[c], x0);
     const std::array<double, 2> dp = solve_2x2(S, rhs);
     auto w = _problem->solution->x()->mutable_array();
-    const auto X0 = x0.array();
+    schur_solution(x0, _x, dp, last_du);
     for (std::size_t i = 0; i < w.size(); ++i)
-    {
-      last_du[i] = -X0[i];
-      for (int c = 0; c < 2; ++c)
-        if (_cavities[c])
-          last_du[i] -= _x[c].array()[i] * dp[c];
       w[i] += last_du[i];
-    }
     _problem->displacement_changed();
     for (int c = 0; c < 2; ++c)
     {
@@ -451,6 +445,19 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
   throw ComputationError(fmt::format("time {:.4f} s: Newton did not converge in {} iterations "
                                      "(LV {:.3g} kPa, RV {:.3g} kPa)",
                                      t, _newton.max_iterations, p[0] / kpa, p[1] / kpa));
+}
+
+void HeartBeat::schur_solution(const la::Vector<double>& y, const std::vector<la::Vector<double>>& x,
+                               const std::array<double, 2>& dp, std::span<double> out) const
+{
+  const auto Y = y.array();
+  for (std::size_t i = 0; i < Y.size(); ++i)
+  {
+    out[i] = -Y[i];
+    for (int c = 0; c < 2; ++c)
+      if (_cavities[c])
+        out[i] -= x[c].array()[i] * dp[c];
+  }
 }
 
 BeatState HeartBeat::advance_adaptively(const BeatState& s, double dt, int halvings)

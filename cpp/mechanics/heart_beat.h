@@ -164,6 +164,11 @@ private:
                                                        const std::vector<dolfinx::la::Vector<double>>& g,
                                                        const std::vector<dolfinx::la::Vector<double>>& x,
                                                        double dt) const;
+  /// out = -y - sum_c x_c dp_c over the cavities present: the mechanics'
+  /// part of the Schur complement's solution, for K y = b and K x_c = dR/dp_c.
+  void schur_solution(const dolfinx::la::Vector<double>& y,
+                      const std::vector<dolfinx::la::Vector<double>>& x,
+                      const std::array<double, 2>& dp, std::span<double> out) const;
   /// The cavity pressure of a step ending at t that Newton starts from.
   double pressure_guess(int c, const CavityState& before, double t) const;
   /// Assembles the Jacobian at the current u and keeps its factorisation,
@@ -203,7 +208,8 @@ private:
   NewtonSettings _newton;
   std::shared_ptr<dolfinx::fem::Form<double>> _pressure_load[2], _volume_derivative[2];
   std::unique_ptr<CavityVolumes> _volumes;
-  /// The Jacobian as assembled (3 x 3 blocks) and as factorised.
+  /// The Jacobian as assembled (3 x 3 blocks for the displacement
+  /// formulation) and as factorised (AIJ).
   std::unique_ptr<dolfinx::la::petsc::Matrix> _K, _K_factorised;
   std::unique_ptr<dolfinx::la::petsc::KrylovSolver> _ksp;
   /// GAMG's rigid-body modes (solver.linear = "gamg", the displacement

@@ -125,15 +125,8 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
                  + la::inner_product(g[c], y);
     const std::array<double, 2> dp = solve_2x2(S, rhs);
 
-    const auto Y = y.array();
-    auto U = u_dot.mutable_array();
-    for (std::size_t i = 0; i < Y.size(); ++i)
-    {
-      U[i] = -Y[i];
-      for (int c = 0; c < 2; ++c)
-        if (_cavities[c])
-          U[i] -= x[c].array()[i] * dp[c];
-    }
+    const auto U = u_dot.mutable_array();
+    schur_solution(y, x, dp, U);
     dn.u = _problem->displacement_part(U);
     dn.p = _problem->pressure_part(U);
     dn.v = difference_quotient(dn.u, d.u, dt);

@@ -31,19 +31,15 @@ struct GeneratedForms
   ufcx_form *Rdyn, *Jdyn, *energy;
 };
 
-#define MIXED_FORMS(p, law)                                                                \
+#define FORMS(p, law, energy)                                                              \
   GeneratedForms                                                                           \
   {                                                                                        \
     form_mechanics_##p##_R_##law, form_mechanics_##p##_J_##law,                            \
         expression_mechanics_##p##_P_##law, functionspace_form_mechanics_##p##_R_##law,    \
-        form_mechanics_##p##_Rdyn_##law, form_mechanics_##p##_Jdyn_##law, nullptr          \
+        form_mechanics_##p##_Rdyn_##law, form_mechanics_##p##_Jdyn_##law, energy           \
   }
-#define DISPLACEMENT_FORMS(p, law)                                                         \
-  [] {                                                                                     \
-    GeneratedForms g = MIXED_FORMS(p, law);                                                \
-    g.energy = form_mechanics_##p##_energy_##law;                                          \
-    return g;                                                                              \
-  }()
+#define DISPLACEMENT_FORMS(p, law) FORMS(p, law, form_mechanics_##p##_energy_##law)
+#define MIXED_FORMS(p, law) FORMS(p, law, nullptr)
 
 GeneratedForms generated(const std::string& variant, const std::string& law)
 {
@@ -62,8 +58,9 @@ GeneratedForms generated(const std::string& variant, const std::string& law)
       {{"ps", "holzapfel-ogden"}, MIXED_FORMS(ps, holzapfel_ogden)}};
   return forms.at({variant, law});
 }
-#undef DISPLACEMENT_FORMS
 #undef MIXED_FORMS
+#undef DISPLACEMENT_FORMS
+#undef FORMS
 
 #define STEP_FORMS(p)                                                                      \
   StepForms                                                                                \
