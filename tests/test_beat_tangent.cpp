@@ -227,7 +227,8 @@ TEST(BeatTangent, WithTheStrainRateKinksMatchesCentralDifferencesAlmostEverywher
 
 // GMRES with the block preconditioner (solver.linear = "gamg") gives the
 // direct solver's beat and tangent: the refinement on GMRES's solves, or
-// GMRES with the exact K, to 1e-12 of the residual.
+// GMRES with the exact K, to 1e-12 of the residual in the tangent (to 1e-8
+// in Newton's).
 TEST(BeatTangent, OfGmresIsTheDirectSolversBeatAndTangent)
 {
   const auto tangent = [](const std::string& linear)

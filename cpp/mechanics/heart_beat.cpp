@@ -144,9 +144,10 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
   _ksp = std::make_unique<la::petsc::KrylovSolver>(model.mesh->comm());
   if (_newton.linear == "mumps")
     use_direct_solver(_ksp->ksp(), "beat_");
-  else // the tangent's solves too: at 1e-12 its error is the direct solver's
-         // (1e-8 of the derivative, 3e-8 at 1e-10), for 20 % more time in a beat
-    _near_null_space = use_iterative_solver(_ksp->ksp(), *_problem, "beat_", 1e-12);
+  else // Newton's solves (with a kept, inexact Jacobian) need only stay far
+         // below its contraction: at 1e-8 the beat is the one at 1e-12 (EF to
+         // 1e-13) in 70 % of the time; the tangent tightens it (solve_exact).
+    _near_null_space = use_iterative_solver(_ksp->ksp(), *_problem, "beat_", 1e-8);
   for (int c = 0; c < 2; ++c)
   {
     _g.push_back(_problem->solution_vector());

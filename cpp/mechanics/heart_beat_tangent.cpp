@@ -26,6 +26,7 @@
 #include "mechanics/block_solve.h"
 #include "mechanics/dof_vectors.h"
 #include "mechanics/heart_beat.h"
+#include "mechanics/newton_solver.h"
 
 #include <dolfinx/fem/petsc.h>
 #include <algorithm>
@@ -44,6 +45,9 @@ namespace
 /// about ten sweeps).
 constexpr double refined_to = 1e-11, slowest_contraction = 1e-2;
 constexpr int most_sweeps = 6;
+/// An iterative solver's relative tolerance in the tangent's solves: there
+/// its error is the direct solver's (1e-8 of the derivative; 3e-8 at 1e-10).
+constexpr double tangent_rtol = 1e-12;
 
 double max_relative(const std::vector<la::Vector<double>>& d, const std::vector<la::Vector<double>>& x)
 {
@@ -165,6 +169,7 @@ std::vector<la::Vector<double>> HeartBeat::solve_exact(const std::vector<la::Vec
                                                        double t, double dt)
 {
   Stopwatch watch(_timings.tangent_solve);
+  const TighterTolerance tight(_ksp->ksp(), tangent_rtol);
   std::vector<la::Vector<double>> X(B.size(), _problem->solution_vector());
   // Only a factorisation Newton made in this step is near enough to K: an
   // older one contracts by a few percent per sweep at best.

@@ -76,10 +76,11 @@ MatNullSpace rigid_body_modes(const fem::FunctionSpace& V)
 }
 
 /// The preconditioner of GMRES on a mixed formulation's (u, p) system, the
-/// block factorisation of its Schur complement: GAMG with the rigid-body
-/// modes on the displacement block A (without the volumetric stiffness,
-/// which the pressure carries, it is an elasticity operator that multigrid
-/// handles), and Jacobi on C - B diag(A)^-1 B^T for the pressure.
+/// upper block-triangular factor of its Schur complement factorisation:
+/// GAMG with the rigid-body modes on the displacement block A (without the
+/// volumetric stiffness, which the pressure carries, it is an elasticity
+/// operator that multigrid handles), and Jacobi on C - B diag(A)^-1 B^T for
+/// the pressure.
 void use_block_preconditioner(KSP ksp, const MechanicsProblem& problem, const std::string& prefix)
 {
   const auto map = problem.solution_space()->dofmap()->index_map; // block size 1
@@ -134,7 +135,12 @@ void use_block_preconditioner(KSP ksp, const MechanicsProblem& problem, const st
   ISDestroy(&u_is);
   ISDestroy(&p_is);
   PCFieldSplitSetType(pc, PC_COMPOSITE_SCHUR);
-  PCFieldSplitSetSchurFactType(pc, PC_FIELDSPLIT_SCHUR_FACT_FULL);
+  // The upper block factor: one displacement solve per application where
+  // the full factorisation makes two. GMRES then needs more iterations (59
+  // against 56 per solve in the coarse LV's beat; 72-123 against 55-84 in
+  // the default heart's inflation) for less time (62 % of it in that beat,
+  // 15.4 s against 16.3 in that inflation).
+  PCFieldSplitSetSchurFactType(pc, PC_FIELDSPLIT_SCHUR_FACT_UPPER);
   PCFieldSplitSetSchurPre(pc, PC_FIELDSPLIT_SCHUR_PRE_SELFP, nullptr);
   // The blocks' solvers exist only once the operator is known: they read
   // these options, prefixed to this solver's blocks alone.
@@ -195,6 +201,14 @@ void use_direct_solver(KSP ksp, const std::string& prefix)
   KSPSetOptionsPrefix(ksp, prefix.c_str());
   KSPSetFromOptions(ksp);
 }
+
+TighterTolerance::TighterTolerance(KSP ksp, double rtol) : _ksp(ksp)
+{
+  KSPGetTolerances(ksp, &_rtol, &_atol, &_dtol, &_max_iterations);
+  KSPSetTolerances(ksp, std::min(rtol, double(_rtol)), _atol, _dtol, _max_iterations);
+}
+
+TighterTolerance::~TighterTolerance() { KSPSetTolerances(_ksp, _rtol, _atol, _dtol, _max_iterations); }
 
 void solve_checked(KSP ksp, Vec b, Vec x, const std::string& what)
 {

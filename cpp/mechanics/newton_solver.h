@@ -21,6 +21,23 @@ void use_direct_solver(KSP ksp, const std::string& prefix);
 MatNullSpace use_iterative_solver(KSP ksp, const MechanicsProblem& problem, const std::string& prefix,
                                   double rtol);
 
+/// Holds the relative tolerance of `ksp` at most `rtol` while it lives (an
+/// iterative solver's; a direct solver has none), its other limits as they
+/// were.
+class TighterTolerance
+{
+public:
+  TighterTolerance(KSP ksp, double rtol);
+  ~TighterTolerance();
+  TighterTolerance(const TighterTolerance&) = delete;
+  TighterTolerance& operator=(const TighterTolerance&) = delete;
+
+private:
+  KSP _ksp;
+  PetscReal _rtol, _atol, _dtol;
+  PetscInt _max_iterations;
+};
+
 /// Solves with `ksp` into x for b; a ComputationError saying why (`what`
 /// names the system) when PETSc fails or the solver diverges. Collective.
 void solve_checked(KSP ksp, Vec b, Vec x, const std::string& what);
