@@ -20,8 +20,6 @@ from timed_run import machine, timed_run, write_table
 SPLIT = ["assembly", "linear_solve", "coupling_0d", "active_law", "output"]
 # mechanics.formulation, solver.linear
 CASES = [("displacement", "mumps"), ("p1p1-stabilised", "mumps"), ("p1p1-stabilised", "gamg")]
-# unknowns per mesh node (P1): the displacement, and a pressure where mixed
-PER_NODE = {"displacement": 3, "p1p1-stabilised": 4}
 
 
 def main():
@@ -47,8 +45,7 @@ def main():
             with open(f"{out}/summary.json") as f:
                 s = json.load(f)
             split = s["time_split_s"]
-            lines.append(f"| {formulation} | {linear} | {ranks} | {s['dofs'] // PER_NODE[formulation]}"
-                         f" | {s['dofs']} | {seconds:.1f} | "
+            lines.append(f"| {formulation} | {linear} | {ranks} | {s['nodes']} | {s['dofs']} | {seconds:.1f} | "
                          f"{split['time_steps']:.1f} | "
                          + " | ".join(f"{split[k]:.1f}" for k in SPLIT)
                          + f" | {s['newton_iterations'] / s['steps']:.2f} | "

@@ -164,6 +164,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   const std::int64_t dofs = dofmap.index_map->size_global() * dofmap.index_map_bs();
   nlohmann::json summary = {
       {"formulation", config.string("mechanics.formulation")},
+      {"nodes", beat.problem().space()->mesh()->geometry().index_map()->size_global()},
       {"dofs", dofs},
       {"steps", beats * steps_per_beat},
       {"newton_iterations", newton},
