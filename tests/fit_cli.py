@@ -79,12 +79,14 @@ def bad_inputs(work, dicom):
         # Image forces far too strong for the model: a computation that fails.
         expect_error(work, "inverted", "elements inside out", "--dicom", dicom, "--set",
                            "fit.edge_force_kpa_per_mm=1", code=1)
-        # An affine refinement gone astray (steps of 40 mm) is not applied:
-        # the placement stays, with a warning.
+        # An affine refinement gone astray (steps of 40 mm, from the generic
+        # RV: a determinant of 0.66) is not applied: the placement stays,
+        # with a warning.
         out = f"{work}/affine_astray"
         result = run("fit", *SIZE, "--dicom", dicom, "--set", "fit.iterations=0", "--set",
                      "fit.track_iterations=0", "--set", "fit.affine_iterations=100", "--set",
-                     "fit.affine_step_mm=40", "--out", out)
+                     "fit.affine_step_mm=40", "--set", "fit.rv_width_from_pools=false",
+                     "--out", out)
         check(result.returncode == 0, f"affine_astray failed: {result.stderr}")
         if result.returncode == 0:
             with open(f"{out}/summary.json") as f:

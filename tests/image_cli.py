@@ -218,11 +218,14 @@ def unloading(work, out, fit):
 
 def affine_refinement(work, img):
     """The affine refinement of the placement (off by default) brings the
-    placed heart closer to the truth, the same map on one rank and on two."""
+    placed heart closer to the truth, the same map on one rank and on two.
+    The model keeps the generic RV, the shape the truth was made from, so
+    that the map is what differs."""
     found = {}
     for name, launcher in (("serial", ()), ("np2", MPI)):
         out = f"{work}/fit_affine_{name}"
         result = run("fit", *SIZE, "--set", "fit.affine_iterations=100", "--set", "fit.iterations=0",
+                     "--set", "fit.rv_width_from_pools=false",
                      "--dicom", f"{img}/cine", "--reference", f"{img}/reference", "--out", out,
                      launcher=launcher)
         check(result.returncode == 0, f"the fit with the affine refinement ({name}) failed: {result.stderr}")

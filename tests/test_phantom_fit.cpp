@@ -8,6 +8,7 @@
 #include "imaging/blood_pools.h"
 #include "imaging/ellipsoid_phantom.h"
 #include "imaging/heart_placement.h"
+#include "imaging/rv_width.h"
 #include "io/units.h"
 
 #include <cmath>
@@ -57,19 +58,34 @@ double lv_endocardium_error(const HeartModel& model, const GenericAnatomy& truth
         sum += distance_to(truth.lv_endo, to_generic, x), ++count;
   return sum / count;
 }
+/// A phantom of `truth` carried by patient_map(), its pools, and the
+/// placement of `generic` in it.
+struct PlacedPhantom
+{
+  PhantomOptions options;
+  CineExamination exam;
+  BloodPools pools;
+  HeartPlacement placement;
+};
+PlacedPhantom placed_phantom(const GenericAnatomy& truth, const GenericAnatomy& generic)
+{
+  PlacedPhantom p;
+  p.options.map = patient_map();
+  p.exam = render_phantom(truth, p.options);
+  p.pools = segment_blood_pools(p.exam);
+  p.placement = place_heart(
+      p.exam, p.pools, 0,
+      {generic.lv_endo.semi_axes[0], generic.lv_endo.semi_axes[2], generic.base_z},
+      Config().real("fit.edge_window_mm"));
+  return p;
+}
 } // namespace
 
 TEST(PhantomFit, PlacementAndDeformableModelRecoverTheLvOfAKnownMap)
 {
   const Config config;
   const GenericAnatomy anatomy = GenericAnatomy::from_config(config);
-  PhantomOptions phantom;
-  phantom.map = patient_map();
-  const CineExamination exam = render_phantom(anatomy, phantom);
-  const BloodPools pools = segment_blood_pools(exam);
-  const HeartPlacement placement = place_heart(
-      exam, pools, 0, {anatomy.lv_endo.semi_axes[0], anatomy.lv_endo.semi_axes[2], anatomy.base_z},
-      Config().real("fit.edge_window_mm"));
+  const auto [phantom, exam, pools, placement] = placed_phantom(anatomy, anatomy);
 
   HeartModel model = build_heart_model(MPI_COMM_WORLD, anatomy, 5.0, -60, 60);
   model.mesh->topology_mutable().create_connectivity(2, 3);
@@ -103,4 +119,24 @@ TEST(PhantomFit, PlacementAndDeformableModelRecoverTheLvOfAKnownMap)
   const double fitted_ml = measure_volumes(off).lv_cavity / units::ml;
   std::cout << "LV cavity " << fitted_ml << " ml, truth " << truth_ml << " ml\n";
   EXPECT_NEAR(fitted_ml, truth_ml, 0.03 * truth_ml);
+}
+
+TEST(PhantomFit, RvWidthOfTheGenericHeartMatchesTheRvPools)
+{
+  // The phantom's RV is 26 mm wide (semi-axis), the generic heart's 34 mm:
+  // the pools must give back the phantom's to a fraction of a pixel (1.5 mm,
+  // 1.36 generic mm at the phantom's scale).
+  Config narrow;
+  narrow.set_text("geometry.rv_endo_tangential_mm", "26");
+  narrow.set_text("geometry.rv_epi_tangential_mm", "30");
+  const GenericAnatomy truth = GenericAnatomy::from_config(narrow);
+  const GenericAnatomy generic = GenericAnatomy::from_config(Config());
+  const auto [phantom, exam, pools, placement] = placed_phantom(truth, generic);
+  const RvWidthFit fit = fit_rv_width(exam, pools, 0, placement.map, *generic.rv_endo,
+                                      generic.lv_epi, generic.base_z);
+  std::cout << "RV width " << fit.tangential_mm << " mm (truth 26), misfit "
+            << fit.misfit_generic_mm2 << " mm^2 with the generic width, " << fit.misfit_mm2
+            << " mm^2 fitted\n";
+  EXPECT_NEAR(fit.tangential_mm, 26.0, 0.5 * phantom.pixel_mm / scale);
+  EXPECT_LT(fit.misfit_mm2, fit.misfit_generic_mm2);
 }

@@ -14,6 +14,7 @@
 #include "imaging/cine_timing.h"
 #include "imaging/guide_points.h"
 #include "imaging/heart_placement.h"
+#include "imaging/rv_width.h"
 #include "imaging/nifti_reader.h"
 #include "imaging/nifti_writer.h"
 #include "imaging/overlay.h"
@@ -43,19 +44,29 @@ nlohmann::json vector_json(const Vec3& v) { return {v[0], v[1], v[2]}; }
 
 /// Mean, median and 95th percentile of the distances (mm) from the points to
 /// the surface.
-nlohmann::json distance_json(const std::vector<Vec3>& points, const std::vector<Triangle>& surface)
+nlohmann::json distance_json(const std::vector<Vec3>& points, const std::vector<int>& slices,
+                             const std::vector<Triangle>& surface)
 {
   std::vector<double> d;
-  for (const Vec3& x : points)
-    d.push_back(distance_to_surface(x, surface));
+  std::map<int, std::pair<double, int>> per_slice; // sum and number
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    d.push_back(distance_to_surface(points[i], surface));
+    auto& [sum, count] = per_slice[slices[i]];
+    sum += d.back(), ++count;
+  }
   if (d.empty())
     return {{"points", 0}};
+  nlohmann::json slice_means;
+  for (const auto& [slice, sum_count] : per_slice)
+    slice_means[std::to_string(slice)] = sum_count.first / sum_count.second;
   std::sort(d.begin(), d.end());
   double mean = 0;
   for (double v : d)
     mean += v / d.size();
   const auto quantile = [&d](double q) { return d[static_cast<std::size_t>(q * (d.size() - 1) + 0.5)]; };
-  return {{"points", d.size()}, {"mean", mean}, {"median", quantile(0.5)}, {"p95", quantile(0.95)}};
+  return {{"points", d.size()}, {"mean", mean},           {"median", quantile(0.5)},
+          {"p95", quantile(0.95)}, {"per_slice_mean", slice_means}};
 }
 
 /// Each slice's breath-hold: the shift of its edges from the fitted heart,
@@ -110,11 +121,14 @@ nlohmann::json correct_slice_shifts(const DeformableFit& deform, CineExamination
   return total;
 }
 
-/// The generic anatomy with its LV wall as thick, once placed with the LV
-/// cavity's `placed_radius`, as the images show it (`wall_mm`; the apex in
-/// proportion).
-GenericAnatomy with_lv_wall(const Config& config, const GenericAnatomy& generic, double wall_mm,
-                            double placed_radius)
+/// The generic anatomy reshaped to the images: its LV wall as thick, once
+/// placed with the LV cavity's `placed_radius`, as the images show it
+/// (`wall_mm`; the apex in proportion), and its RV cavity `rv_width_mm`
+/// wide when given (the semi-axis along y; the RV wall as thick as the
+/// generic one).
+GenericAnatomy patient_anatomy(const Config& config, const GenericAnatomy& generic,
+                               double wall_mm, double placed_radius,
+                               std::optional<double> rv_width_mm)
 {
   const auto &endo = generic.lv_endo.semi_axes, &epi = generic.lv_epi.semi_axes;
   const double wall = wall_mm * endo[0] / placed_radius;
@@ -122,6 +136,12 @@ GenericAnatomy with_lv_wall(const Config& config, const GenericAnatomy& generic,
   shaped.set_text("geometry.epi_short_mm", fmt::format("{}", endo[0] + wall));
   shaped.set_text("geometry.epi_long_mm",
                   fmt::format("{}", endo[2] + (epi[2] - endo[2]) * wall / (epi[0] - endo[0])));
+  if (rv_width_mm)
+  {
+    const double rv_wall = generic.rv_epi->semi_axes[1] - generic.rv_endo->semi_axes[1];
+    shaped.set_text("geometry.rv_endo_tangential_mm", fmt::format("{}", *rv_width_mm));
+    shaped.set_text("geometry.rv_epi_tangential_mm", fmt::format("{}", *rv_width_mm + rv_wall));
+  }
   return GenericAnatomy::from_config(shaped);
 }
 
@@ -192,6 +212,7 @@ nlohmann::json surface_distances(const GuidePoints& points,
   nlohmann::json distances;
   for (HeartSurface s : heart_surfaces)
     distances[name(s)] = distance_json(points.surface[static_cast<int>(s)],
+                                       points.slice[static_cast<int>(s)],
                                        surfaces[static_cast<int>(s)]);
   return distances;
 }
@@ -401,7 +422,21 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
       {generic.lv_endo.semi_axes[0], generic.lv_endo.semi_axes[2], generic.base_z},
       options.edge_window_mm);
   const double wall_mm = lv_wall_thickness(exam, pools, end_diastole, options.edge_window_mm);
-  const GenericAnatomy anatomy = with_lv_wall(config, generic, wall_mm, placement.radius);
+  const GenericAnatomy walled
+      = patient_anatomy(config, generic, wall_mm, placement.radius, std::nullopt);
+  nlohmann::json rv_record = {{"fitted", false}};
+  std::optional<double> rv_width_mm;
+  if (config.boolean("fit.rv_width_from_pools"))
+  {
+    const RvWidthFit rv = fit_rv_width(exam, pools, end_diastole, placement.map,
+                                       *walled.rv_endo, walled.lv_epi, walled.base_z);
+    rv_width_mm = rv.tangential_mm;
+    rv_record = {{"fitted", true},
+                 {"tangential_mm", rv.tangential_mm},
+                 {"misfit_mm2", {{"generic", rv.misfit_generic_mm2}, {"fitted", rv.misfit_mm2}}}};
+  }
+  const GenericAnatomy anatomy
+      = patient_anatomy(config, generic, wall_mm, placement.radius, rv_width_mm);
   spdlog::info("LV wall {:.1f} mm thick in the images", wall_mm);
 
   spdlog::info("meshing the generic heart (target edge {} mm)", config.real("mesh.size_mm"));
@@ -489,6 +524,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
         {"lv_cavity_half_length_mm", placement.half_length},
         {"section_area_rms_mm2", placement.area_rms_mm2},
         {"lv_wall_mm", wall_mm},
+        {"rv_width", rv_record},
         {"affine_refinement", affine}}},
       {"beat",
        {{"cycle_ms", timing.cycle_ms},

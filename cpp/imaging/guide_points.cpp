@@ -31,15 +31,19 @@ GuidePoints read_guide_points(const std::filesystem::path& folder, int frame)
     std::istringstream fields(line);
     Vec3 x;
     std::string type;
-    if (!(fields >> x[0] >> x[1] >> x[2] >> type))
-      throw InputError(fmt::format("'{}' line {}: expected x y z and a contour type",
+    int slice;
+    if (!(fields >> x[0] >> x[1] >> x[2] >> type >> slice))
+      throw InputError(fmt::format("'{}' line {}: expected x y z, a contour type and a slice id",
                                    file.string(), number));
     // SAX_ and LAX_ contours of the same surface count alike.
     const auto underscore = type.find('_');
     const std::string kind = underscore == std::string::npos ? type : type.substr(underscore + 1);
     if (const auto s = surfaces.find(kind);
         s != surfaces.end() && (type.starts_with("SAX_") || type.starts_with("LAX_")))
+    {
       points.surface[static_cast<int>(s->second)].push_back(x);
+      points.slice[static_cast<int>(s->second)].push_back(slice);
+    }
   }
   return points;
 }

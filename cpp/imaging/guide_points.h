@@ -16,6 +16,8 @@ struct GuidePoints
 {
   /// Per HeartSurface: the points of its contours (short and long axis).
   std::array<std::vector<Vec3>, 4> surface;
+  /// Per HeartSurface: the slice id of each point (SliceInfoFile.txt's).
+  std::array<std::vector<int>, 4> slice;
 };
 
 /// Reads the frame's file `GPFile_NNN.txt` (NNN = frame, three digits) in

@@ -284,6 +284,10 @@ const std::vector<ConfigKey>& config_schema()
       {"fit.affine_step_mm", 2.0, "mm",
        "first step of the affine refinement's gradient descent (halved at each turn back)", 0.0,
        {}, true},
+      {"fit.rv_width_from_pools", true, "",
+       "make the generic RV cavity as wide (its semi-axis along the generic y, across the "
+       "septum) as the end-diastolic RV pools show it, before meshing (false: the generic "
+       "width)"},
       {"fit.iterations", std::int64_t(40), "",
        "iterations of the deformable model towards the image edges (0: placement only)", 0.0,
        10000.0},

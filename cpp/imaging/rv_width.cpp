@@ -1,0 +1,74 @@
+#include "imaging/rv_width.h"
+
+#include <algorithm>
+#include <cmath>
+#include <spdlog/spdlog.h>
+
+namespace heart
+{
+RvWidthFit fit_rv_width(const CineExamination& exam, const BloodPools& pools, int phase,
+                        const AffineMap& placement, const Ellipsoid& rv_endo,
+                        const Ellipsoid& lv_epi, double base_z)
+{
+  // A pixel at generic (x, y, z) is in the cavity of width b when it is
+  // below the base, outside the LV epicardium and (y / b)^2 < q, q = 1 - the
+  // other two terms of rv_endo: for b above |y| / sqrt(q).
+  struct Entry
+  {
+    double width, area_mm2;
+    bool pool;
+  };
+  std::vector<Entry> entries;
+  double never_inside = 0; // pool area no width reaches
+  const AffineMap to_generic = placement.inverse();
+  const auto& [cx, cy, cz] = rv_endo.centre;
+  const auto& [a, b0, c] = rv_endo.semi_axes;
+  for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
+  {
+    const SliceGeometry& g = exam.short_axis[k].geometry;
+    const auto& labels = pools.short_axis[k].labels[phase];
+    const double area = g.spacing[0] * g.spacing[1];
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i)
+      {
+        const Vec3 x = to_generic(g.point(i, j));
+        const bool pool = labels[i + j * g.size[0]] == rv_pool;
+        const double q = 1 - std::pow((x[0] - cx) / a, 2) - std::pow((x[2] - cz) / c, 2);
+        if (q > 0 && x[2] < base_z && lv_epi.rho(x) > 1)
+          entries.push_back({std::abs(x[1] - cy) / std::sqrt(q), area, pool});
+        else if (pool)
+          never_inside += area;
+      }
+  }
+  std::sort(entries.begin(), entries.end(),
+            [](const Entry& p, const Entry& q) { return p.width < q.width; });
+
+  // The misfit at width b: the pool's pixels not yet in, the others already in.
+  const double lowest = 0.5 * b0, highest = 1.5 * b0;
+  const auto misfit_at = [&](double width)
+  {
+    double m = never_inside;
+    for (const Entry& e : entries)
+      if ((e.width < width) != e.pool)
+        m += e.area_mm2;
+    return m;
+  };
+  double misfit = misfit_at(lowest), best = misfit, best_width = lowest;
+  auto e = std::upper_bound(entries.begin(), entries.end(), lowest,
+                            [](double w, const Entry& p) { return w < p.width; });
+  for (; e != entries.end() && e->width < highest; ++e)
+  {
+    misfit += e->pool ? -e->area_mm2 : e->area_mm2;
+    // Every width up to the next pixel's gives this misfit: take the middle.
+    const double next
+        = std::next(e) != entries.end() ? std::min(std::next(e)->width, highest) : highest;
+    if (misfit < best && next > e->width)
+      best = misfit, best_width = 0.5 * (e->width + next);
+  }
+  const RvWidthFit fit{best_width, misfit_at(b0), best};
+  spdlog::info("RV cavity {:.1f} mm wide (semi-axis; the generic {:.1f} mm): its sections off "
+               "the RV pools by {:.0f} mm^2 (the generic width: {:.0f} mm^2)",
+               fit.tangential_mm, b0, fit.misfit_mm2, fit.misfit_generic_mm2);
+  return fit;
+}
+} // namespace heart
