@@ -139,4 +139,15 @@ TEST(PhantomFit, RvWidthOfTheGenericHeartMatchesTheRvPools)
             << " mm^2 fitted\n";
   EXPECT_NEAR(fit.tangential_mm, 26.0, 0.5 * phantom.pixel_mm / scale);
   EXPECT_LT(fit.misfit_mm2, fit.misfit_generic_mm2);
+  EXPECT_FALSE(fit.at_bound);
+
+  // An RV wider than the widths tried (up to 51 mm) is reported as such.
+  Config wide;
+  wide.set_text("geometry.rv_endo_tangential_mm", "56");
+  wide.set_text("geometry.rv_epi_tangential_mm", "60");
+  const auto [wide_phantom, wide_exam, wide_pools, wide_placement]
+      = placed_phantom(GenericAnatomy::from_config(wide), generic);
+  const RvWidthFit at_bound = fit_rv_width(wide_exam, wide_pools, 0, wide_placement.map,
+                                           *generic.rv_endo, generic.lv_epi, generic.base_z);
+  EXPECT_TRUE(at_bound.at_bound) << "width " << at_bound.tangential_mm << " mm";
 }

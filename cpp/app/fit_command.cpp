@@ -433,6 +433,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     rv_width_mm = rv.tangential_mm;
     rv_record = {{"fitted", true},
                  {"tangential_mm", rv.tangential_mm},
+                 {"at_bound", rv.at_bound},
                  {"misfit_mm2", {{"generic", rv.misfit_generic_mm2}, {"fitted", rv.misfit_mm2}}}};
   }
   const GenericAnatomy anatomy

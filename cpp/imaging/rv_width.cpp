@@ -54,6 +54,7 @@ RvWidthFit fit_rv_width(const CineExamination& exam, const BloodPools& pools, in
     return m;
   };
   double misfit = misfit_at(lowest), best = misfit, best_width = lowest;
+  bool at_bound = true; // the best widths reach one of the bounds
   auto e = std::upper_bound(entries.begin(), entries.end(), lowest,
                             [](double w, const Entry& p) { return w < p.width; });
   for (; e != entries.end() && e->width < highest; ++e)
@@ -63,9 +64,13 @@ RvWidthFit fit_rv_width(const CineExamination& exam, const BloodPools& pools, in
     const double next
         = std::next(e) != entries.end() ? std::min(std::next(e)->width, highest) : highest;
     if (misfit < best && next > e->width)
-      best = misfit, best_width = 0.5 * (e->width + next);
+      best = misfit, best_width = 0.5 * (e->width + next), at_bound = next == highest;
   }
-  const RvWidthFit fit{best_width, misfit_at(b0), best};
+  const RvWidthFit fit{best_width, misfit_at(b0), best, at_bound};
+  if (at_bound)
+    spdlog::warn("the RV pools ask for an RV cavity at the bound of the widths tried ({:.1f} to "
+                 "{:.1f} mm): check the pools (pools/) or set fit.rv_width_from_pools = false",
+                 lowest, highest);
   spdlog::info("RV cavity {:.1f} mm wide (semi-axis; the generic {:.1f} mm): its sections off "
                "the RV pools by {:.0f} mm^2 (the generic width: {:.0f} mm^2)",
                fit.tangential_mm, b0, fit.misfit_mm2, fit.misfit_generic_mm2);

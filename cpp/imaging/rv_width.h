@@ -19,6 +19,7 @@ struct RvWidthFit
   /// The area (mm^2) where the model's RV sections and the pools disagree,
   /// summed over the short-axis slices, with the generic width and the fitted one.
   double misfit_generic_mm2, misfit_mm2;
+  bool at_bound; ///< the least misfit reaches half or one and a half times the generic width
 };
 
 /// The RV endocardium's semi-axis along y, within half and one and a half
