@@ -57,16 +57,17 @@ nlohmann::json distance_json(const std::vector<Vec3>& points, const std::vector<
   }
   if (d.empty())
     return {{"points", 0}};
-  nlohmann::json slice_means;
+  nlohmann::json slices_json;
   for (const auto& [slice, sum_count] : per_slice)
-    slice_means[std::to_string(slice)] = sum_count.first / sum_count.second;
+    slices_json[std::to_string(slice)]
+        = {{"points", sum_count.second}, {"mean", sum_count.first / sum_count.second}};
   std::sort(d.begin(), d.end());
   double mean = 0;
   for (double v : d)
     mean += v / d.size();
   const auto quantile = [&d](double q) { return d[static_cast<std::size_t>(q * (d.size() - 1) + 0.5)]; };
   return {{"points", d.size()}, {"mean", mean},           {"median", quantile(0.5)},
-          {"p95", quantile(0.95)}, {"per_slice_mean", slice_means}};
+          {"p95", quantile(0.95)}, {"per_slice", slices_json}};
 }
 
 /// Each slice's breath-hold: the shift of its edges from the fitted heart,
