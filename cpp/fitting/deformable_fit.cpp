@@ -22,7 +22,7 @@ DeformableFitOptions DeformableFitOptions::from_config(const Config& config)
   return {static_cast<int>(config.integer("fit.iterations")),
           static_cast<int>(config.integer("fit.track_iterations")),
           static_cast<int>(config.integer("fit.iterations_per_stage")), config.real("fit.stiffness_kpa"),
-          config.real("fit.poisson"),        config.real("fit.edge_force_kpa_per_mm"),
+          config.real("fit.track_stiffness_kpa"), config.real("fit.poisson"),        config.real("fit.edge_force_kpa_per_mm"),
           config.real("fit.inertia_kpa_per_mm2"), config.real("fit.search_mm"),
           config.real("fit.slice_reach_mm"), config.real("fit.smoothing_mm"),
           config.real("fit.edge_window_mm")};
@@ -61,8 +61,9 @@ DeformableFit::DeformableFit(HeartModel& model, const DeformableFitOptions& opti
   _force = std::make_shared<fem::Function<double>>(_V);
   _history = std::make_shared<fem::Function<double>>(_V);
   // SI: Pa, and Pa / m^2 for rho / dt^2.
+  _stiffness = std::make_shared<fem::Constant<double>>(options.stiffness_kpa * units::kpa);
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> constants
-      = {{"stiffness", constant(options.stiffness_kpa * units::kpa)},
+      = {{"stiffness", _stiffness},
          {"poisson", constant(options.poisson)},
          {"inertia", constant(options.inertia_kpa_per_mm2 * units::kpa / (units::mm * units::mm))}};
   const std::map<fem::IntegralType, const mesh::MeshTags<int>*> surfaces
@@ -101,6 +102,12 @@ void DeformableFit::restart_from(std::span<const double> positions)
 {
   auto x = _model.mesh->geometry().x();
   std::copy(positions.begin(), positions.end(), x.begin());
+  rereference();
+}
+
+void DeformableFit::set_stiffness(double kpa)
+{
+  _stiffness->value = {kpa * units::kpa};
   rereference();
 }
 

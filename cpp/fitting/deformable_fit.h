@@ -21,7 +21,8 @@ struct DeformableFitOptions
 {
   int iterations, track_iterations; ///< for the first phase, for each later one
   int iterations_per_stage;         ///< before the rest shape is reset to the current one
-  double stiffness_kpa, poisson, edge_force_kpa_per_mm, inertia_kpa_per_mm2;
+  double stiffness_kpa, track_stiffness_kpa; ///< for the first phase, for the later ones
+  double poisson, edge_force_kpa_per_mm, inertia_kpa_per_mm2;
   double search_mm, slice_reach_mm, smoothing_mm, edge_window_mm;
 
   /// The [fit] keys.
@@ -64,6 +65,9 @@ public:
   /// last ones).
   void set_point_targets(std::vector<PointTarget> targets) { _targets = std::move(targets); }
 
+  /// Young's modulus (kPa) of the model from now on, at rest where it is.
+  void set_stiffness(double kpa);
+
   /// The mesh's nodes back at `positions` (earlier coordinates of the mesh
   /// geometry, as the placement left them), at rest there.
   void restart_from(std::span<const double> positions);
@@ -105,6 +109,7 @@ private:
   DeformableFitOptions _options;
   std::shared_ptr<dolfinx::fem::FunctionSpace> _V;
   std::shared_ptr<dolfinx::fem::Function<double>> _u, _force, _history;
+  std::shared_ptr<dolfinx::fem::Constant<double>> _stiffness; ///< Pa, in the bilinear form
   std::array<std::shared_ptr<dolfinx::fem::Function<double>>, 3> _normals; ///< per surface tag
   std::array<std::shared_ptr<dolfinx::fem::Form<double>>, 3> _normal_forms;
   std::shared_ptr<dolfinx::fem::Form<double>> _a, _L;

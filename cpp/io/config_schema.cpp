@@ -312,6 +312,11 @@ const std::vector<ConfigKey>& config_schema()
        "(its elasticity then resists only the further change)",
        1.0, 10000.0},
       {"fit.stiffness_kpa", 3.0, "kPa", "Young's modulus of the deformable model", 0.0, {}, true},
+      {"fit.track_stiffness_kpa", 1.0, "kPa",
+       "Young's modulus of the deformable model in the tracking, where each phase moves the "
+       "surfaces little from the one before (softer: the fitted first phase keeps its mesh "
+       "quality, and the later ones follow the wall's thickening)",
+       0.0, {}, true},
       {"fit.poisson", 0.3, "", "Poisson's ratio of the deformable model", 0.0, 0.49},
       {"fit.edge_force_kpa_per_mm", 0.03, "kPa/mm",
        "image force on the surfaces per mm between a surface node and its edge", 0.0, {}},
