@@ -124,8 +124,8 @@ TEST(PhantomFit, PlacementAndDeformableModelRecoverTheLvOfAKnownMap)
 TEST(PhantomFit, RvWidthOfTheGenericHeartMatchesTheRvPools)
 {
   // The phantom's RV is 26 mm wide (semi-axis), the generic heart's 34 mm:
-  // the pools must give back the phantom's to a fraction of a pixel (1.5 mm,
-  // 1.36 generic mm at the phantom's scale).
+  // the pools must give back the phantom's to half a pixel (0.75 mm, 0.68
+  // generic mm at the phantom's scale).
   Config narrow;
   narrow.set_text("geometry.rv_endo_tangential_mm", "26");
   narrow.set_text("geometry.rv_epi_tangential_mm", "30");

@@ -14,10 +14,10 @@
 #include "imaging/cine_timing.h"
 #include "imaging/guide_points.h"
 #include "imaging/heart_placement.h"
-#include "imaging/rv_width.h"
 #include "imaging/nifti_reader.h"
 #include "imaging/nifti_writer.h"
 #include "imaging/overlay.h"
+#include "imaging/rv_width.h"
 #include "io/heart_model_file.h"
 #include "io/result_directory.h"
 #include "io/units.h"
@@ -426,19 +426,17 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   const GenericAnatomy walled
       = patient_anatomy(config, generic, wall_mm, placement.radius, std::nullopt);
   nlohmann::json rv_record = {{"fitted", false}};
-  std::optional<double> rv_width_mm;
+  GenericAnatomy anatomy = walled;
   if (config.boolean("fit.rv_width_from_pools"))
   {
     const RvWidthFit rv = fit_rv_width(exam, pools, end_diastole, placement.map,
                                        *walled.rv_endo, walled.lv_epi, walled.base_z);
-    rv_width_mm = rv.tangential_mm;
+    anatomy = patient_anatomy(config, generic, wall_mm, placement.radius, rv.tangential_mm);
     rv_record = {{"fitted", true},
                  {"tangential_mm", rv.tangential_mm},
                  {"at_bound", rv.at_bound},
                  {"misfit_mm2", {{"generic", rv.misfit_generic_mm2}, {"fitted", rv.misfit_mm2}}}};
   }
-  const GenericAnatomy anatomy
-      = patient_anatomy(config, generic, wall_mm, placement.radius, rv_width_mm);
   spdlog::info("LV wall {:.1f} mm thick in the images", wall_mm);
 
   spdlog::info("meshing the generic heart (target edge {} mm)", config.real("mesh.size_mm"));

@@ -21,8 +21,9 @@ DeformableFitOptions DeformableFitOptions::from_config(const Config& config)
 {
   return {static_cast<int>(config.integer("fit.iterations")),
           static_cast<int>(config.integer("fit.track_iterations")),
-          static_cast<int>(config.integer("fit.iterations_per_stage")), config.real("fit.stiffness_kpa"),
-          config.real("fit.track_stiffness_kpa"), config.real("fit.poisson"),        config.real("fit.edge_force_kpa_per_mm"),
+          static_cast<int>(config.integer("fit.iterations_per_stage")),
+          config.real("fit.stiffness_kpa"),      config.real("fit.track_stiffness_kpa"),
+          config.real("fit.poisson"),            config.real("fit.edge_force_kpa_per_mm"),
           config.real("fit.inertia_kpa_per_mm2"), config.real("fit.search_mm"),
           config.real("fit.slice_reach_mm"), config.real("fit.smoothing_mm"),
           config.real("fit.edge_window_mm")};
