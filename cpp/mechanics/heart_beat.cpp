@@ -24,6 +24,16 @@ namespace
 {
 using units::kpa, units::ml, units::mmhg;
 
+/// GMRES's relative tolerance in Newton's solves. Newton iterates with a
+/// kept, inexact Jacobian and refactorises when an iteration reduces the
+/// residual by less than a factor 2, so a solve need only be an order more
+/// accurate than that. On the default heart (stabilised P1/P1, 2 ranks) the
+/// beat at 1e-1 is the one at 1e-8 (EF to 1e-10) with 16 % more Newton
+/// iterations, in a quarter of the time; 1e-3 takes 1.5 times as long, and
+/// 3e-1 needs 1.4 times the iterations. The tangent tightens it
+/// (HeartBeat::solve_exact).
+constexpr double newton_gmres_rtol = 1e-1;
+
 CirculationParameters circulation(const Config& c, const std::string& side)
 {
   const auto get = [&](const std::string& key) { return c.real("circulation." + side + "_" + key); };
@@ -144,10 +154,8 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
   _ksp = std::make_unique<la::petsc::KrylovSolver>(model.mesh->comm());
   if (_newton.linear == "mumps")
     use_direct_solver(_ksp->ksp(), "beat_");
-  else // Newton's solves (with a kept, inexact Jacobian) need only stay far
-         // below its contraction: at 1e-8 the beat is the one at 1e-12 (EF to
-         // 1e-13) in 70 % of the time; the tangent tightens it (solve_exact).
-    _near_null_space = use_iterative_solver(_ksp->ksp(), *_problem, "beat_", 1e-8);
+  else
+    _near_null_space = use_iterative_solver(_ksp->ksp(), *_problem, "beat_", newton_gmres_rtol);
   for (int c = 0; c < 2; ++c)
   {
     _g.push_back(_problem->solution_vector());
