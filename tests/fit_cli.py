@@ -20,6 +20,8 @@ contours, and its bad inputs.
   generic heart's weak base springs let it swing by 25 cm);
 - the estimation on the examination's own observations: one Gauss-Newton
   iteration of one sigma_0 for the LV lowers the misfit;
+- a tracking too soft for one phase: that phase fitted again, stiffer, and
+  the tracking completed;
 - no examination, a missing folder or NIfTI file, a folder without DICOM, a
   corrupt .dcm file and a series of one phase: exit code 2, a message naming
   the file or folder, no result;
@@ -155,6 +157,18 @@ def fit(work, name, dicom, contours, *settings, launcher=()):
         return json.load(f)
 
 
+def stiffened_tracking(work, dicom, contours):
+    """A tracking softer than the default folds the wall at one phase (11, at
+    1 kPa): that phase is fitted again from the one before, twice as stiff,
+    and the tracking goes on."""
+    summary = fit(work, "soft_tracking", dicom, contours, "--set", "fit.track_stiffness_kpa=1")
+    if summary is None:
+        return
+    stiffening = summary["tracking_stiffening"]
+    check(len(stiffening) == 25 and stiffening[0] == 1 and max(stiffening) >= 2
+          and all(s in (1, 2, 4, 8) for s in stiffening), f"tracking stiffening {stiffening}")
+
+
 def patient_fit(work, dicom, contours):
     summary = fit(work, "fit", dicom, contours)
     if summary is None:
@@ -167,7 +181,7 @@ def patient_fit(work, dicom, contours):
     # The issue's target for the LV endocardium at end-diastole.
     check(lv["points"] > 300 and lv["mean"] <= 1.5, f"LV endocardium {lv}")
     # At the analyst's end-systole (the smallest LV contours: phase 9 to 10),
-    # the tracked surfaces: 1.7 mm today, the target 1.5 not reached.
+    # the tracked surfaces: 1.8 mm today, the target 1.5 not reached.
     es = summary["distance_mm_es"]
     check(es["phase"] in (9, 10) and es["lv_endocardium"]["mean"] < 2.0,
           f"end-systole: {es}")
@@ -298,6 +312,7 @@ def main(work):
     bad_inputs(work, dicom if have_data else None)
     if have_data:
         patient_fit(work, dicom, contours)
+        stiffened_tracking(work, dicom, contours)
     else:
         print(f"SKIP the patient fit: no examination at {dicom}")
     return report()

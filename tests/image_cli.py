@@ -152,9 +152,8 @@ def round_trip(work, img, truth):
     for surface in ("lv_endocardium", "lv_epicardium"):
         check(fitted[surface]["mean"] < half_pixel,
               f"{surface}: {fitted[surface]['mean']:.2f} mm from the truth (half a pixel: {half_pixel})")
-    # The RV, the volumes and the EF: the half pixel, 3 % and 3
-    # points are not reached (1 to 1.3 mm, 5 %, 3.3 points on this heart);
-    # these bounds keep what is.
+    # The RV: the half pixel is not reached (1 to 1.3 mm on this
+    # heart); these bounds keep what is.
     for surface in ("rv_endocardium", "rv_epicardium"):
         check(fitted[surface]["mean"] < min(placed[surface]["mean"], 2 * half_pixel),
               f"{surface}: {fitted[surface]['mean']:.2f} mm from the truth, "
@@ -181,9 +180,11 @@ def round_trip(work, img, truth):
     unloading(work, out, fit)
     affine_refinement(work, img)
     edv = fit["volumes_ml"]["lv_cavity"][0]
-    check(abs(edv / truth["lv"]["edv_ml"] - 1) < 0.06, f"EDV {edv:.1f} ml, truth {truth['lv']['edv_ml']:.1f}")
+    # The 3 % and 3 points are for the default heart (-2.4 %, +0.4
+    # point); this 6 mm heart's coarser mesh gives -3.1 % and -0.6 point.
+    check(abs(edv / truth["lv"]["edv_ml"] - 1) < 0.04, f"EDV {edv:.1f} ml, truth {truth['lv']['edv_ml']:.1f}")
     ef = fit["ef_percent"]["lv"]
-    check(abs(ef - truth["lv"]["ef_percent"]) < 4, f"LV EF {ef:.1f} %, truth {truth['lv']['ef_percent']:.1f}")
+    check(abs(ef - truth["lv"]["ef_percent"]) < 2, f"LV EF {ef:.1f} %, truth {truth['lv']['ef_percent']:.1f}")
 
 
 def unloading(work, out, fit):

@@ -138,10 +138,24 @@ TEST(SliceEdges, SteepestChangeIsTheBlurredStepItself)
   const auto crossing = edges.crossing(x, along, 15, 278, true);
   ASSERT_TRUE(crossing);
   EXPECT_NEAR(12 + *crossing, 22.42, 0.3);
-  EXPECT_NEAR(12 + edges.steepest(x, along, *crossing, 3, true), 20.5, 0.25);
+  EXPECT_NEAR(12 + edges.steepest(x, along, *crossing, 3, true), 20.5, 0.125);
   // Falling the other way, from the bright side.
   const Vec3 y = {30, 8, 0};
-  EXPECT_NEAR(30 - edges.steepest(y, -1.0 * along, 30 - 22.42, 3, false), 20.5, 0.25);
+  EXPECT_NEAR(30 - edges.steepest(y, -1.0 * along, 30 - 22.42, 3, false), 20.5, 0.125);
+  // From anywhere along the row. The bilinear image changes at one rate
+  // across a pixel, so that the steepest quarter-pixel steps are a run of
+  // equal ones: their middle is the edge to within half a step, with no
+  // bias (their first would put it a quarter of a pixel back on average).
+  double bias = 0;
+  const int starts = 40;
+  for (int k = 0; k < starts; ++k)
+  {
+    const double start = 10 + k / double(starts);
+    const double error = start + edges.steepest({start, 8, 0}, along, 21 - start, 2, true) - 20.5;
+    EXPECT_LE(std::abs(error), 0.125 + 1e-9) << "from " << start;
+    bias += error / starts;
+  }
+  EXPECT_NEAR(bias, 0, 0.01);
 }
 
 TEST(PatchTracking, RecoversAKnownInPlaneMotion)

@@ -2,6 +2,7 @@
 // ellipsoids by a known map (imaging/ellipsoid_phantom.h): the truth is exact,
 // so the fitted surfaces' distance to it is the fit's error.
 #include "fitting/deformable_fit.h"
+#include "fitting/pull_spreading.h"
 #include "geometry/cavity_volumes.h"
 #include "geometry/mapped_heart.h"
 #include "geometry/surface_triangles.h"
@@ -150,4 +151,30 @@ TEST(PhantomFit, RvWidthOfTheGenericHeartMatchesTheRvPools)
   const RvWidthFit at_bound = fit_rv_width(wide_exam, wide_pools, 0, wide_placement.map,
                                            *generic.rv_endo, generic.lv_epi, generic.base_z);
   EXPECT_TRUE(at_bound.at_bound) << "width " << at_bound.tangential_mm << " mm";
+}
+
+TEST(PullSpreading, GapsTakeTheGaussianMeanOfThePullsFacingTheirWay)
+{
+  // Two pulls 10 mm apart on a surface facing +y, and one on the far side
+  // of a thin cavity (facing -y), spread with a standard deviation of 4 mm.
+  const Vec3 up = {0, 1, 0}, down = {0, -1, 0};
+  const std::vector<SurfacePull> pulls = {{{{0, 0, 0}, up}, {1, 0, 0}},
+                                          {{{10, 0, 0}, up}, {3, 0, 0}},
+                                          {{{5, 2, 0}, down}, {0, 100, 0}}};
+  const std::vector<SurfacePoint> gaps
+      = {{{5, 0, 0}, up}, {{2, 0, 0}, up}, {{5, 0, 0}, down}, {{-13, 0, 0}, up}};
+  const auto spread = spread_pulls(pulls, gaps, 4, MPI_COMM_SELF);
+  ASSERT_EQ(spread.size(), 4u);
+  // Midway: the mean of the two, the far side's pull left out.
+  ASSERT_TRUE(spread[0]);
+  EXPECT_NEAR(norm(*spread[0] - Vec3{2, 0, 0}), 0, 1e-14);
+  // 2 and 8 mm from them: weights exp(-r^2 / 32).
+  const double a = std::exp(-4.0 / 32), b = std::exp(-64.0 / 32);
+  ASSERT_TRUE(spread[1]);
+  EXPECT_NEAR((*spread[1])[0], (a * 1 + b * 3) / (a + b), 1e-14);
+  // Facing the other way: the far side's pull alone.
+  ASSERT_TRUE(spread[2]);
+  EXPECT_NEAR(norm(*spread[2] - Vec3{0, 100, 0}), 0, 1e-12);
+  // 13 mm from the nearest, beyond three spreads: none.
+  EXPECT_FALSE(spread[3]);
 }

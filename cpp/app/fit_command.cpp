@@ -606,6 +606,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
         observed_surfaces(config), reference_nodes, motion, annulus ? &*annulus : nullptr,
         keep_surfaces);
     summary["base_descent_mm"] = base_descent;
+    summary["tracking_stiffening"] = tracked.stiffening;
     if (annulus)
     {
       std::vector<std::size_t> followed;

@@ -1,4 +1,5 @@
 #include "fitting/deformable_fit.h"
+#include "fitting/pull_spreading.h"
 #include "geometry/boundary_tags.h"
 #include "imaging/slice_edges.h"
 #include "io/errors.h"
@@ -26,7 +27,7 @@ DeformableFitOptions DeformableFitOptions::from_config(const Config& config)
           config.real("fit.poisson"),            config.real("fit.edge_force_kpa_per_mm"),
           config.real("fit.inertia_kpa_per_mm2"), config.real("fit.search_mm"),
           config.real("fit.slice_reach_mm"), config.real("fit.smoothing_mm"),
-          config.real("fit.edge_window_mm")};
+          config.real("fit.edge_window_mm"),     config.real("fit.lv_spread_mm")};
 }
 
 namespace
@@ -112,6 +113,8 @@ void DeformableFit::set_stiffness(double kpa)
   rereference();
 }
 
+double DeformableFit::stiffness_kpa() const { return _stiffness->value[0] / units::kpa; }
+
 void DeformableFit::rereference()
 {
   const auto x = _model.mesh->geometry().x();
@@ -147,7 +150,6 @@ void DeformableFit::for_each_edge(const std::vector<SliceEdges>& edges,
                                   const EdgeVisitor& visit) const
 {
   const std::int32_t owned = _V->dofmap()->index_map->size_local();
-  const auto u = _u->x()->array();
   // Along the solid's outward normal, an endocardium passes from the wall
   // into brighter blood; the epicardium from the wall into darker lung or
   // brighter fat, whichever is nearer.
@@ -155,10 +157,7 @@ void DeformableFit::for_each_edge(const std::vector<SliceEdges>& edges,
   const double dark = 0.5 * (classes.mean[0] + classes.mean[1]);
   for (std::int32_t d = 0; d < owned; ++d)
   {
-    const std::int32_t node = _node_of_dof[d];
-    Vec3 x;
-    for (int i = 0; i < 3; ++i)
-      x[i] = (_reference[3 * node + i] + u[3 * d + i]) / units::mm;
+    const Vec3 x = node_mm(d);
     for (int t = 0; t < 3; ++t)
     {
       const auto n_values = _normals[t]->x()->array();
@@ -187,10 +186,47 @@ void DeformableFit::for_each_edge(const std::vector<SliceEdges>& edges,
             edge = lung, rising = false;
         }
         if (edge)
-          visit(d, k, direction, e.steepest(x, direction, *edge, _options.edge_window_mm, rising));
+          visit(d, t + 1, k, direction,
+                e.steepest(x, direction, *edge, _options.edge_window_mm, rising));
       }
     }
   }
+}
+
+Vec3 DeformableFit::node_mm(std::int32_t dof) const
+{
+  const auto u = _u->x()->array();
+  const std::int32_t node = _node_of_dof[dof];
+  Vec3 x;
+  for (int i = 0; i < 3; ++i)
+    x[i] = (_reference[3 * node + i] + u[3 * dof + i]) / units::mm;
+  return x;
+}
+
+std::vector<std::optional<Vec3>> DeformableFit::spread_into_gaps(const std::vector<Vec3>& pull,
+                                                                 const std::vector<int>& pulls) const
+{
+  const std::int32_t owned = _V->dofmap()->index_map->size_local();
+  const auto n = _normals[tags::lv_endocardium - 1]->x()->array();
+  std::vector<SurfacePull> found;
+  std::vector<SurfacePoint> gaps;
+  std::vector<std::int32_t> gap_dofs;
+  for (std::int32_t d = 0; d < owned; ++d)
+  {
+    const Vec3 area_normal = {n[3 * d], n[3 * d + 1], n[3 * d + 2]};
+    if (norm(area_normal) == 0)
+      continue; // not on the LV endocardium
+    const SurfacePoint point = {node_mm(d), normalised(area_normal)};
+    if (pulls[d] > 0)
+      found.push_back({point, (1.0 / pulls[d]) * pull[d]});
+    else
+      gaps.push_back(point), gap_dofs.push_back(d);
+  }
+  const auto spread = spread_pulls(found, gaps, _options.lv_spread_mm, _model.mesh->comm());
+  std::vector<std::optional<Vec3>> at_dofs(pull.size());
+  for (std::size_t g = 0; g < gaps.size(); ++g)
+    at_dofs[gap_dofs[g]] = spread[g];
+  return at_dofs;
 }
 
 FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges,
@@ -199,33 +235,37 @@ FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges,
   auto force = _force->x()->mutable_array();
   std::fill(force.begin(), force.end(), 0.0);
   const double k = _options.edge_force_kpa_per_mm * units::kpa; // Pa per mm of distance
-  // Per node: the sum of its pulls and their number; each node takes their mean.
-  std::vector<Vec3> pull(force.size() / 3, Vec3{0, 0, 0});
-  std::vector<int> pulls(force.size() / 3, 0);
+  // Per node: the sum of its pulls and their number, and those of the LV
+  // endocardium alone; each node takes the mean of its pulls.
+  const std::size_t nodes = force.size() / 3;
+  std::vector<Vec3> sum(nodes, Vec3{0, 0, 0}), lv_sum(sum);
+  std::vector<int> count(nodes, 0), lv_count(count);
   double found[2] = {0, 0}; // nodes on an edge, sum of their distances (mm)
   for_each_edge(edges, classes,
-                [&](std::int32_t d, std::size_t, const Vec3& direction, double edge)
+                [&](std::int32_t d, int surface, std::size_t, const Vec3& direction, double edge)
                 {
-                  pull[d] = pull[d] + (k * edge) * direction;
-                  ++pulls[d];
+                  const Vec3 pull = (k * edge) * direction;
+                  sum[d] = sum[d] + pull, ++count[d];
+                  if (surface == tags::lv_endocardium)
+                    lv_sum[d] = lv_sum[d] + pull, ++lv_count[d];
                   found[0] += 1, found[1] += std::abs(edge);
                 });
-  if (!_targets.empty())
+  if (_options.lv_spread_mm > 0)
   {
-    const auto u = _u->x()->array();
-    for (const PointTarget& p : _targets)
-    {
-      const std::int32_t d = _dof_of_node[p.node];
-      Vec3 x;
-      for (int i = 0; i < 3; ++i)
-        x[i] = (_reference[3 * p.node + i] + u[3 * d + i]) / units::mm;
-      pull[d] = pull[d] + (p.force_kpa_per_mm * units::kpa) * (p.target - x);
-      ++pulls[d];
-    }
+    const std::vector<std::optional<Vec3>> spread = spread_into_gaps(lv_sum, lv_count);
+    for (std::size_t d = 0; d < nodes; ++d)
+      if (spread[d])
+        sum[d] = sum[d] + *spread[d], ++count[d];
   }
-  for (std::size_t d = 0; d < pull.size(); ++d)
-    for (int i = 0; i < 3 && pulls[d] > 0; ++i)
-      force[3 * d + i] = pull[d][i] / pulls[d];
+  for (const PointTarget& p : _targets)
+  {
+    const std::int32_t d = _dof_of_node[p.node];
+    sum[d] = sum[d] + (p.force_kpa_per_mm * units::kpa) * (p.target - node_mm(d));
+    ++count[d];
+  }
+  for (std::size_t d = 0; d < nodes; ++d)
+    for (int i = 0; i < 3 && count[d] > 0; ++i)
+      force[3 * d + i] = sum[d][i] / count[d];
   _force->x()->scatter_fwd();
   MPI_Allreduce(MPI_IN_PLACE, found, 2, MPI_DOUBLE, MPI_SUM, _model.mesh->comm());
   return {static_cast<int>(found[0]), found[0] > 0 ? found[1] / found[0] : 0.0};
@@ -243,7 +283,7 @@ std::vector<std::optional<Vec3>> DeformableFit::slice_shifts(const CineExaminati
   // best explains the edge offsets: sum d d^T t = sum edge d.
   std::vector<double> sums(12 * edges.size(), 0.0);
   for_each_edge(edges, classes,
-                [&](std::int32_t, std::size_t k, const Vec3& direction, double edge)
+                [&](std::int32_t, int, std::size_t k, const Vec3& direction, double edge)
                 {
                   double* m = &sums[12 * k];
                   for (int i = 0; i < 3; ++i)

@@ -24,6 +24,7 @@ struct DeformableFitOptions
   double stiffness_kpa, track_stiffness_kpa; ///< for the first phase, for the later ones
   double poisson, edge_force_kpa_per_mm, inertia_kpa_per_mm2;
   double search_mm, slice_reach_mm, smoothing_mm, edge_window_mm;
+  double lv_spread_mm; ///< the LV endocardium's pulls spread into its gaps (pull_spreading.h); 0: not
 
   /// The [fit] keys.
   static DeformableFitOptions from_config(const Config& config);
@@ -67,6 +68,7 @@ public:
 
   /// Young's modulus (kPa) of the model from now on, at rest where it is.
   void set_stiffness(double kpa);
+  double stiffness_kpa() const;
 
   /// The mesh's nodes back at `positions` (earlier coordinates of the mesh
   /// geometry, as the placement left them), at rest there.
@@ -89,16 +91,26 @@ public:
                                                 const IntensityMixture& classes, int phase) const;
 
 private:
-  /// Calls visit(dof, slice, direction, edge) for every surface node and
-  /// slice within reach where an edge is found `edge` mm along the in-plane
-  /// `direction` from the node at reference + u.
-  using EdgeVisitor
-      = std::function<void(std::int32_t dof, std::size_t slice, const Vec3& direction, double edge)>;
+  /// Calls visit(dof, surface, slice, direction, edge) for every node of a
+  /// surface (its tag) and slice within reach where an edge is found `edge`
+  /// mm along the in-plane `direction` from the node at reference + u.
+  using EdgeVisitor = std::function<void(std::int32_t dof, int surface, std::size_t slice,
+                                         const Vec3& direction, double edge)>;
   void for_each_edge(const std::vector<SliceEdges>& edges, const IntensityMixture& classes,
                      const EdgeVisitor& visit) const;
   /// The image forces at the nodes reference + u; returns the iteration's
   /// figures.
   FitIteration image_forces(const std::vector<SliceEdges>& edges, const IntensityMixture& classes);
+  /// For the nodes of the LV endocardium without a pull of their own, the
+  /// spread pull of those around them, from the sums `pull` (Pa) of
+  /// `pulls` edges per node; nullopt elsewhere. Only the LV's: spread, the
+  /// epicardium's pulls mix across the bend where the RV joins it, and the
+  /// RV's thin wall, one blurred edge, rings from phase to phase.
+  /// Collective.
+  std::vector<std::optional<Vec3>> spread_into_gaps(const std::vector<Vec3>& pull,
+                                                    const std::vector<int>& pulls) const;
+  /// A node's place now (mm).
+  Vec3 node_mm(std::int32_t dof) const;
   /// Moves the mesh's nodes to reference + u.
   void move_mesh();
   /// The current mesh as the rest shape: u = 0, the normals and the matrix

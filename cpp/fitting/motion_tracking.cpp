@@ -1,5 +1,6 @@
 #include "fitting/motion_tracking.h"
 #include "geometry/surface_triangles.h"
+#include "io/errors.h"
 #include "io/units.h"
 
 #include <algorithm>
@@ -22,6 +23,49 @@ std::vector<std::int32_t> nodes_of(const HeartModel& model, const std::vector<He
   std::sort(nodes.begin(), nodes.end());
   nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
   return nodes;
+}
+
+/// A phase whose fit turns elements inside out is fitted again from the
+/// phase before with a model twice as stiff, at most this many times: the
+/// soft tracking follows the wall's thickening, and a stiffer model the
+/// occasional phase whose edges would fold it.
+constexpr int stiffenings = 3;
+
+/// Fits `phase` from the mesh's current shape (the phase before); returns
+/// how many times stiffer than the current model it had to be. A
+/// ComputationError if even the stiffest fit turns elements inside out.
+/// Collective.
+double fit_phase(DeformableFit& deform, const HeartModel& model, const CineExamination& exam,
+                 const IntensityMixture& classes, int phase, int iterations)
+{
+  const auto x = model.mesh->geometry().x();
+  const std::vector<double> before(x.begin(), x.end());
+  const double stiffness = deform.stiffness_kpa();
+  double factor = 1;
+  for (int attempt = 0;; ++attempt)
+  {
+    try
+    {
+      deform.fit(exam, classes, phase, iterations);
+      break;
+    }
+    catch (const ComputationError& e)
+    {
+      if (attempt == stiffenings)
+      {
+        deform.set_stiffness(stiffness);
+        throw;
+      }
+      factor *= 2;
+      spdlog::warn("{}; fitting it again from phase {} with a model {:g} times as stiff",
+                   e.what(), phase - 1, factor);
+      deform.restart_from(before);
+      deform.set_stiffness(factor * stiffness);
+    }
+  }
+  if (factor > 1)
+    deform.set_stiffness(stiffness); // at rest where this phase left it
+  return factor;
 }
 
 /// Every rank's values, concatenated on rank 0.
@@ -60,11 +104,12 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
   for (int phase = 0; phase < exam.phases(); ++phase)
   {
     const double t = phase_ms[phase];
+    tracked.stiffening.push_back(1);
     if (phase > 0)
     {
       if (annulus)
         deform.set_point_targets(annulus->advance(model, phase));
-      deform.fit(exam, classes, phase, iterations);
+      tracked.stiffening.back() = fit_phase(deform, model, exam, classes, phase, iterations);
     }
     const Volumes& v = tracked.volumes.emplace_back(measure_volumes(model));
     // The displacement from the first phase, at every node.

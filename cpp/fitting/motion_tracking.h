@@ -19,6 +19,9 @@ struct TrackedMotion
   /// From the second phase on, at its time: the cavity volumes' changes and
   /// the surface nodes' displacements from the first (rows on rank 0).
   Observations observations;
+  /// Per phase, how many times stiffer than the tracking's model it was
+  /// fitted (1, or 2, 4, 8 where a softer fit turned elements inside out).
+  std::vector<double> stiffening;
 };
 
 /// Tracks phases 1, 2, ... from the model as fitted to phase 0 (which it

@@ -4,7 +4,9 @@
 
 #include <itkSmoothingRecursiveGaussianImageFilter.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace heart
 {
@@ -51,17 +53,36 @@ double SliceEdges::steepest(const Vec3& x, const Vec3& direction, double around_
                             double window_mm, bool rising) const
 {
   const double step = 0.25 * std::min(_geometry.spacing[0], _geometry.spacing[1]);
-  double best = around_mm, steepest = 0;
+  // The change over each quarter-pixel step of the window, at its centre.
+  std::vector<double> offsets, changes;
   for (double offset = around_mm - window_mm; offset <= around_mm + window_mm; offset += step)
   {
     const auto before = intensity(x + (offset - step / 2) * direction);
     const auto after = intensity(x + (offset + step / 2) * direction);
-    if (!before || !after)
-      continue;
-    const double change = (rising ? 1 : -1) * (*after - *before);
-    if (change > steepest)
-      steepest = change, best = offset;
+    if (before && after)
+      offsets.push_back(offset), changes.push_back((rising ? 1 : -1) * (*after - *before));
   }
-  return best;
+  const auto best = std::ranges::max_element(changes);
+  if (best == changes.end() or *best <= 0)
+    return around_mm;
+  // Along a pixel row the bilinear image changes at one rate across a
+  // pixel: the steepest change is then a run of equal steps, whose middle
+  // is the edge (its first would put every edge up to half a pixel back
+  // along the search). A single steepest step is refined by the parabola
+  // through it and its neighbours.
+  const std::size_t k = best - changes.begin();
+  const double level = *best * (1 - 1e-6);
+  std::size_t first = k, last = k;
+  while (first > 0 and changes[first - 1] >= level)
+    --first;
+  while (last + 1 < changes.size() and changes[last + 1] >= level)
+    ++last;
+  if (last > first)
+    return 0.5 * (offsets[first] + offsets[last]);
+  if (k == 0 or k + 1 == changes.size())
+    return offsets[k];
+  const double below = changes[k - 1], above = changes[k + 1];
+  const double curvature = below - 2 * *best + above;
+  return curvature < 0 ? offsets[k] + 0.5 * step * (below - above) / curvature : offsets[k];
 }
 } // namespace heart

@@ -312,7 +312,7 @@ const std::vector<ConfigKey>& config_schema()
        "(its elasticity then resists only the further change)",
        1.0, 10000.0},
       {"fit.stiffness_kpa", 3.0, "kPa", "Young's modulus of the deformable model", 0.0, {}, true},
-      {"fit.track_stiffness_kpa", 1.0, "kPa",
+      {"fit.track_stiffness_kpa", 1.5, "kPa",
        "Young's modulus of the deformable model in the tracking, where each phase moves the "
        "surfaces little from the one before (softer: the fitted first phase keeps its mesh "
        "quality, and the later ones follow the wall's thickening)",
@@ -328,6 +328,12 @@ const std::vector<ConfigKey>& config_schema()
        "a surface node takes the edges of the slices within this distance of it", 0.0, {}, true},
       {"fit.smoothing_mm", 1.5, "mm", "Gaussian smoothing of the images before the edge search",
        0.0, {}, true},
+      {"fit.lv_spread_mm", 8.0, "mm",
+       "a node of the LV endocardium that finds no edge of its own is pulled by the mean of "
+       "the pulls on the LV endocardium around it, with Gaussian weights of this standard "
+       "deviation of the distance, so that the surface between the slices moves with them "
+       "(0: by its own edges only)",
+       0.0, {}},
       {"fit.shift_rounds", std::int64_t(8), "",
        "rounds of estimating each slice's in-plane shift (its breath-hold) from the fitted "
        "end-diastolic heart, correcting it and fitting again from the placement (0: none)",
