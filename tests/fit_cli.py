@@ -20,8 +20,8 @@ contours, and its bad inputs.
   generic heart's weak base springs let it swing by 25 cm);
 - the estimation on the examination's own observations: one Gauss-Newton
   iteration of one sigma_0 for the LV lowers the misfit;
-- a tracking too soft for one phase: that phase fitted again, stiffer, and
-  the tracking completed;
+- a tracking too soft for the examination: the phases it folds fitted
+  again, stiffer, and the tracking completed;
 - no examination, a missing folder or NIfTI file, a folder without DICOM, a
   corrupt .dcm file and a series of one phase: exit code 2, a message naming
   the file or folder, no result;
@@ -158,10 +158,10 @@ def fit(work, name, dicom, contours, *settings, launcher=()):
 
 
 def stiffened_tracking(work, dicom, contours):
-    """A tracking softer than the default folds the wall at one phase (11, at
-    1 kPa): that phase is fitted again from the one before, twice as stiff,
-    and the tracking goes on."""
-    summary = fit(work, "soft_tracking", dicom, contours, "--set", "fit.track_stiffness_kpa=1")
+    """A tracking far softer than the default (0.3 kPa) folds the wall at
+    most phases: each is fitted again from the one before, stiffer, and the
+    tracking goes on."""
+    summary = fit(work, "soft_tracking", dicom, contours, "--set", "fit.track_stiffness_kpa=0.3")
     if summary is None:
         return
     stiffening = summary["tracking_stiffening"]
