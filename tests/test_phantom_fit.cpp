@@ -177,4 +177,11 @@ TEST(PullSpreading, GapsTakeTheGaussianMeanOfThePullsFacingTheirWay)
   EXPECT_NEAR(norm(*spread[2] - Vec3{0, 100, 0}), 0, 1e-12);
   // 13 mm from the nearest, beyond three spreads: none.
   EXPECT_FALSE(spread[3]);
+  // Without the normals' gate (the base's motion): all three, 5, 5 and 2 mm away.
+  const auto all = GaussianMean(pulls, 4).at({5, 0, 0});
+  ASSERT_TRUE(all);
+  const double near = std::exp(-25.0 / 32), nearest = std::exp(-4.0 / 32);
+  const double total = 2 * near + nearest;
+  EXPECT_NEAR(norm(*all - Vec3{4 * near / total, 100 * nearest / total, 0}), 0, 1e-12);
+  EXPECT_FALSE(GaussianMean(pulls, 4).at({-13, 0, 0}));
 }

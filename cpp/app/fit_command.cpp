@@ -481,7 +481,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     for (int round = 0; round < rounds; ++round)
     {
       shifts = correct_slice_shifts(*deform, exam, pools.mixture, shifts);
-      deform->restart_from(placed_nodes);
+      deform->restart_from(placed_nodes, deform->stiffness_kpa());
       progress = deform->fit(exam, pools.mixture, end_diastole, options.iterations);
     }
     deformable["slice_shifts_mm"] = shifts;

@@ -1,4 +1,5 @@
 #include "fitting/annulus_tracking.h"
+#include "fitting/pull_spreading.h"
 #include "geometry/surface_triangles.h"
 #include "imaging/patch_tracking.h"
 #include "io/all_gathered.h"
@@ -88,30 +89,18 @@ AnnulusTracking::AnnulusTracking(const HeartModel& model, const CineExamination&
 
 std::vector<PointTarget> AnnulusTracking::advance(const HeartModel& model, int phase) const
 {
-  std::vector<std::pair<Vec3, Vec3>> moved; // where each point was, how it moved
+  std::vector<SurfacePull> moved; // where each point was, how it moved
   for (const auto& track : _tracks)
     if (track[phase - 1] && track[phase])
-      moved.emplace_back(*track[phase - 1], *track[phase] - *track[phase - 1]);
+      moved.push_back({{*track[phase - 1], {0, 0, 0}}, *track[phase] - *track[phase - 1]});
+  const GaussianMean motion(std::move(moved), _options.spread_mm);
   std::vector<PointTarget> targets;
-  if (moved.empty())
-    return targets;
   const auto x = model.mesh->geometry().x();
-  const double s2 = 2 * _options.spread_mm * _options.spread_mm;
   for (std::int32_t n : _base_nodes)
   {
     const Vec3 here = node_mm(x, n);
-    Vec3 sum = {0, 0, 0};
-    double weights = 0;
-    for (const auto& [at, d] : moved)
-    {
-      const Vec3 r = at - here;
-      const double w = std::exp(-dot(r, r) / s2);
-      sum = sum + w * d;
-      weights += w;
-    }
-    // Far from every point (beyond about 6 spreads): no pull.
-    if (weights > 1e-16)
-      targets.push_back({n, here + (1 / weights) * sum, _options.force_kpa_per_mm});
+    if (const std::optional<Vec3> d = motion.at(here)) // none beyond three spreads
+      targets.push_back({n, here + *d, _options.force_kpa_per_mm});
   }
   return targets;
 }

@@ -7,10 +7,11 @@
 // points where the long-axis slices cut the base are followed by block
 // matching (imaging/patch_tracking) from phase to phase, and every node of
 // the base is pulled by their motion, averaged with Gaussian weights of the
-// distance. Matches from phase to phase drift (7 mm over the shared cycle):
-// each point is followed forwards from the first phase and backwards from
-// the first phase of the next cycle (the same image), and the two tracks
-// are blended linearly in the phase, so that the cycle closes.
+// distance (fitting/pull_spreading's GaussianMean). Matches from phase to
+// phase drift (7 mm over the shared cycle): each point is followed forwards
+// from the first phase and backwards from the first phase of the next cycle
+// (the same image), and the two tracks are blended linearly in the phase,
+// so that the cycle closes.
 #include "fitting/deformable_fit.h"
 #include "imaging/cine_examination.h"
 #include "io/config.h"

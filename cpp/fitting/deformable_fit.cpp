@@ -100,10 +100,11 @@ DeformableFit::DeformableFit(HeartModel& model, const DeformableFitOptions& opti
   rereference();
 }
 
-void DeformableFit::restart_from(std::span<const double> positions)
+void DeformableFit::restart_from(std::span<const double> positions, double kpa)
 {
   auto x = _model.mesh->geometry().x();
   std::copy(positions.begin(), positions.end(), x.begin());
+  _stiffness->value = {kpa * units::kpa};
   rereference();
 }
 

@@ -71,8 +71,9 @@ public:
   double stiffness_kpa() const;
 
   /// The mesh's nodes back at `positions` (earlier coordinates of the mesh
-  /// geometry, as the placement left them), at rest there.
-  void restart_from(std::span<const double> positions);
+  /// geometry, as the placement left them), at rest there with Young's
+  /// modulus `kpa`.
+  void restart_from(std::span<const double> positions, double kpa);
 
   /// The space of the model's displacements (P1 vectors).
   std::shared_ptr<const dolfinx::fem::FunctionSpace> space() const { return _V; }

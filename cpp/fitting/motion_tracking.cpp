@@ -59,8 +59,7 @@ double fit_phase(DeformableFit& deform, const HeartModel& model, const CineExami
       factor *= 2;
       spdlog::warn("{}; fitting it again from phase {} with a model {:g} times as stiff",
                    e.what(), phase - 1, factor);
-      deform.restart_from(before);
-      deform.set_stiffness(factor * stiffness);
+      deform.restart_from(before, factor * stiffness);
     }
   }
   if (factor > 1)

@@ -11,6 +11,7 @@
 
 #include <mpi.h>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 namespace heart
@@ -28,11 +29,34 @@ struct SurfacePull
   Vec3 pull;
 };
 
-/// For each of `queries`, the mean of every rank's `pulls` with weights
-/// exp(-r^2 / (2 spread_mm^2)) of their distance r, leaving out those
-/// farther than three spreads and those whose normal is more than 60 degrees
-/// from the query's (the other side of a thin cavity pulls the other way);
-/// nullopt where no pull is left. Collective.
+/// Means of pulls with weights exp(-r^2 / (2 spread^2)) of their distance r,
+/// those farther than three spreads left out (a weight below 1.1 %). The
+/// pulls are binned in cubes of three spreads, so that a mean visits the 27
+/// cubes around its place.
+class GaussianMean
+{
+public:
+  GaussianMean(std::vector<SurfacePull> pulls, double spread_mm);
+
+  /// The mean at `at` of the pulls within reach; nullopt where there is none.
+  std::optional<Vec3> at(const Vec3& at) const;
+
+  /// The same, leaving out the pulls whose normal is more than 60 degrees
+  /// from `q`'s (the other side of a thin cavity pulls the other way).
+  std::optional<Vec3> facing(const SurfacePoint& q) const;
+
+private:
+  template <typename Admit>
+  std::optional<Vec3> mean(const Vec3& at, Admit&& admit) const;
+  std::array<long, 3> cube(const Vec3& x) const;
+
+  std::vector<SurfacePull> _pulls;
+  double _reach, _two_variances;
+  std::unordered_map<long, std::vector<std::size_t>> _cubes; ///< pulls per cube
+};
+
+/// For each of `queries`, GaussianMean::facing over every rank's `pulls`.
+/// Collective.
 std::vector<std::optional<Vec3>> spread_pulls(const std::vector<SurfacePull>& pulls,
                                               const std::vector<SurfacePoint>& queries,
                                               double spread_mm, MPI_Comm comm);
