@@ -177,14 +177,17 @@ def patient_fit(work, dicom, contours):
     q = summary["quality"]["after"]
     check(q["mean"] >= 0.65 and q["min"] >= 0.1, f"fitted mesh quality {q}")
     placed, fitted = summary["placement_distance_mm"], summary["distance_mm"]
-    lv = fitted["lv_endocardium"]
-    # The target for the LV endocardium at end-diastole.
+    lv, lv_epi = fitted["lv_endocardium"], fitted["lv_epicardium"]
+    # The targets for the LV at end-diastole: 1.5 mm (endocardium)
+    # and 2.5 mm (epicardium, the LV wall's outer boundary).
     check(lv["points"] > 300 and lv["mean"] <= 1.5, f"LV endocardium {lv}")
+    check(lv_epi["points"] > 300 and lv_epi["mean"] <= 2.5, f"LV epicardium {lv_epi}")
     # At the analyst's end-systole (the smallest LV contours: phase 9 to 10),
-    # the tracked surfaces: 1.8 mm today, the target 1.5 not reached.
+    # the tracked surfaces: the LV epicardium within its 2.5 mm; the
+    # endocardium 1.8 mm today, its 1.5 not reached.
     es = summary["distance_mm_es"]
-    check(es["phase"] in (9, 10) and es["lv_endocardium"]["mean"] < 2.0,
-          f"end-systole: {es}")
+    check(es["phase"] in (9, 10) and es["lv_endocardium"]["mean"] < 2.0
+          and es["lv_epicardium"]["mean"] <= 2.5, f"end-systole: {es}")
     # The distances by slice: the slices of the analyst's contours of each
     # surface, whose points and points-weighted means make the whole's.
     kinds = {"lv_endocardium": ("LV_ENDOCARDIAL",), "lv_epicardium": ("LV_EPICARDIAL",),

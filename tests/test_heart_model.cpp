@@ -266,6 +266,36 @@ TEST(DefaultBiventricle, SurfaceNodesLieOnTheirEllipsoids)
   EXPECT_EQ(sum_over_ranks(epicardium_parts.size()), sum_over_ranks(epicardium.size()));
   EXPECT_TRUE(std::includes(epicardium.begin(), epicardium.end(), epicardium_parts.begin(),
                             epicardium_parts.end()));
+
+  // Scored against a contour, the LV epicardium is the LV wall's whole outer
+  // boundary: the boundary facets on the LV epicardium's ellipsoid, the
+  // septum's (tagged RV endocardium) among them, and no other.
+  const auto on_lv_epi = [&](const Vec3& p_mm) { return std::abs(g.lv_epi.rho(p_mm) - 1) < 1e-6; };
+  const std::vector<Triangle> scored = scored_triangles(m, HeartSurface::lv_epicardium);
+  for (const Triangle& t : scored)
+    for (const Vec3& p : t)
+      ASSERT_TRUE(on_lv_epi(p)) << p[0] << ", " << p[1] << ", " << p[2];
+  double on_ellipsoid = 0;
+  const std::int32_t owned_facets = m.mesh->topology().index_map(2)->size_local();
+  for (int tag : {tags::lv_endocardium, tags::rv_endocardium, tags::epicardium, tags::base})
+  {
+    std::vector<std::int32_t> facets;
+    for (std::int32_t f : m.boundary->find(tag))
+      if (f < owned_facets)
+        facets.push_back(f);
+    const auto nodes = mesh::entities_to_geometry(*m.mesh, 2, facets, false);
+    for (std::size_t f = 0; f < facets.size(); ++f)
+    {
+      bool all = true;
+      for (int v = 0; v < 3; ++v)
+      {
+        const std::int32_t n = nodes[3 * f + v];
+        all = all and on_lv_epi({x[3 * n] * 1e3, x[3 * n + 1] * 1e3, x[3 * n + 2] * 1e3});
+      }
+      on_ellipsoid += all;
+    }
+  }
+  EXPECT_EQ(sum_over_ranks(on_ellipsoid), static_cast<double>(scored.size()));
 }
 
 // At 2.5 mm gmsh leaves a sliver with all four vertices on the endocardium,

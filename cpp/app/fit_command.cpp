@@ -157,7 +157,7 @@ constexpr double largest_volume_change = 1.25;
 /// the model, the refinement after the placement, or the placement alone
 /// with a warning when the registration worsened the correlation or changed
 /// the volume too much; `record` gets what summary.json keeps, and
-/// `placed_surfaces` the placement's surfaces.
+/// `placed_surfaces` the placement's surfaces as they are scored.
 AffineMap refine_placement(const Config& config, const HeartModel& model,
                            const HeartPlacement& placement, const CineExamination& exam,
                            nlohmann::json& record,
@@ -170,7 +170,13 @@ AffineMap refine_placement(const Config& config, const HeartModel& model,
   const MeshMotion motion = carried(model_motion(model), placement.map);
   const HeartShape placed = heart_shape(motion, 0, 0);
   const HeartFrame frame = heart_frame(motion);
-  placed_surfaces = placed.surfaces;
+  for (HeartSurface s : heart_surfaces)
+  {
+    placed_surfaces[static_cast<int>(s)] = scored_triangles(model, s);
+    for (Triangle& t : placed_surfaces[static_cast<int>(s)])
+      for (Vec3& x : t)
+        x = placement.map(x);
+  }
   // The grid reaches beyond the band by the room the model may move in.
   constexpr double room_mm = 10;
   const VolumeImage image = cine_volume(placed, config.real("fit.affine_voxel_mm"),
@@ -455,7 +461,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   {
     std::array<std::vector<Triangle>, 4> surfaces;
     for (HeartSurface s : heart_surfaces)
-      surfaces[static_cast<int>(s)] = surface_triangles(model, s);
+      surfaces[static_cast<int>(s)] = scored_triangles(model, s);
     return surfaces;
   };
   const std::array<std::vector<Triangle>, 4> placed = all_surfaces();

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <dolfinx/common/IndexMap.h>
 #include <dolfinx/mesh/utils.h>
+#include <iterator>
 #include <limits>
 #include <utility>
 
@@ -64,10 +65,23 @@ std::vector<std::int32_t> base_nodes(const HeartModel& model)
   return owned_nodes(*model.mesh, model.boundary->find(tags::base));
 }
 
-std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface surface)
+std::vector<std::int32_t> septum_facets(const HeartModel& model)
 {
   const auto& mesh = *model.mesh;
-  const std::vector<std::int32_t> facets = surface_facets(model, surface);
+  const std::int32_t owned = mesh.topology().index_map(2)->size_local();
+  const auto facet_cells = mesh.topology().connectivity(2, 3);
+  std::vector<std::int32_t> facets;
+  for (std::int32_t f : model.boundary->find(tags::rv_endocardium))
+    if (f < owned and model.segment->values()[facet_cells->links(f)[0]] != rv_free_wall_segment)
+      facets.push_back(f);
+  return facets;
+}
+
+namespace
+{
+/// The facets in mm, every rank's on every rank.
+std::vector<Triangle> triangles(const mesh::Mesh& mesh, const std::vector<std::int32_t>& facets)
+{
   const auto nodes = mesh::entities_to_geometry(mesh, 2, facets, false);
   const auto x = mesh.geometry().x();
   std::vector<double> mine;
@@ -75,13 +89,26 @@ std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface su
     for (int v = 0; v < 3; ++v)
       for (int k = 0; k < 3; ++k)
         mine.push_back(x[3 * nodes[3 * f + v] + k] / units::mm);
-  // Every rank gets every triangle.
   const std::vector<double> all = all_gathered(mine, mesh.comm());
-  std::vector<Triangle> triangles(all.size() / 9);
-  for (std::size_t t = 0; t < triangles.size(); ++t)
+  std::vector<Triangle> gathered(all.size() / 9);
+  for (std::size_t t = 0; t < gathered.size(); ++t)
     for (int v = 0; v < 3; ++v)
-      triangles[t][v] = {all[9 * t + 3 * v], all[9 * t + 3 * v + 1], all[9 * t + 3 * v + 2]};
-  return triangles;
+      gathered[t][v] = {all[9 * t + 3 * v], all[9 * t + 3 * v + 1], all[9 * t + 3 * v + 2]};
+  return gathered;
+}
+} // namespace
+
+std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface surface)
+{
+  return triangles(*model.mesh, surface_facets(model, surface));
+}
+
+std::vector<Triangle> scored_triangles(const HeartModel& model, HeartSurface surface)
+{
+  std::vector<std::int32_t> facets = surface_facets(model, surface);
+  if (surface == HeartSurface::lv_epicardium)
+    std::ranges::copy(septum_facets(model), std::back_inserter(facets));
+  return triangles(*model.mesh, facets);
 }
 
 namespace

@@ -20,8 +20,19 @@ std::vector<std::int32_t> surface_nodes(const HeartModel& model, HeartSurface su
 /// The owned geometry nodes of the base, sorted.
 std::vector<std::int32_t> base_nodes(const HeartModel& model);
 
+/// The owned facets of the RV endocardium on the septum (their cells in the
+/// LV wall): the LV wall's outer boundary there.
+std::vector<std::int32_t> septum_facets(const HeartModel& model);
+
 /// The facets of `surface` in mm. Collective.
 std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface surface);
+
+/// The facets (mm) a reference contour of `surface` is measured against: the
+/// surface, and for the LV epicardium the septum's RV side too. An analyst's
+/// LV epicardial contour is the LV wall's outer boundary, which along the
+/// septum is the RV endocardium (the shared examination's 4-chamber view
+/// draws it there, and its short-axis contours near the base). Collective.
+std::vector<Triangle> scored_triangles(const HeartModel& model, HeartSurface surface);
 
 /// The distance (mm) from x to the nearest of the triangles.
 double distance_to_surface(const Vec3& x, const std::vector<Triangle>& triangles);
