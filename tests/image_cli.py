@@ -290,10 +290,11 @@ def breath_holds(work, sim):
         errors.append(sum((a - b) ** 2 for a, b in zip(expected, found[s["slice"]])))
         sizes.append(sum(a * a for a in expected))
     rms, size = math.sqrt(sum(errors) / len(errors)), math.sqrt(sum(sizes) / len(sizes))
-    # 0.8 mm of 4 mm today; half a pixel (0.7 mm) is not reached.
-    check(rms < 0.3 * size, f"slice shifts of {size:.2f} mm RMS found to {rms:.2f} mm")
-    lv = [fits[r]["distance_mm"]["lv_endocardium"]["mean"] for r in (0, 8)]
+    # Found to half a pixel (0.64 mm of 3.8 today).
     pixel = truth["images"]["pixel_mm"]
+    check(rms < 0.5 * pixel, f"slice shifts of {size:.2f} mm RMS found to {rms:.2f} mm "
+          f"(half a pixel: {pixel / 2} mm)")
+    lv = [fits[r]["distance_mm"]["lv_endocardium"]["mean"] for r in (0, 8)]
     check(lv[1] < lv[0] and lv[1] < pixel,
           f"LV endocardium {lv[0]:.2f} mm without the shifts' correction, {lv[1]:.2f} with it")
 
