@@ -208,18 +208,26 @@ law_update = as_vector([kc_new, tauc_new, ec_new, sigma_1D])
 
 # The heart beat: the same residual plus inertia, the viscous pseudo-potential
 # W_v = eta/2 tr(Edot^2) and damped springs, with sigma_1D as the active
-# fibre stress, discretised by backward Euler in time:
-#   velocity = (u - u_prev)/dt, acceleration = (velocity - v_prev)/dt.
+# fibre stress, discretised in time as a backward-Euler step
+#   velocity = (u - u_prev)/dt, acceleration = (velocity - v_prev)/dt,
+# where u_prev, v_prev (and the law's inputs) are the time scheme's
+# histories and dt its effective step (cpp/mechanics/time_scheme.h): plain
+# backward Euler, or one step of a second-order rule.
 u_prev, v_prev = Coefficient(V), Coefficient(V)
 rho, eta = Constant(domain), Constant(domain)
+# The strain rate is sym(F_w^T grad velocity), F_w = I + grad(w u + (1 - w)
+# u_prev): with w = 1/2, (E - E_prev)/dt exactly (backward Euler); with w =
+# 1, the rate at the step's end (second order).
+viscous_weight = Constant(domain)
 epi_damping, base_damping, base_normal_damping = Constant(domain), Constant(domain), Constant(domain)
 
 
 def viscous_residual():
     """The viscous stress F eta dE/dt: the only term of the beat's residual
     in which the previous displacement meets the current one."""
-    F_prev = I + grad(u_prev)
-    E_rate = (E - (F_prev.T * F_prev - I) / 2) / dt
+    F_w = I + grad(viscous_weight * u + (1 - viscous_weight) * u_prev)
+    velocity_gradient = grad(u - u_prev) / dt
+    E_rate = (F_w.T * velocity_gradient + velocity_gradient.T * F_w) / 2
     return inner(F * eta * E_rate, grad(v)) * dx(metadata={"quadrature_degree": STRESS_QUADRATURE})
 
 

@@ -3,7 +3,8 @@ set(MPIRUN mpirun --allow-run-as-root --oversubscribe -np 2)
 
 # Pieces with closed forms, no mesh.
 add_executable(unit_tests test_main.cpp test_config.cpp test_mesh_quality.cpp
-               test_aha_segments.cpp test_generic_anatomy.cpp test_circulation.cpp)
+               test_aha_segments.cpp test_generic_anatomy.cpp test_circulation.cpp
+               test_time_scheme.cpp)
 target_link_libraries(unit_tests PRIVATE heartlib GTest::gtest)
 add_test(NAME unit COMMAND unit_tests)
 

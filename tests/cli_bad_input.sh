@@ -50,6 +50,9 @@ expect_error negative_base_normal_damping 2 "boundary.base_normal_damping_kpa_s_
 expect_error unknown_base_condition 2 "fixed, sliding, robin" simulate --set boundary.base=clamped
 expect_error negative_constant 2 "material.c1_kpa" inflate --set material.c1_kpa=-1
 expect_error unknown_formulation 2 "displacement, taylor-hood" inflate --set mechanics.formulation=mini
+expect_error unknown_time_scheme 2 "backward-euler, two-step" simulate --set time.scheme=generalized-alpha
+expect_error rho_inf_above_one 2 "time.rho_inf" simulate --set time.rho_inf=1.5
+expect_error negative_rho_inf 2 "time.rho_inf" simulate --set time.rho_inf=-0.1
 expect_error taylor_hood_of_degree_1 2 "needs mechanics.degree = 2" inflate \
   --set mechanics.formulation=taylor-hood
 expect_error incompressible_without_pressure 2 "needs a pressure unknown" inflate \

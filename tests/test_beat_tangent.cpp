@@ -215,14 +215,35 @@ TEST(BeatTangent, OfTaylorHoodMatchesCentralDifferencesFallingAsHSquared)
   expect_second_order(beat, run(beat, theta, true), 0);
 }
 
-TEST(BeatTangent, WithTheStrainRateKinksMatchesCentralDifferencesAlmostEverywhere)
+// The second-order rule: every step reads the state one step earlier and the
+// rates (time_scheme.h), and its tangent the same linear map of theirs.
+TEST(BeatTangent, OfTheTwoStepRuleMatchesCentralDifferencesFallingAsHSquared)
 {
-  const Config config = beat_config("1");
+  const Config config = beat_config("0", "refinement", {"time.scheme=two-step", "time.rho_inf=0.5"});
   const HeartModel model = coarse_lv(config);
   ObservedBeat beat(model, config, observed_points());
   const Figures base = run(beat, theta, true);
-  for (double e : errors(beat, base, 0, 0.025))
-    EXPECT_LT(e, 1e-4);
+  for (Phase p : {Phase::isovolumetric_contraction, Phase::ejection,
+                  Phase::isovolumetric_relaxation, Phase::filling})
+    ASSERT_NE(std::find(base.phases.begin(), base.phases.end(), int(p)), base.phases.end())
+        << phase_name(p);
+  expect_second_order(beat, base, 0);
+}
+
+// With alpha > 0 the law's |de_c/dt| kinks where the rate changes sign: the
+// tangent holds between the kinks, for backward Euler's frozen rate and for
+// the two-step rule's extrapolated one.
+TEST(BeatTangent, WithTheStrainRateKinksMatchesCentralDifferencesAlmostEverywhere)
+{
+  for (const char* scheme : {"backward-euler", "two-step"})
+  {
+    const Config config = beat_config("1", "refinement", {fmt::format("time.scheme={}", scheme)});
+    const HeartModel model = coarse_lv(config);
+    ObservedBeat beat(model, config, observed_points());
+    const Figures base = run(beat, theta, true);
+    for (double e : errors(beat, base, 0, 0.025))
+      EXPECT_LT(e, 1e-4) << scheme;
+  }
 }
 
 // GMRES with the block preconditioner (solver.linear = "gamg") gives the

@@ -1,9 +1,10 @@
 // Heart beats of a coarse LV: the phases agree with the pressures and the
 // volume, the cavity volume balances the outflow, a healthy beat is within
 // physiological ranges, prescribed pressures reproduce a coupled beat, a
-// released heart follows the discrete energy balance, the scheme converges
-// at first order in time, and the electrical input rises at the times the
-// geometry gives.
+// released heart follows the discrete energy balance (backward Euler) and
+// keeps its energy to second order (the trapezoidal rule), backward Euler
+// converges at first order in time and the two-step rule at second, and the
+// electrical input rises at the times the geometry gives.
 // Collective: runs serially and on two ranks.
 #include "activation/activation.h"
 #include "mechanics/heart_beat.h"
@@ -116,12 +117,20 @@ double ejection_fraction(const Beat& beat)
   return (edv - esv) / edv;
 }
 
+/// The LV's peak pressure: the vertex of the parabola through the largest
+/// sample and its neighbours. (The largest sample alone misses the peak by
+/// up to p'' dt^2 / 8, with a sign that changes irregularly with dt.)
 double peak_pressure(const Beat& beat)
 {
-  double peak = 0;
-  for (const auto& s : beat.steps)
-    peak = std::max(peak, s[0].pressure);
-  return peak;
+  std::size_t i = 0;
+  for (std::size_t n = 1; n < beat.steps.size(); ++n)
+    if (beat.steps[n][0].pressure > beat.steps[i][0].pressure)
+      i = n;
+  if (i == 0 or i + 1 == beat.steps.size())
+    return beat.steps[i][0].pressure;
+  const double a = beat.steps[i - 1][0].pressure, b = beat.steps[i][0].pressure,
+               c = beat.steps[i + 1][0].pressure;
+  return b + (c - a) * (c - a) / (8 * (2 * b - a - c));
 }
 } // namespace
 
@@ -287,18 +296,42 @@ TEST(HeartBeat, PrescribedPressuresOfACoupledBeatGiveItsVolumes)
 // kinetic energy, W' du by a central difference of W along du. Both losses
 // are of order dt per unit time: halving the step, the heart keeps more of
 // its energy at every common time. With the viscosity eta it decays.
+namespace
+{
+/// The coarse LV inflated to 2 kPa, then released (the pressure falls to 0
+/// in 0.1 ms) with the muscle relaxed: it oscillates, damped by the
+/// viscosity eta alone.
+class ReleasedHeart
+{
+public:
+  ReleasedHeart()
+      : _pressure(MPI_COMM_WORLD, "t_s,p_lv_kpa\n0,2\n0.0001,0\n0.2,0\n"),
+        _input(MPI_COMM_WORLD, "t_s,u_per_s\n0,-20\n0.2,-20\n")
+  {
+  }
+  Config config(double eta_kpa_s, const std::vector<std::string>& more = {}) const
+  {
+    std::vector<std::string> settings
+        = {"geometry.kind=lv", "time.period_ms=200", "circulation.mode=prescribed",
+           "circulation.pressure_file=" + _pressure.path, "activation.kind=input_file",
+           "activation.input_file=" + _input.path, "active.series_modulus_kpa=0",
+           "active.mu_kpa_s=0", fmt::format("material.eta_kpa_s={}", eta_kpa_s)};
+    settings.insert(settings.end(), more.begin(), more.end());
+    return Config::load(std::nullopt, settings);
+  }
+
+private:
+  SharedFile _pressure, _input;
+};
+} // namespace
+
 TEST(HeartBeat, ReleasedPrestretchedHeartFollowsTheDiscreteEnergyBalance)
 {
-  const SharedFile pressure(MPI_COMM_WORLD, "t_s,p_lv_kpa\n0,2\n0.0001,0\n0.2,0\n");
-  const SharedFile input(MPI_COMM_WORLD, "t_s,u_per_s\n0,-20\n0.2,-20\n");
+  const ReleasedHeart released_heart;
   // The energy after each step over 50 ms.
   const auto released = [&](double eta_kpa_s, int substeps)
   {
-    const Config config = Config::load(
-        std::nullopt, {"geometry.kind=lv", "time.period_ms=200", "circulation.mode=prescribed",
-                       "circulation.pressure_file=" + pressure.path, "activation.kind=input_file",
-                       "activation.input_file=" + input.path, "active.series_modulus_kpa=0",
-                       "active.mu_kpa_s=0", fmt::format("material.eta_kpa_s={}", eta_kpa_s)});
+    const Config config = released_heart.config(eta_kpa_s);
     const HeartModel model = coarse_lv(config);
     HeartBeat heart(model, config);
     BeatState state = heart.preload(config);
@@ -356,24 +389,84 @@ TEST(HeartBeat, ReleasedPrestretchedHeartFollowsTheDiscreteEnergyBalance)
   EXPECT_LT(damped.back(), 0.05 * damped.front());
 }
 
+// Without viscosity the trapezoidal rule (two-step, rho_inf = 1) keeps the
+// released heart's energy to its discretisation error: the largest change
+// over 50 ms falls 4 times when the step halves, and it is a small part of
+// what backward Euler loses.
+TEST(HeartBeat, ReleasedHeartKeepsItsEnergyToSecondOrderWithTheTrapezoidalRule)
+{
+  const ReleasedHeart released_heart;
+  const auto worst_change = [&](const std::vector<std::string>& scheme, int substeps)
+  {
+    const Config config = released_heart.config(0, scheme);
+    const HeartModel model = coarse_lv(config);
+    HeartBeat heart(model, config);
+    BeatState state = heart.preload(config);
+    const double e0 = heart.mechanical_energy(state);
+    double worst = 0;
+    for (int n = 0; n < 50 * substeps; ++n)
+    {
+      state = heart.advance(state, 0.001 / substeps);
+      worst = std::max(worst, std::abs(heart.mechanical_energy(state) - e0) / e0);
+    }
+    return worst;
+  };
+  const std::vector<std::string> trapezoidal = {"time.scheme=two-step", "time.rho_inf=1"};
+  const double coarse = worst_change(trapezoidal, 1), fine = worst_change(trapezoidal, 2),
+               backward_euler = worst_change({}, 1);
+  if (rank() == 0)
+    std::printf("largest relative energy change over 50 ms: trapezoidal %.3g (1 ms), %.3g (0.5 "
+                "ms); backward Euler %.3g (1 ms)\n",
+                coarse, fine, backward_euler);
+  EXPECT_NEAR(coarse / fine, 4, 1);
+  EXPECT_LT(coarse, 0.1 * backward_euler);
+}
+
+namespace
+{
+/// The EF and the peak LV pressure of 0.8 s beats at dt, dt / 2 and dt / 4.
+std::pair<std::array<double, 3>, std::array<double, 3>> halving_steps(const Config& config, double dt)
+{
+  std::array<double, 3> ef, peak;
+  for (int k = 0; k < 3; ++k)
+  {
+    const Beat beat = run(config, int(std::lround(0.8 / dt)) << k, dt / (1 << k));
+    ef[k] = ejection_fraction(beat);
+    peak[k] = peak_pressure(beat);
+  }
+  return {ef, peak};
+}
+} // namespace
+
 // Backward Euler is first order: each halving of dt halves the change in the
 // ejection fraction and the peak pressure, and from 5 ms to 2.5 ms they
 // change by less than 1 %.
 TEST(TimeConvergence, HalvingTheStepChangesEjectionFractionAndPeakPressureAtFirstOrder)
 {
-  const Config config = Config::load(std::nullopt, {"geometry.kind=lv"});
-  double ef[3], peak[3];
-  for (int k = 0; k < 3; ++k)
-  {
-    const double dt = 0.005 / (1 << k);
-    const Beat beat = run(config, 160 << k, dt);
-    ef[k] = ejection_fraction(beat);
-    peak[k] = peak_pressure(beat);
-  }
+  const auto [ef, peak] = halving_steps(Config::load(std::nullopt, {"geometry.kind=lv"}), 0.005);
   EXPECT_LT(std::abs(ef[1] / ef[0] - 1), 0.01);
   EXPECT_LT(std::abs(peak[1] / peak[0] - 1), 0.01);
   EXPECT_NEAR((ef[1] - ef[0]) / (ef[2] - ef[1]), 2, 0.3);
   EXPECT_NEAR((peak[1] - peak[0]) / (peak[2] - peak[1]), 2, 0.3);
+}
+
+// The two-step rule is second order for the whole beat, the active law's
+// and the circulation's updates included: from dt = 10 ms, each halving
+// divides the change in the ejection fraction by about 4, and that in the
+// peak pressure by at least as much. (Below 2.5 ms the changes, under 1e-5
+// of the values, no longer fall regularly: each cell's activation, the
+// valves and |de_c/dt| switch within a step, at a place in it that changes
+// with dt.)
+TEST(TimeConvergence, HalvingTheStepChangesEjectionFractionAndPeakPressureAtSecondOrder)
+{
+  const auto [ef, peak]
+      = halving_steps(Config::load(std::nullopt, {"geometry.kind=lv", "time.scheme=two-step"}), 0.01);
+  if (rank() == 0)
+    std::printf("two-step, dt 10 / 5 / 2.5 ms: EF %.6f %.6f %.6f, peak LV pressure %.6f %.6f %.6f "
+                "kPa\n",
+                ef[0], ef[1], ef[2], peak[0] / kpa, peak[1] / kpa, peak[2] / kpa);
+  EXPECT_NEAR((ef[1] - ef[0]) / (ef[2] - ef[1]), 4, 1);
+  EXPECT_LT(std::abs(peak[2] - peak[1]), std::abs(peak[1] - peak[0]) / 3);
 }
 
 namespace

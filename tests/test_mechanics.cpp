@@ -5,6 +5,7 @@
 #include "geometry/landmarks.h"
 #include "mechanics/active_law.h"
 #include "mechanics/load_stepping.h"
+#include "mechanics/time_scheme.h"
 
 #include <cmath>
 #include <dolfinx/common/IndexMap.h>
@@ -648,6 +649,7 @@ std::vector<std::array<double, 4>> strained_law_run(const ActiveLawParameters& p
   law.ec->x()->set(e1D(0));
   law.ec_rate->x()->set(ec_rate);
   law.set_time_step(dt);
+  const StepRule backward_euler = TimeScheme("backward-euler", 0).rule(dt, 0);
   std::vector<std::array<double, 4>> out;
   for (int i = 1; i <= n; ++i)
   {
@@ -660,7 +662,11 @@ std::vector<std::array<double, 4>> strained_law_run(const ActiveLawParameters& p
             v(0, j) = (stretch - 1) * x(0, j);
           return v;
         });
-    const ActiveState s = law.next(problem.u);
+    ActiveState s = law.next(problem.u);
+    // The rate of e_c that the next step freezes: backward Euler's, as the
+    // beat's complete_step sets it.
+    const auto ec_before = law.ec->x()->array();
+    s.ec_rate = backward_euler.rate(s.ec, std::vector<double>(ec_before.begin(), ec_before.end()));
     out.push_back({s.tauc[0], s.kc[0], s.ec[0], s.stress[0]});
     law.load(s);
   }

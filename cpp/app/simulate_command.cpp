@@ -117,6 +117,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   write_heart_model(motion, model);
 
   std::ostringstream csv;
+  csv.precision(10); // enough for time-step studies at sub-millisecond steps
   csv << "t_s,v_lv_ml,v_rv_ml,p_lv_kpa,p_rv_kpa,p_ar_sys_kpa,p_ar_pul_kpa,q_lv_ml_per_s,"
          "q_rv_ml_per_s,phase_lv,phase_rv\n";
   std::vector<std::array<CavityState, 2>> last_beat;
@@ -164,6 +165,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   const std::int64_t dofs = dofmap.index_map->size_global() * dofmap.index_map_bs();
   nlohmann::json summary = {
       {"formulation", config.string("mechanics.formulation")},
+      {"time_scheme", beat.scheme().name()},
       {"nodes", beat.problem().space()->mesh()->geometry().index_map()->size_global()},
       {"dofs", dofs},
       {"steps", beats * steps_per_beat},

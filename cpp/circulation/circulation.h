@@ -6,9 +6,12 @@
 // + R_c C dQ/dt while the ventricle ejects (Q > 0), the same with Q = 0
 // otherwise. This is R_c in series with C parallel to R_p: with the distal
 // pressure P_d, C dP_d/dt + (P_d - P_sv)/R_p = Q and P_ar = P_d + R_c Q. The
-// state is P_d (held by the caller); over a step with constant Q it advances
-// exactly,
-//   P_d(t + dt) = P_sv + R_p Q + (P_d(t) - P_sv - R_p Q) exp(-dt / (R_p C)).
+// state is P_d (held by the caller); over a step with constant Q,
+//   P_d(t + dt) = P_sv + R_p Q + (P_d(t) - P_sv - R_p Q) d(dt / (R_p C)),
+// with the exact decay d(x) = exp(-x), or d(x) = 1 / (1 + x), the backward-
+// Euler step that a second-order rule of time_scheme.h needs (there P_d(t)
+// is the rule's history and dt its effective step: exp would leave an error
+// of first order).
 //
 // Valves, regularised double contact (eq. 3, fig. 7b): the outflow is
 //   Q = K (P_v - P_ar)   if P_v > P_ar   (aortic/pulmonary valve open),
@@ -45,7 +48,7 @@ struct PressurePartials
 class Circulation
 {
 public:
-  explicit Circulation(const CirculationParameters& p) : _p(p) {}
+  Circulation(const CirculationParameters& p, bool exact_decay) : _p(p), _exact_decay(exact_decay) {}
 
   /// Outflow over a step of length dt from the distal pressure P_d if the
   /// ventricular pressure is P_v at its end, the Windkessel reacting to that
@@ -61,10 +64,16 @@ public:
   PressurePartials arterial_pressure_partials(double Q, double dt) const;
   PressurePartials distal_pressure_partials(double Q, double dt) const;
 
+  /// dP_d/dt for the outflow Q and the distal pressure P_d (eq. 5).
+  double distal_rate(double Q, double P_d) const;
+
 private:
   /// P_ar(Q) = a + b Q at the end of a step of length dt from P_d.
   std::pair<double, double> arterial_line(double P_d, double dt) const;
+  /// d(dt / (R_p C)).
+  double decay(double dt) const;
 
   CirculationParameters _p;
+  bool _exact_decay;
 };
 } // namespace heart

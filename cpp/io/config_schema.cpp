@@ -142,6 +142,15 @@ const std::vector<ConfigKey>& config_schema()
       {"activation.speed_m_per_s", 3.0, "m/s", "speed v of the apex-to-base wave", 0.0, {}, true},
       {"activation.ap_duration_ms", 300.0, "ms", "action potential duration", 0.0, {}, true},
       {"time.dt_ms", 5.0, "ms", "time step", 0.0, 100.0, true},
+      {"time.scheme", std::string("backward-euler"), "",
+       "time discretisation of the beat: 'backward-euler' (first order) or 'two-step' "
+       "(second order, the two-step methods from the trapezoidal rule to BDF2 by "
+       "time.rho_inf; cpp/mechanics/time_scheme.h)",
+       {}, {}, false, {"backward-euler", "two-step"}},
+      {"time.rho_inf", 0.5, "",
+       "two-step: the spectral radius at infinite stiffness (1 the trapezoidal rule, no "
+       "numerical damping; 0 BDF2, the most)",
+       0.0, 1.0},
       {"time.beats", std::int64_t(1), "", "heart beats to simulate (each starts from the end of the last)", 1.0, 100.0},
       {"time.preload_steps", std::int64_t(2), "",
        "quasi-static load steps of the inflation to the end-diastolic pressures before "

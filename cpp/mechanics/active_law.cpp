@@ -90,7 +90,7 @@ ActiveState ActiveLaw::relaxed(std::shared_ptr<const fem::Function<double>> u) c
 {
   const std::vector<double> zero(kc->x()->array().size(), 0.0);
   // With no active stress, e_c = e_1D is the law's steady state.
-  return {zero, zero, evaluate(fibre_strain_output, u)[0], zero, zero};
+  return {zero, zero, evaluate(fibre_strain_output, u)[0], zero, zero, zero, zero};
 }
 
 void ActiveLaw::set_time_step(double dt) { _constants.at("dt")->value = {dt}; }
@@ -98,9 +98,7 @@ void ActiveLaw::set_time_step(double dt) { _constants.at("dt")->value = {dt}; }
 ActiveState ActiveLaw::next(std::shared_ptr<const fem::Function<double>> u) const
 {
   auto v = evaluate(update_output, u);
-  ActiveState s = {std::move(v[0]), std::move(v[1]), std::move(v[2]), {}, std::move(v[3])};
-  s.ec_rate = difference_quotient(s.ec, ec->x()->array(), dt());
-  return s;
+  return {std::move(v[0]), std::move(v[1]), std::move(v[2]), {}, std::move(v[3])};
 }
 
 std::vector<std::vector<double>> ActiveLaw::partials(std::shared_ptr<const fem::Function<double>> u) const

@@ -25,10 +25,14 @@ struct ActiveLawParameters
 };
 
 /// The law's state per material point (dof arrays of the points' scalar
-/// space, ghosts included), and the fibre stress sigma_1D (Pa) it carries.
+/// space, ghosts included), the fibre stress sigma_1D (Pa) it carries, and
+/// the rates of k_c, tau_c and e_c at the step that reached it. As a step's
+/// input (StepInputs), k_c, tau_c and e_c are their histories and ec_rate
+/// the rate the step freezes.
 struct ActiveState
 {
   std::vector<double> kc, tauc, ec, ec_rate, stress;
+  std::vector<double> kc_rate, tauc_rate;
 };
 
 /// sigma_0 (Pa) of each segment 1-18 as configured (active.segment_sigma0_kpa
@@ -62,8 +66,9 @@ public:
   /// The time step of the law's update (and of the forms that read it).
   void set_time_step(double dt);
 
-  /// The state one time step after the current one, for the displacement u
-  /// (P1 or P2) at the end of the step.
+  /// k_c, tau_c, e_c and sigma_1D one time step after the current inputs,
+  /// for the displacement u (P1 or P2) at the end of the step (the rates are
+  /// the time scheme's: complete_step).
   ActiveState next(std::shared_ptr<const dolfinx::fem::Function<double>> u) const;
 
   /// The law's linearisation at the displacement u: the partial derivative
@@ -93,7 +98,6 @@ private:
   /// points' scalar space.
   std::vector<std::vector<double>>
   evaluate(int which, std::shared_ptr<const dolfinx::fem::Function<double>> u) const;
-  double dt() const { return _constants.at("dt")->value[0]; }
 
   const HeartModel& _model;
   std::shared_ptr<const MaterialPoints> _points;

@@ -19,13 +19,4 @@ inline void copy(const std::vector<double>& from, dolfinx::fem::Function<double>
   std::copy(from.begin(), from.end(), to.x()->mutable_array().begin());
 }
 
-/// (after - before) / dt, entry by entry: a backward-Euler rate.
-template <typename A, typename B>
-std::vector<double> difference_quotient(const A& after, const B& before, double dt)
-{
-  std::vector<double> r(after.size());
-  for (std::size_t i = 0; i < r.size(); ++i)
-    r[i] = (after[i] - before[i]) / dt;
-  return r;
-}
 } // namespace heart

@@ -105,7 +105,7 @@ const char* phase_name(Phase p)
 }
 
 HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
-    : _model(model), _parameters(MechanicsParameters::from_config(config)),
+    : _model(model), _scheme(config), _parameters(MechanicsParameters::from_config(config)),
       _activation(config, model), _newton(NewtonSettings::from_config(config))
 {
   _law = std::make_unique<ActiveLaw>(model, _parameters.degree,
@@ -122,10 +122,15 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
 
   _problem = std::make_unique<MechanicsProblem>(model, _parameters, _law.get());
   _problem->set_bcs(base_condition(*_problem, config.string("boundary.base")));
+  _problem->set("viscous_weight", _scheme.viscous_weight());
 
   _cavities = {global_count(model, tags::lv_endocardium) > 0,
                global_count(model, tags::rv_endocardium) > 0};
-  _circulation = {Circulation(circulation(config, "lv")), Circulation(circulation(config, "rv"))};
+  // Backward Euler keeps the exact decay of the Windkessel over a step of
+  // constant flow; a second-order rule needs its own step.
+  const bool exact_decay = !_scheme.second_order();
+  _circulation = {Circulation(circulation(config, "lv"), exact_decay),
+                  Circulation(circulation(config, "rv"), exact_decay)};
   _prescribed = read_prescribed_pressures(config, _cavities[1]);
 
   // dR/dp and dV/du of each cavity: dV/du on the displacement's space
@@ -187,15 +192,53 @@ std::vector<int> HeartBeat::segment_of_dofs() const
   return labels;
 }
 
-void HeartBeat::bind_step(const BeatState& s, double t, double dt)
+StepInputs step_inputs(const BeatState& s, const StepRule& rule)
+{
+  const PreviousStep& b = s.previous;
+  StepInputs in;
+  in.u = rule.history(s.u, b.u, s.v);
+  in.v = rule.history(s.v, b.v, s.a);
+  in.active.kc = rule.history(s.active.kc, b.kc, s.active.kc_rate);
+  in.active.tauc = rule.history(s.active.tauc, b.tauc, s.active.tauc_rate);
+  in.active.ec = rule.history(s.active.ec, b.ec, s.active.ec_rate);
+  in.active.ec_rate = rule.extrapolated_rate(s.active.ec, b.ec, s.active.ec_rate);
+  in.active.stress = s.active.stress;
+  for (int c = 0; c < 2; ++c)
+  {
+    const CavityState& cavity = s.cavity[c];
+    in.volume[c] = rule.history(cavity.volume, b.volume[c], -cavity.outflow);
+    in.distal_pressure[c] = rule.history(cavity.distal_pressure, b.distal_pressure[c], cavity.distal_rate);
+  }
+  return in;
+}
+
+void complete_step(BeatState& next, const BeatState& before, const StepInputs& in,
+                   const StepRule& rule)
+{
+  next.v = rule.rate(next.u, in.u);
+  next.a = rule.rate(next.v, in.v);
+  next.active.kc_rate = rule.rate(next.active.kc, in.active.kc);
+  next.active.tauc_rate = rule.rate(next.active.tauc, in.active.tauc);
+  next.active.ec_rate = rule.rate(next.active.ec, in.active.ec);
+  PreviousStep& b = next.previous;
+  b = {before.u, before.v, before.active.kc, before.active.tauc, before.active.ec, {}, {}, rule.h};
+  for (int c = 0; c < 2; ++c)
+  {
+    next.cavity[c].distal_rate = rule.rate(next.cavity[c].distal_pressure, in.distal_pressure[c]);
+    b.volume[c] = before.cavity[c].volume;
+    b.distal_pressure[c] = before.cavity[c].distal_pressure;
+  }
+}
+
+void HeartBeat::bind_step(const StepInputs& in, double t, double dt)
 {
   {
     Stopwatch watch(_timings.active_law);
-    _law->load(s.active);
+    _law->load(in.active);
     _activation.fill(*_law->activation, t);
   }
-  copy(s.u, *_problem->u_prev);
-  copy(s.v, *_problem->v_prev);
+  copy(in.u, *_problem->u_prev);
+  copy(in.v, *_problem->v_prev);
   _law->set_time_step(dt); // the law's dt is the forms' dt
 }
 
@@ -241,12 +284,20 @@ BeatState HeartBeat::preload(const Config& config)
   const auto u = quasi_static.u->x()->array();
   s.u.assign(u.begin(), u.end());
   s.v.assign(u.size(), 0.0);
+  s.a = s.v; // at rest, in equilibrium
   s.p = quasi_static.pressure_part(quasi_static.solution->x()->array());
   _problem->set_solution(s.u, s.p);
   s.active = _law->relaxed(_problem->u);
   const Volumes v = _volumes->measure();
   s.cavity[0].volume = v.lv_cavity;
   s.cavity[1].volume = v.rv_cavity;
+  for (int c = 0; c < 2; ++c)
+    if (_prescribed.empty() and _cavities[c])
+      s.cavity[c].distal_rate = _circulation[c].distal_rate(0, s.cavity[c].distal_pressure);
+  // No past: a first step reads none of it (time_scheme.h).
+  s.previous = {s.u, s.v, s.active.kc, s.active.tauc, s.active.ec,
+                {s.cavity[0].volume, s.cavity[1].volume},
+                {s.cavity[0].distal_pressure, s.cavity[1].distal_pressure}, 0};
   return s;
 }
 
@@ -306,39 +357,45 @@ void HeartBeat::keep_factorisation(Mat K, const std::vector<la::Vector<double>>&
   _factorised = {t, dt};
 }
 
-CavityState HeartBeat::cavity_after(int c, const CavityState& before, double volume,
-                                    double pressure, const Outflow& q, double dt) const
+CavityState HeartBeat::cavity_after(int c, const CavityState& before, const StepInputs& in,
+                                    double volume, double pressure, const Outflow& q,
+                                    double dt) const
 {
   CavityState after = before;
   after.volume = volume;
   after.pressure = pressure;
   if (_prescribed.empty())
   {
+    const double P_d = in.distal_pressure[c];
     after.outflow = q.Q;
-    after.arterial_pressure = _circulation[c].arterial_pressure(q.Q, before.distal_pressure, dt);
-    after.distal_pressure = _circulation[c].distal_pressure(q.Q, before.distal_pressure, dt);
+    after.arterial_pressure = _circulation[c].arterial_pressure(q.Q, P_d, dt);
+    after.distal_pressure = _circulation[c].distal_pressure(q.Q, P_d, dt);
     after.phase = next_phase(before.phase, (q.Q > 0) - (q.Q < 0));
   }
   else
   {
-    // No valves: the flow is the volume change; a change under 0.01 % of
+    // No valves: the flow is the volume's rate; a change under 0.01 % of
     // the volume in a step counts as isovolumetric.
-    after.outflow = (before.volume - volume) / dt;
-    const bool moving = std::abs(before.volume - volume) > 1e-4 * before.volume;
+    after.outflow = (in.volume[c] - volume) / dt;
+    const bool moving = std::abs(in.volume[c] - volume) > 1e-4 * before.volume;
     after.phase = next_phase(before.phase, moving ? (after.outflow > 0) - (after.outflow < 0) : 0);
   }
   return after;
 }
 
-BeatState HeartBeat::advance(const BeatState& s, double dt)
+BeatState HeartBeat::advance(const BeatState& s, double h)
 {
-  const double t = s.t + dt;
-  bind_step(s, t, dt);
+  const double t = s.t + h;
+  const StepRule rule = _scheme.rule(h, s.previous.dt);
+  const StepInputs in = step_inputs(s, rule);
+  // From here on the step is backward Euler over dt from the inputs.
+  const double dt = rule.effective_dt();
+  bind_step(in, t, dt);
   // Newton starts from the motion continued at constant velocity (and the
   // pressure field where it was).
   std::vector<double> u0(s.u.size());
   for (std::size_t i = 0; i < u0.size(); ++i)
-    u0[i] = s.u[i] + dt * s.v[i];
+    u0[i] = s.u[i] + h * s.v[i];
   _problem->set_solution(u0, s.p);
   if (_factorised and _factorised->dt != dt)
     _factorised.reset();
@@ -369,8 +426,8 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
       for (int c = 0; c < 2; ++c)
         if (_cavities[c] and _prescribed.empty())
         {
-          q[c] = _circulation[c].outflow(p[c], s.cavity[c].distal_pressure, dt);
-          G[c] = volume[c] - s.cavity[c].volume + dt * q[c].Q;
+          q[c] = _circulation[c].outflow(p[c], in.distal_pressure[c], dt);
+          G[c] = volume[c] - in.volume[c] + dt * q[c].Q;
           balanced = balanced and std::abs(G[c]) <= 1e-10 * s.cavity[c].volume;
         }
     }
@@ -402,14 +459,14 @@ BeatState HeartBeat::advance(const BeatState& s, double dt)
       const auto u = _problem->u->x()->array();
       next.u.assign(u.begin(), u.end());
       next.p = _problem->pressure_part(_problem->solution->x()->array());
-      next.v = difference_quotient(u, s.u, dt);
       {
         Stopwatch watch(_timings.active_law);
         next.active = _law->next(_problem->u);
       }
       for (int c = 0; c < 2; ++c)
-        next.cavity[c] = _cavities[c] ? cavity_after(c, s.cavity[c], volume[c], p[c], q[c], dt)
+        next.cavity[c] = _cavities[c] ? cavity_after(c, s.cavity[c], in, volume[c], p[c], q[c], dt)
                                       : s.cavity[c];
+      complete_step(next, s, in, rule);
       next.newton_iterations = it;
       return next;
     }

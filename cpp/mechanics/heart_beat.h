@@ -1,7 +1,8 @@
 #pragma once
 // The electromechanics of a heart beat (paper section 5): the dynamic
-// mechanics of forms/mechanics.py (backward Euler, in any formulation), the BCS active law driven
-// by the electrical input, and for each cavity its circulation.
+// mechanics of forms/mechanics.py (in any formulation), the BCS active law
+// driven by the electrical input, and for each cavity its circulation, all
+// stepped by one rule of time_scheme.h (backward Euler, or second order).
 //
 // The state of a step is one BeatState; HeartBeat::advance maps it to the
 // state one step later and changes nothing else that the future depends on.
@@ -9,7 +10,8 @@
 // Coupling: each cavity pressure p_c is an unknown beside u (the mechanics'
 // unknowns: the displacement, and with a mixed formulation the pressure
 // field), with the discrete volume balance G_c = V_c(u) - V_c^n + dt Q_c(p_c)
-// = 0 (Q the outflow of the valves and Windkessel). Newton on (u, p) by a
+// = 0 (Q the outflow of the valves and Windkessel; with a two-step rule V_c^n
+// is the volume's history and dt the effective step). Newton on (u, p) by a
 // Schur complement on the mechanics Jacobian K:
 //   K x_0 = R,  K x_c = dR/dp_c,  du = -x_0 - sum_c x_c dp_c,
 //   sum_d (dt Q_c' delta_cd - dV_c/du . x_d) dp_d = -G_c + dV_c/du . x_0,
@@ -32,6 +34,7 @@
 #include "mechanics/active_law.h"
 #include "mechanics/newton_solver.h"
 #include "mechanics/step_linearisation.h"
+#include "mechanics/time_scheme.h"
 
 #include <array>
 #include <optional>
@@ -59,7 +62,17 @@ struct CavityState
   double outflow = 0;           ///< Q over the step, positive when ejecting
   double arterial_pressure = 0; ///< P_ar (NaN with prescribed pressures)
   double distal_pressure = 0;   ///< the Windkessel's state P_d
+  double distal_rate = 0;       ///< dP_d/dt at the step's end (the rule's)
   Phase phase = Phase::filling;
+};
+
+/// The variables of a state one step earlier: what a two-step rule reads
+/// besides the state and its rates.
+struct PreviousStep
+{
+  std::vector<double> u, v, kc, tauc, ec;
+  std::array<double, 2> volume{}, distal_pressure{};
+  double dt = 0; ///< the step from there to the state; 0: the state has no past
 };
 
 /// Everything the rest of the beat depends on, at time t. The derivative of
@@ -71,12 +84,15 @@ struct BeatState
   /// Displacement (m) and velocity (m/s): dofs of the displacement space,
   /// ghosts included.
   std::vector<double> u, v;
+  /// Acceleration (m/s^2), the velocity's rate, on the same dofs.
+  std::vector<double> a;
   /// A mixed formulation's pressure field (Pa, dofs of its space, ghosts
   /// included; empty without one). The next step's residual does not read
   /// it: Newton starts from it.
   std::vector<double> p;
   ActiveState active;
   std::array<CavityState, 2> cavity; ///< LV, RV
+  PreviousStep previous;
   /// Newton iterations of the step that reached this state (a report).
   int newton_iterations = 0;
 };
@@ -84,6 +100,24 @@ struct BeatState
 /// The tangent of a state that does not depend on the parameters: zeros of
 /// the same shape.
 BeatState zero_tangent(const BeatState& state);
+
+/// What a step from a state reads under its rule: the histories y^ of
+/// time_scheme.h of the displacement, the velocity, the law's k_c, tau_c and
+/// e_c (with the rate of e_c that the step freezes), the cavity volumes and
+/// the distal pressures. Linear in the state, so it maps a tangent too.
+struct StepInputs
+{
+  std::vector<double> u, v;
+  ActiveState active;
+  std::array<double, 2> volume{}, distal_pressure{};
+};
+StepInputs step_inputs(const BeatState& state, const StepRule& rule);
+
+/// Sets the rates of `next` (velocity, acceleration, the law's, the distal
+/// pressures') from its values and the step's inputs, and next.previous
+/// from `before`. Linear, like step_inputs.
+void complete_step(BeatState& next, const BeatState& before, const StepInputs& in,
+                   const StepRule& rule);
 
 /// Wall time (s) spent in each part of the steps.
 struct BeatTimings
@@ -151,12 +185,13 @@ public:
   const ActiveLaw& active_law() const { return *_law; }
   bool has_cavity(int c) const { return _cavities[c]; }
   bool prescribed_pressures() const { return !_prescribed.empty(); }
+  const TimeScheme& scheme() const { return _scheme; }
   const BeatTimings& timings() const { return _timings; }
 
 private:
-  /// Makes `before`, the electrical input at t and dt the inputs of the
-  /// forms: what a step from `before` to t reads.
-  void bind_step(const BeatState& before, double t, double dt);
+  /// Makes the step's inputs, the electrical input at t and the effective
+  /// step dt the inputs of the forms: what a step to t reads.
+  void bind_step(const StepInputs& in, double t, double dt);
   /// The Schur system of the cavity pressures (identity rows where a cavity
   /// is absent or its pressure prescribed), for outflows q, dV/du g and
   /// x = K^-1 dR/dp.
@@ -194,10 +229,13 @@ private:
   /// too little. Collective.
   bool refine(const std::vector<dolfinx::la::Vector<double>>& B,
               std::vector<dolfinx::la::Vector<double>>& X);
-  CavityState cavity_after(int c, const CavityState& before, double volume, double pressure,
-                           const Outflow& q, double dt) const;
+  /// The cavity at the end of a step of effective length dt from the
+  /// inputs `in`, with its volume, pressure and outflow.
+  CavityState cavity_after(int c, const CavityState& before, const StepInputs& in, double volume,
+                           double pressure, const Outflow& q, double dt) const;
 
   const HeartModel& _model;
+  TimeScheme _scheme;
   MechanicsParameters _parameters;
   std::unique_ptr<ActiveLaw> _law;
   std::unique_ptr<MechanicsProblem> _problem;
@@ -216,7 +254,7 @@ private:
   /// formulation), set on the matrix it solves with.
   MatNullSpace _near_null_space = nullptr;
   /// The kept factorisation: the step it was made in (its end time) and that
-  /// step's dt; with it, dV_c/du and x_c = K^-1 dR/dp_c.
+  /// step's effective dt; with it, dV_c/du and x_c = K^-1 dR/dp_c.
   struct Factorised
   {
     double t, dt;

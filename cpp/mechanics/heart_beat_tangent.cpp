@@ -1,17 +1,19 @@
 // The tangent of one step of the beat (HeartBeat::tangent): the derivative of
 // the discrete step in a parameter theta that moves the contractility.
 //
-// The step solves R(u, p; y_n, theta) = 0 with the balances
-// G_c = V_c(u) - V_c^n + dt Q_c(p_c, P_d^n) = 0, where y_n is the state before
-// the step. Differentiating, with ' = d/dtheta:
+// The step solves R(u, p; y^, theta) = 0 with the balances
+// G_c = V_c(u) - V_c^ + dt Q_c(p_c, P_d^) = 0, where y^ are the step's inputs
+// (StepInputs: the state before the step under the time scheme's rule, a
+// linear map, so y^' is the same map of the state's tangent) and dt the
+// rule's effective step. Differentiating, with ' = d/dtheta:
 //   K u' + sum_c L_c p_c' = -b,   b = dR/dy_n y_n' + dR/dtheta,
 //   g_c . u' + dt (dQ_c/dp p_c' + dQ_c/dP_d P_d^n') - V_c^n' = 0,
 // K = dR/du and L_c = dR/dp_c at the converged step, g_c = dV_c/du. The same
 // Schur complement as Newton's: u' = -y - sum_c x_c p_c' with K y = b and
 // K x_c = L_c, and sum_d (dt dQ_c/dp delta_cd - g_c . x_d) p_d'
-// = V_c^n' - dt dQ_c/dP_d P_d^n' + g_c . y. Then v' = (u' - u_n')/dt, the
-// law's new state from its derivatives, and the circulation's pressures from
-// their partial derivatives. With prescribed pressures p' = 0. The
+// = V_c^' - dt dQ_c/dP_d P_d^' + g_c . y. Then the law's new state from its
+// derivatives, the circulation's pressures from their partial derivatives,
+// and the rates by the rule (complete_step, linear too). With prescribed pressures p' = 0. The
 // derivatives in the step's inputs (b and the law's) come from
 // StepLinearisation: the residual's matrices and the law's pointwise
 // partials, made once per step for all parameters.
@@ -69,25 +71,35 @@ BeatState zero_tangent(const BeatState& s)
   d.t = s.t;
   d.u = zeros(s.u);
   d.v = zeros(s.v);
+  d.a = zeros(s.a);
   d.p = zeros(s.p);
-  d.active = {zeros(s.active.kc), zeros(s.active.tauc), zeros(s.active.ec),
-              zeros(s.active.ec_rate), {}};
-  d.cavity = {CavityState{0, 0, 0, 0, 0, Phase::filling}, CavityState{0, 0, 0, 0, 0, Phase::filling}};
+  d.active = {zeros(s.active.kc),      zeros(s.active.tauc),     zeros(s.active.ec),
+              zeros(s.active.ec_rate), {},                       zeros(s.active.kc_rate),
+              zeros(s.active.tauc_rate)};
+  d.cavity = {CavityState{}, CavityState{}};
+  const PreviousStep& b = s.previous;
+  d.previous = {zeros(b.u), zeros(b.v), zeros(b.kc), zeros(b.tauc), zeros(b.ec), {}, {}, b.dt};
   return d;
 }
 
 std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& next,
                                           const std::vector<BeatState>& ds,
                                           const std::vector<ContractilityDirection>& directions,
-                                          double dt)
+                                          double h)
 {
-  bind_step(s, next.t, dt);
+  const StepRule rule = _scheme.rule(h, s.previous.dt);
+  const double dt = rule.effective_dt();
+  const StepInputs in = step_inputs(s, rule);
+  bind_step(in, next.t, dt);
   _problem->set_solution(next.u, next.p);
   _problem->set("lv_pressure", _cavities[0] ? next.cavity[0].pressure : 0);
   _problem->set("rv_pressure", _cavities[1] ? next.cavity[1].pressure : 0);
   // The right-hand sides with the exact K of the converged step: the L_c
   // (x_c = K^-1 L_c), then each parameter's b (y = K^-1 b), and the g_c.
   std::vector<la::Vector<double>> B(2, _problem->solution_vector()), g(B);
+  std::vector<StepInputs> d_in;
+  for (const BeatState& d : ds)
+    d_in.push_back(step_inputs(d, rule));
   {
     Stopwatch watch(_timings.tangent_assembly);
     if (!_K_exact)
@@ -101,7 +113,7 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
     {
       B.push_back(_problem->solution_vector());
       _linearisation->residual_derivative(
-          ds[j].u, ds[j].v, {ds[j].active, directions[j].sigma0, directions[j].k0}, B.back());
+          d_in[j].u, d_in[j].v, {d_in[j].active, directions[j].sigma0, directions[j].k0}, B.back());
     }
   }
   const std::vector<la::Vector<double>> solution = solve_exact(B, g, next.t, dt);
@@ -111,7 +123,7 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
   std::array<Outflow, 2> q{};
   for (int c = 0; c < 2; ++c)
     if (_cavities[c] and windkessel)
-      q[c] = _circulation[c].outflow(next.cavity[c].pressure, s.cavity[c].distal_pressure, dt);
+      q[c] = _circulation[c].outflow(next.cavity[c].pressure, in.distal_pressure[c], dt);
   const auto S = pressure_system(q, g, x, dt);
 
   la::Vector<double> u_dot = _problem->solution_vector();
@@ -119,13 +131,14 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
   for (std::size_t j = 0; j < ds.size(); ++j)
   {
     const BeatState& d = ds[j];
+    const StepInputs& d_inputs = d_in[j];
     BeatState& dn = dnext[j];
-    const LawInputDirection law_dot = {d.active, directions[j].sigma0, directions[j].k0};
+    const LawInputDirection law_dot = {d_inputs.active, directions[j].sigma0, directions[j].k0};
     const la::Vector<double>& y = solution[2 + j];
     std::array<double, 2> rhs = {0, 0};
     for (int c = 0; c < 2; ++c)
       if (_cavities[c] and windkessel)
-        rhs[c] = d.cavity[c].volume - dt * q[c].dQ_dPd * d.cavity[c].distal_pressure
+        rhs[c] = d_inputs.volume[c] - dt * q[c].dQ_dPd * d_inputs.distal_pressure[c]
                  + la::inner_product(g[c], y);
     const std::array<double, 2> dp = solve_2x2(S, rhs);
 
@@ -133,11 +146,9 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
     schur_solution(y, x, dp, U);
     dn.u = _problem->displacement_part(U);
     dn.p = _problem->pressure_part(U);
-    dn.v = difference_quotient(dn.u, d.u, dt);
     {
       Stopwatch watch(_timings.tangent_assembly);
       dn.active = _linearisation->state_derivative(u_dot, law_dot);
-      dn.active.ec_rate = difference_quotient(dn.active.ec, d.active.ec, dt);
     }
     for (int c = 0; c < 2; ++c)
     {
@@ -149,7 +160,7 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
       dc.pressure = dp[c];
       if (windkessel)
       {
-        const double dPd = d.cavity[c].distal_pressure;
+        const double dPd = d_inputs.distal_pressure[c];
         dc.outflow = q[c].dQ_dP * dp[c] + q[c].dQ_dPd * dPd;
         const double Q = next.cavity[c].outflow;
         const PressurePartials ar = _circulation[c].arterial_pressure_partials(Q, dt);
@@ -158,8 +169,9 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
         dc.distal_pressure = dist.dQ * dc.outflow + dist.dPd * dPd;
       }
       else
-        dc.outflow = (d.cavity[c].volume - dc.volume) / dt;
+        dc.outflow = (d_inputs.volume[c] - dc.volume) / dt;
     }
+    complete_step(dn, d, d_inputs, rule);
   }
   return dnext;
 }

@@ -129,6 +129,7 @@ MechanicsParameters MechanicsParameters::from_config(const Config& c)
   p.constants["epi_damping"] = c.real("boundary.epi_damping_kpa_s_per_mm") * kpa * per_mm;
   p.constants["rho"] = c.real("material.density_kg_per_m3");
   p.constants["eta"] = c.real("material.eta_kpa_s") * kpa;
+  p.constants["viscous_weight"] = 0.5; // backward Euler's; the beat sets its scheme's
   // The springs act where the base condition leaves the base free: in the
   // plane for sliding and robin, along the normal for robin alone.
   const std::string& base = c.string("boundary.base");
