@@ -104,6 +104,12 @@ def measure(build, output, args):
     return runs
 
 
+def one_percent_beyond(errors):
+    """The dt for a 1 % error where it lies beyond the runs (an extrapolation
+    would not be a measurement)."""
+    return f"> {STEPS_MS[0]:g}" if all(abs(e) < 0.01 for e in errors) else "-"
+
+
 def tabulate(runs, output):
     lines = ["# Time-step convergence of the default heart's beat",
              f"machine: {machine()}; serial", "",
@@ -127,16 +133,22 @@ def tabulate(runs, output):
             values = [r["figures"][q] for r in mine]
             p, x = richardson(*values[-3:], 2)
             if p is None:
-                lines.append(f"| {scheme} | {formulation} | {q} | not asymptotic | - | "
-                             + " | ".join("-" for _ in STEPS_MS) + " | - |")
+                # No order to extrapolate with: the errors against the finest run.
+                x = values[-1]
+                errors = [(v - x) / x for v in values]
+                lines.append(f"| {scheme} | {formulation} | {q} | not asymptotic | "
+                             f"{x:.3f} (finest run) | "
+                             + " | ".join(f"{100 * e:+.2f} %" for e in errors) + " | "
+                             + one_percent_beyond(errors) + " |")
                 continue
             errors = [(v - x) / x for v in values]
             # error = C dt^p from the finest run
             constant = abs(errors[-1]) / STEPS_MS[-1]**p
             dt_one_percent = (0.01 / constant)**(1 / p) if constant > 0 else math.inf
             lines.append(f"| {scheme} | {formulation} | {q} | {p:.2f} | {x:.3f} | "
-                         + " | ".join(f"{100 * e:+.2f} %" for e in errors)
-                         + f" | {dt_one_percent:.2f} |")
+                         + " | ".join(f"{100 * e:+.2f} %" for e in errors) + " | "
+                         + (f"{dt_one_percent:.2f}" if dt_one_percent <= STEPS_MS[0]
+                            else one_percent_beyond(errors)) + " |")
     write_table(output, lines)
 
 
