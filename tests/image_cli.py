@@ -68,7 +68,7 @@ def nifti(path):
 
 def truth_checks(sim, img, truth):
     # Two computations of the cavities: the images' closed surfaces and the
-    # beat's cavity forms (its CSV keeps 6 digits).
+    # beat's cavity forms (hemodynamics.csv).
     with open(f"{sim}/hemodynamics.csv") as f:
         beat = {round(float(r["t_s"]) * 1000): r for r in csv.DictReader(f)}
     v = truth["volumes_ml"]
