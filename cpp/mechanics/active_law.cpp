@@ -98,7 +98,7 @@ void ActiveLaw::set_time_step(double dt) { _constants.at("dt")->value = {dt}; }
 ActiveState ActiveLaw::next(std::shared_ptr<const fem::Function<double>> u) const
 {
   auto v = evaluate(update_output, u);
-  return {std::move(v[0]), std::move(v[1]), std::move(v[2]), {}, std::move(v[3])};
+  return {std::move(v[0]), std::move(v[1]), std::move(v[2]), {}, std::move(v[3]), {}, {}};
 }
 
 std::vector<std::vector<double>> ActiveLaw::partials(std::shared_ptr<const fem::Function<double>> u) const

@@ -189,6 +189,9 @@ public:
   const BeatTimings& timings() const { return _timings; }
 
 private:
+  // In what follows dt is a step's effective dt (StepRule::effective_dt):
+  // what the backward-Euler form of the step reads.
+
   /// Makes the step's inputs, the electrical input at t and the effective
   /// step dt the inputs of the forms: what a step to t reads.
   void bind_step(const StepInputs& in, double t, double dt);

@@ -6,17 +6,17 @@
 // (StepInputs: the state before the step under the time scheme's rule, a
 // linear map, so y^' is the same map of the state's tangent) and dt the
 // rule's effective step. Differentiating, with ' = d/dtheta:
-//   K u' + sum_c L_c p_c' = -b,   b = dR/dy_n y_n' + dR/dtheta,
-//   g_c . u' + dt (dQ_c/dp p_c' + dQ_c/dP_d P_d^n') - V_c^n' = 0,
+//   K u' + sum_c L_c p_c' = -b,   b = dR/dy^ y^' + dR/dtheta,
+//   g_c . u' + dt (dQ_c/dp p_c' + dQ_c/dP_d P_d^') - V_c^' = 0,
 // K = dR/du and L_c = dR/dp_c at the converged step, g_c = dV_c/du. The same
 // Schur complement as Newton's: u' = -y - sum_c x_c p_c' with K y = b and
 // K x_c = L_c, and sum_d (dt dQ_c/dp delta_cd - g_c . x_d) p_d'
 // = V_c^' - dt dQ_c/dP_d P_d^' + g_c . y. Then the law's new state from its
 // derivatives, the circulation's pressures from their partial derivatives,
-// and the rates by the rule (complete_step, linear too). With prescribed pressures p' = 0. The
-// derivatives in the step's inputs (b and the law's) come from
-// StepLinearisation: the residual's matrices and the law's pointwise
-// partials, made once per step for all parameters.
+// and the rates by the rule (complete_step, linear too). With prescribed
+// pressures p' = 0. The derivatives in the step's inputs (b and the law's)
+// come from StepLinearisation: the residual's matrices and the law's
+// pointwise partials, made once per step for all parameters.
 //
 // Newton ends on a kept, stale factorisation; the tangent needs the exact K.
 // All its right-hand sides (the L_c and every parameter's b) are solved at

@@ -114,6 +114,6 @@ ActiveState StepLinearisation::state_derivative(la::Vector<double>& u_dot,
     for (std::size_t p = 0; p < d[k].size(); ++p)
       d[k][p] += partial[p] * strain_dot[p] * _inverse_volumes[p];
   }
-  return {std::move(d[0]), std::move(d[1]), std::move(d[2]), {}, {}};
+  return {std::move(d[0]), std::move(d[1]), std::move(d[2]), {}, {}, {}, {}};
 }
 } // namespace heart
