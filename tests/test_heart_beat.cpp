@@ -7,6 +7,7 @@
 // electrical input rises at the times the geometry gives.
 // Collective: runs serially and on two ranks.
 #include "activation/activation.h"
+#include "io/units.h"
 #include "mechanics/heart_beat.h"
 
 #include <cmath>
@@ -24,7 +25,7 @@ using namespace heart;
 
 namespace
 {
-constexpr double kpa = 1e3, mmhg = 133.322;
+using units::kpa, units::mmhg;
 
 int rank()
 {

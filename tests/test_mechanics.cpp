@@ -3,6 +3,7 @@
 #include "geometry/boundary_tags.h"
 #include "geometry/cavity_volumes.h"
 #include "geometry/landmarks.h"
+#include "io/units.h"
 #include "mechanics/active_law.h"
 #include "mechanics/load_stepping.h"
 #include "mechanics/time_scheme.h"
@@ -25,7 +26,7 @@ using Diagonal = std::array<double, 3>;
 
 namespace
 {
-constexpr double kpa = 1e3;
+using units::kpa;
 
 double max_over_ranks(double v)
 {
