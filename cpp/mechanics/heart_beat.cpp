@@ -192,6 +192,18 @@ std::vector<int> HeartBeat::segment_of_dofs() const
   return labels;
 }
 
+PreviousStep previous_step(const BeatState& s, double dt)
+{
+  return {s.u,
+          s.v,
+          s.active.kc,
+          s.active.tauc,
+          s.active.ec,
+          {s.cavity[0].volume, s.cavity[1].volume},
+          {s.cavity[0].distal_pressure, s.cavity[1].distal_pressure},
+          dt};
+}
+
 StepInputs step_inputs(const BeatState& s, const StepRule& rule)
 {
   const PreviousStep& b = s.previous;
@@ -220,14 +232,9 @@ void complete_step(BeatState& next, const BeatState& before, const StepInputs& i
   next.active.kc_rate = rule.rate(next.active.kc, in.active.kc);
   next.active.tauc_rate = rule.rate(next.active.tauc, in.active.tauc);
   next.active.ec_rate = rule.rate(next.active.ec, in.active.ec);
-  PreviousStep& b = next.previous;
-  b = {before.u, before.v, before.active.kc, before.active.tauc, before.active.ec, {}, {}, rule.h};
   for (int c = 0; c < 2; ++c)
-  {
     next.cavity[c].distal_rate = rule.rate(next.cavity[c].distal_pressure, in.distal_pressure[c]);
-    b.volume[c] = before.cavity[c].volume;
-    b.distal_pressure[c] = before.cavity[c].distal_pressure;
-  }
+  next.previous = previous_step(before, rule.h);
 }
 
 void HeartBeat::bind_step(const StepInputs& in, double t, double dt)
@@ -295,9 +302,7 @@ BeatState HeartBeat::preload(const Config& config)
     if (_prescribed.empty() and _cavities[c])
       s.cavity[c].distal_rate = _circulation[c].distal_rate(0, s.cavity[c].distal_pressure);
   // No past: a first step reads none of it (time_scheme.h).
-  s.previous = {s.u, s.v, s.active.kc, s.active.tauc, s.active.ec,
-                {s.cavity[0].volume, s.cavity[1].volume},
-                {s.cavity[0].distal_pressure, s.cavity[1].distal_pressure}, 0};
+  s.previous = previous_step(s, 0);
   return s;
 }
 

@@ -101,6 +101,9 @@ struct BeatState
 /// the same shape.
 BeatState zero_tangent(const BeatState& state);
 
+/// The variables of `s` as the previous step of a state dt later.
+PreviousStep previous_step(const BeatState& s, double dt);
+
 /// What a step from a state reads under its rule: the histories y^ of
 /// time_scheme.h of the displacement, the velocity, the law's k_c, tau_c and
 /// e_c (with the rate of e_c that the step freezes), the cavity volumes and
