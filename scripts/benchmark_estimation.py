@@ -20,13 +20,17 @@ import json
 import os
 import sys
 import tempfile
+import tomllib
 
 from timed_run import machine, timed_run, write_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = os.path.join(ROOT, "meshes", "paper_estimation.toml")
 SEVENTEEN = "estimation.groups=[" + ", ".join(f"[{s}]" for s in range(1, 18)) + "]"
-TRUTH = [120.0] * 6 + [69.0] + [120.0] * 5 + [34.0] + [120.0] * 4
+with open(CONFIG, "rb") as config_file:
+    TRUTH = tomllib.load(config_file)["active"]["segment_sigma0_kpa"][:17]  # AHA 1-17
+# The paper's three groups: the other LV segments, AHA 7 and AHA 13.
+GROUP_TRUTH = [TRUTH[0], TRUTH[6], TRUTH[12]]
 
 
 def main():
@@ -53,7 +57,7 @@ def main():
         for ranks in ranks_list:
             after = None  # a bracket's last beat opens the next one
             for (name, groups, start), solver in itertools.product(
-                    (("3", [], [120, 69, 34]), ("17", [SEVENTEEN], TRUTH)), solvers):
+                    (("3", [], GROUP_TRUTH), ("17", [SEVENTEEN], TRUTH)), solvers):
                 if name not in cases:
                     continue
                 out = f"{work}/est{name}_{ranks}_{solver}"

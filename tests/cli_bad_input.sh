@@ -56,7 +56,7 @@ expect_error negative_rho_inf 2 "time.rho_inf" simulate --set time.rho_inf=-0.1
 expect_error taylor_hood_of_degree_1 2 "needs mechanics.degree = 2" inflate \
   --set mechanics.formulation=taylor-hood
 expect_error incompressible_without_pressure 2 "needs a pressure unknown" inflate \
-  --set material.incompressible=true
+  --set mechanics.formulation=displacement --set material.incompressible=true
 # An iterative solver that does not converge (held to 3 iterations) names
 # its reason.
 PETSC_OPTIONS="-beat_ksp_max_it 3" expect_error beat_gmres_diverges 1 "DIVERGED_ITS" simulate \

@@ -25,9 +25,12 @@ Config beat_config(const std::string& alpha, const std::string& tangent_solver =
                    const std::vector<std::string>& more = {})
 {
   // Newton to the floor of round-off, so that finite differences see the
-  // discrete map and not its tolerance.
+  // discrete map and not its tolerance. The displacement formulation by
+  // backward Euler unless `more` names another: each formulation and scheme
+  // has a test of its own.
   std::vector<std::string> settings
       = {"geometry.kind=lv", "mesh.size_mm=9", "time.period_ms=400",
+         "mechanics.formulation=displacement", "time.scheme=backward-euler",
          "active.alpha=" + alpha, "estimation.tangent_solver=" + tangent_solver,
          "solver.atol=4e-13", "solver.rtol=1e-15", "solver.max_iterations=60",
          "estimation.groups=[[1, 2, 3, 4, 5, 6], [7, 8, 9, 10, 11, 12], [13, 14, 15, 16, 17]]"};

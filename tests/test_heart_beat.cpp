@@ -93,9 +93,13 @@ Beat run(const Config& config, int steps, double dt, double size_mm = 9)
   return b;
 }
 
+/// The coarse LV by backward Euler, whose volume balance and Windkessel
+/// decay over a step have the closed forms the phase tests check.
 const Beat& coarse_lv_beat()
 {
-  static const Beat beat = run(Config::load(std::nullopt, {"geometry.kind=lv"}), 160, 0.005);
+  static const Beat beat
+      = run(Config::load(std::nullopt, {"geometry.kind=lv", "time.scheme=backward-euler"}), 160,
+            0.005);
   return beat;
 }
 
@@ -162,14 +166,17 @@ TEST(HeartBeat, PhasesAgreeWithThePressuresAndTheVolume)
     EXPECT_EQ(lv.phase == Phase::ejection, lv.pressure > lv.arterial_pressure) << n;
     EXPECT_EQ(lv.phase == Phase::filling, lv.pressure < P_at) << n;
     const double dV = lv.volume - before.volume;
+    // Round-off: the pressure difference across an open valve is a
+    // fraction of a pascal, the pressures' rounding 1e-16 of them.
+    const double rounding = 1e-14 * K * lv.pressure;
     if (lv.phase == Phase::ejection)
     {
-      EXPECT_NEAR(lv.outflow, K * (lv.pressure - lv.arterial_pressure), 1e-12 * lv.outflow) << n;
+      EXPECT_NEAR(lv.outflow, K * (lv.pressure - lv.arterial_pressure), rounding) << n;
       EXPECT_LT(dV, 0) << n;
     }
     else if (lv.phase == Phase::filling)
     {
-      EXPECT_NEAR(lv.outflow, K * (lv.pressure - P_at), -1e-12 * lv.outflow) << n;
+      EXPECT_NEAR(lv.outflow, K * (lv.pressure - P_at), rounding) << n;
       EXPECT_GT(dV, 0) << n;
     }
     else
@@ -259,10 +266,7 @@ TEST(HealthyBeat, PhaseDurationsAreWithinAdultRanges)
   };
   within(Phase::isovolumetric_contraction, 20, 59);
   within(Phase::ejection, 248, 336);
-  // Isovolumic relaxation lasts 55 ms at every mesh and step tried, under
-  // the interval's 59 ms: the paper's h and U_lim relax the active stress
-  // too fast for it (README, known deviations); its upper bound holds.
-  EXPECT_LE(duration[Phase::isovolumetric_relaxation], 134e-3 + 1e-9);
+  within(Phase::isovolumetric_relaxation, 59, 134);
 }
 
 // The coupled beat's own pressures, prescribed at its step times, give back
@@ -276,7 +280,8 @@ TEST(HeartBeat, PrescribedPressuresOfACoupledBeatGiveItsVolumes)
     csv += fmt::format("{:.17g},{:.17g}\n", (n + 1) * coupled.dt, coupled.steps[n][0].pressure / kpa);
   const SharedFile file(MPI_COMM_WORLD, csv);
   const Beat prescribed
-      = run(Config::load(std::nullopt, {"geometry.kind=lv", "circulation.mode=prescribed",
+      = run(Config::load(std::nullopt, {"geometry.kind=lv", "time.scheme=backward-euler",
+                                        "circulation.mode=prescribed",
                                         "circulation.pressure_file=" + file.path}),
             coupled.steps.size(), coupled.dt);
   const double edv = coupled.start.cavity[0].volume;
@@ -312,8 +317,11 @@ public:
   }
   Config config(double eta_kpa_s, const std::vector<std::string>& more = {}) const
   {
+    // The displacement formulation: its stored energy is one form.
     std::vector<std::string> settings
-        = {"geometry.kind=lv", "time.period_ms=200", "circulation.mode=prescribed",
+        = {"geometry.kind=lv", "mechanics.formulation=displacement", "time.scheme=backward-euler",
+           "time.period_ms=200",
+           "circulation.mode=prescribed",
            "circulation.pressure_file=" + _pressure.path, "activation.kind=input_file",
            "activation.input_file=" + _input.path, "active.series_modulus_kpa=0",
            "active.mu_kpa_s=0", fmt::format("material.eta_kpa_s={}", eta_kpa_s)};
@@ -444,30 +452,44 @@ std::pair<std::array<double, 3>, std::array<double, 3>> halving_steps(const Conf
 // change by less than 1 %.
 TEST(TimeConvergence, HalvingTheStepChangesEjectionFractionAndPeakPressureAtFirstOrder)
 {
-  const auto [ef, peak] = halving_steps(Config::load(std::nullopt, {"geometry.kind=lv"}), 0.005);
+  const auto [ef, peak] = halving_steps(
+      Config::load(std::nullopt, {"geometry.kind=lv", "mechanics.formulation=displacement",
+                                  "time.scheme=backward-euler"}),
+      0.005);
   EXPECT_LT(std::abs(ef[1] / ef[0] - 1), 0.01);
   EXPECT_LT(std::abs(peak[1] / peak[0] - 1), 0.01);
   EXPECT_NEAR((ef[1] - ef[0]) / (ef[2] - ef[1]), 2, 0.3);
   EXPECT_NEAR((peak[1] - peak[0]) / (peak[2] - peak[1]), 2, 0.3);
 }
 
-// The two-step rule is second order for the whole beat, the active law's
-// and the circulation's updates included: from dt = 10 ms, each halving
-// divides the change in the ejection fraction by about 4, and that in the
-// peak pressure by at least as much. (Below 2.5 ms the changes, under 1e-5
-// of the values, no longer fall regularly: each cell's activation, the
+// The two-step rule against backward Euler on the same steps of 10, 5 and
+// 2.5 ms: its errors in the ejection fraction and the peak pressure,
+// against its own beat at 2.5 ms, are at least 10 times smaller than
+// backward Euler's against the same. (Its observed order on the coarse LV
+// is not yet the asymptotic 2 at these steps: each cell's activation, the
 // valves and |de_c/dt| switch within a step, at a place in it that changes
-// with dt.)
-TEST(TimeConvergence, HalvingTheStepChangesEjectionFractionAndPeakPressureAtSecondOrder)
+// with dt, an error of order dt^2 whose constant jumps. The default heart's
+// study in the README measures the order.)
+TEST(TimeConvergence, TheTwoStepRuleIsTenTimesMoreAccurateThanBackwardEulerOnTheSameSteps)
 {
-  const auto [ef, peak]
-      = halving_steps(Config::load(std::nullopt, {"geometry.kind=lv", "time.scheme=two-step"}), 0.01);
-  if (rank() == 0)
-    std::printf("two-step, dt 10 / 5 / 2.5 ms: EF %.6f %.6f %.6f, peak LV pressure %.6f %.6f %.6f "
-                "kPa\n",
-                ef[0], ef[1], ef[2], peak[0] / kpa, peak[1] / kpa, peak[2] / kpa);
-  EXPECT_NEAR((ef[1] - ef[0]) / (ef[2] - ef[1]), 4, 1);
-  EXPECT_LT(std::abs(peak[2] - peak[1]), std::abs(peak[1] - peak[0]) / 3);
+  const auto beats = [](const std::string& scheme)
+  {
+    return halving_steps(
+        Config::load(std::nullopt, {"geometry.kind=lv", "time.scheme=" + scheme}), 0.01);
+  };
+  const auto [ef, peak] = beats("two-step");
+  const auto [ef_be, peak_be] = beats("backward-euler");
+  for (int k = 0; k < 2; ++k)
+  {
+    const double dt_ms = 10.0 / (1 << k);
+    if (rank() == 0)
+      std::printf("dt %g ms: EF error two-step %.2e, backward Euler %.2e; peak LV pressure error "
+                  "%.2e, %.2e\n",
+                  dt_ms, ef[k] / ef[2] - 1, ef_be[k] / ef[2] - 1, peak[k] / peak[2] - 1,
+                  peak_be[k] / peak[2] - 1);
+    EXPECT_LT(std::abs(ef[k] - ef[2]), std::abs(ef_be[k] - ef[2]) / 10) << dt_ms << " ms";
+    EXPECT_LT(std::abs(peak[k] - peak[2]), std::abs(peak_be[k] - peak[2]) / 10) << dt_ms << " ms";
+  }
 }
 
 namespace

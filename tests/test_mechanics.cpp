@@ -431,6 +431,7 @@ double apex_displacement(double size_mm, int degree, double tension = 0, double 
 {
   const HeartModel m = coarse_lv(size_mm, endo_deg, epi_deg);
   MechanicsParameters p = MechanicsParameters::from_config(Config());
+  p.formulation = "displacement"; // P1 and P2 of u alone
   p.degree = degree;
   MechanicsProblem problem(m, p);
   problem.set_bcs(base_condition(problem, "sliding"));

@@ -68,7 +68,7 @@ const std::vector<ConfigKey>& config_schema()
       // Trans R Soc A 367 (2009), table 1.
       {"mechanics.degree", std::int64_t(1), "",
        "polynomial degree of the displacement (1 or 2)", 1.0, 2.0},
-      {"mechanics.formulation", std::string("displacement"), "",
+      {"mechanics.formulation", std::string("p1p1-stabilised"), "",
        "the unknowns: 'displacement' (u alone, the volume held by the "
        "penalty kappa/2 (J - 1)^2; P1 locks), or u and a pressure of degree "
        "1, which do not lock: 'taylor-hood' (u of degree 2; needs "
@@ -113,7 +113,7 @@ const std::vector<ConfigKey>& config_schema()
       // The heart beat (heart simulate). Active law: paper table 1 (alpha,
       // mu, sigma_0, k_0 = sigma_0 / 2, E_s, h, U_lim, v, rho, the second
       // viscosity as eta, T).
-      {"active.sigma0_kpa", 120.0, "kPa", "BCS contractility sigma_0 (uniform; meshes/healthy.toml explains the value)", 0.0, {}},
+      {"active.sigma0_kpa", 100.0, "kPa", "BCS contractility sigma_0 (uniform; meshes/healthy.toml explains the value)", 0.0, {}},
       {"active.segment_sigma0_kpa", std::vector<double>{}, "kPa",
        "sigma_0 per segment (AHA 1-17, then 18 the RV free wall); when given, it "
        "replaces active.sigma0_kpa",
@@ -142,7 +142,7 @@ const std::vector<ConfigKey>& config_schema()
       {"activation.speed_m_per_s", 3.0, "m/s", "speed v of the apex-to-base wave", 0.0, {}, true},
       {"activation.ap_duration_ms", 300.0, "ms", "action potential duration", 0.0, {}, true},
       {"time.dt_ms", 5.0, "ms", "time step", 0.0, 100.0, true},
-      {"time.scheme", std::string("backward-euler"), "",
+      {"time.scheme", std::string("two-step"), "",
        "time discretisation of the beat: 'backward-euler' (first order) or 'two-step' "
        "(second order, the two-step methods from the trapezoidal rule to BDF2 by "
        "time.rho_inf; cpp/mechanics/time_scheme.h)",
@@ -175,7 +175,7 @@ const std::vector<ConfigKey>& config_schema()
       {"circulation.lv_c_ml_per_mmhg", 2.0, "ml/mmHg", "systemic compliance C", 0.0, {}, true},
       {"circulation.lv_psv_kpa", 1.0, "kPa", "systemic venous pressure P_sv", {}, {}},
       {"circulation.lv_pat_kpa", 1.0, "kPa", "left atrial pressure (and preload)", {}, {}},
-      {"circulation.lv_par0_kpa", 11.0, "kPa", "aortic pressure at the start", {}, {}},
+      {"circulation.lv_par0_kpa", 9.5, "kPa", "aortic pressure at the start", {}, {}},
       {"circulation.rv_rp_mmhg_s_per_ml", 0.1, "mmHg s/ml", "pulmonary R_p", 0.0, {}, true},
       {"circulation.rv_rc_mmhg_s_per_ml", 0.02, "mmHg s/ml", "pulmonary R_c", 0.0, {}},
       {"circulation.rv_c_ml_per_mmhg", 4.0, "ml/mmHg", "pulmonary C", 0.0, {}, true},
