@@ -389,6 +389,8 @@ Config patient_config(Config config, const CineTiming& timing)
   config.set_text("observation.every_ms", fmt::format("{}", timing.frame_ms));
   config.set_text("observation.origin", "\"end-diastole\"");
   config.set_text("boundary.base", "\"robin\"");
+  config.set_text("mechanics.formulation",
+                  fmt::format("\"{}\"", config.string("fit.formulation")));
   if (config.lists("estimation.groups").empty())
     config.set_text("estimation.groups", "[[1], [2], [3], [4], [5], [6], [7], [8], [9], [10], "
                                          "[11], [12], [13], [14], [15], [16], [17]]");

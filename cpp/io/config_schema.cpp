@@ -316,6 +316,11 @@ const std::vector<ConfigKey>& config_schema()
       {"fit.unload_tolerance_mm", 0.01, "mm",
        "the unloading stops when no preloaded node is farther than this from its fitted place",
        0.0, {}, true},
+      {"fit.formulation", std::string("displacement"), "",
+       "mechanics.formulation of the fitted heart's unloading and of patient.toml: the "
+       "unloading does not converge with stabilised P1/P1 on the shared examination (its "
+       "largest misfit stalls near 5 mm)",
+       {}, {}, false, {"displacement", "taylor-hood", "p1p1-stabilised"}},
       {"fit.iterations_per_stage", std::int64_t(10), "",
        "iterations before the deformable model's rest shape is reset to its current shape "
        "(its elasticity then resists only the further change)",
