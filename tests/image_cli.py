@@ -46,8 +46,8 @@ MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2"]
 # beat contracts more (EF 64 % at 6 mm), and the fit's tracked EF then
 # misses its truth by 2.9 points (README, tests).
 ROUND_TRIP = ["--set", "mesh.size_mm=6", "--set", "mechanics.formulation=displacement",
-         "--set", "time.scheme=backward-euler", "--set", "active.sigma0_kpa=120",
-         "--set", "circulation.lv_par0_kpa=11"]
+              "--set", "time.scheme=backward-euler", "--set", "active.sigma0_kpa=120",
+              "--set", "circulation.lv_par0_kpa=11"]
 
 
 def run(*args, launcher=()):
@@ -232,7 +232,8 @@ def affine_refinement(work, img):
     found = {}
     for name, launcher in (("serial", ()), ("np2", MPI)):
         out = f"{work}/fit_affine_{name}"
-        result = run("fit", *ROUND_TRIP, "--set", "fit.affine_iterations=100", "--set", "fit.iterations=0",
+        result = run("fit", *ROUND_TRIP, "--set", "fit.affine_iterations=100", "--set",
+                     "fit.iterations=0",
                      "--set", "fit.rv_width_from_pools=false",
                      "--dicom", f"{img}/cine", "--reference", f"{img}/reference", "--out", out,
                      launcher=launcher)

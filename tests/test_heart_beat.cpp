@@ -320,8 +320,7 @@ public:
     // The displacement formulation: its stored energy is one form.
     std::vector<std::string> settings
         = {"geometry.kind=lv", "mechanics.formulation=displacement", "time.scheme=backward-euler",
-           "time.period_ms=200",
-           "circulation.mode=prescribed",
+           "time.period_ms=200", "circulation.mode=prescribed",
            "circulation.pressure_file=" + _pressure.path, "activation.kind=input_file",
            "activation.input_file=" + _input.path, "active.series_modulus_kpa=0",
            "active.mu_kpa_s=0", fmt::format("material.eta_kpa_s={}", eta_kpa_s)};
@@ -433,11 +432,13 @@ TEST(HeartBeat, ReleasedHeartKeepsItsEnergyToSecondOrderWithTheTrapezoidalRule)
 
 namespace
 {
-/// The EF and the peak LV pressure of 0.8 s beats at dt, dt / 2 and dt / 4.
-std::pair<std::array<double, 3>, std::array<double, 3>> halving_steps(const Config& config, double dt)
+/// The EF and the peak LV pressure of 0.8 s beats at dt, dt / 2, ..., in
+/// `runs` runs.
+std::pair<std::vector<double>, std::vector<double>> halving_steps(const Config& config, double dt,
+                                                                  int runs = 3)
 {
-  std::array<double, 3> ef, peak;
-  for (int k = 0; k < 3; ++k)
+  std::vector<double> ef(runs), peak(runs);
+  for (int k = 0; k < runs; ++k)
   {
     const Beat beat = run(config, int(std::lround(0.8 / dt)) << k, dt / (1 << k));
     ef[k] = ejection_fraction(beat);
@@ -472,13 +473,14 @@ TEST(TimeConvergence, HalvingTheStepChangesEjectionFractionAndPeakPressureAtFirs
 // study in the README measures the order.)
 TEST(TimeConvergence, TheTwoStepRuleIsTenTimesMoreAccurateThanBackwardEulerOnTheSameSteps)
 {
-  const auto beats = [](const std::string& scheme)
+  const auto beats = [](const std::string& scheme, int runs)
   {
     return halving_steps(
-        Config::load(std::nullopt, {"geometry.kind=lv", "time.scheme=" + scheme}), 0.01);
+        Config::load(std::nullopt, {"geometry.kind=lv", "time.scheme=" + scheme}), 0.01, runs);
   };
-  const auto [ef, peak] = beats("two-step");
-  const auto [ef_be, peak_be] = beats("backward-euler");
+  // The two-step beats at 10, 5 and 2.5 ms (the reference); backward Euler's at 10 and 5.
+  const auto [ef, peak] = beats("two-step", 3);
+  const auto [ef_be, peak_be] = beats("backward-euler", 2);
   for (int k = 0; k < 2; ++k)
   {
     const double dt_ms = 10.0 / (1 << k);

@@ -12,6 +12,8 @@ namespace heart
 {
 const std::vector<ConfigKey>& config_schema()
 {
+  // mechanics.formulation's names, which fit.formulation takes too.
+  const std::vector<std::string> formulations = {"displacement", "taylor-hood", "p1p1-stabilised"};
   static const std::vector<ConfigKey> schema = {
       {"geometry.kind", std::string("biv"), "",
        "generic anatomy: 'biv' (LV and RV ellipsoids) or 'lv' (LV alone)",
@@ -74,7 +76,7 @@ const std::vector<ConfigKey>& config_schema()
        "1, which do not lock: 'taylor-hood' (u of degree 2; needs "
        "mechanics.degree = 2) or 'p1p1-stabilised' (u of degree 1, "
        "Brezzi-Pitkaranta stabilised)",
-       {}, {}, false, {"displacement", "taylor-hood", "p1p1-stabilised"}},
+       {}, {}, false, formulations},
       {"mechanics.pressure_stabilisation", 0.1, "",
        "p1p1-stabilised: beta of the pressure stabilisation - beta h^2 / mu "
        "int grad p . grad q (h the cell diameter, mu the law's shear modulus)",
@@ -320,7 +322,7 @@ const std::vector<ConfigKey>& config_schema()
        "mechanics.formulation of the fitted heart's unloading and of patient.toml: the "
        "unloading does not converge with stabilised P1/P1 on the shared examination (its "
        "largest misfit stalls near 5 mm)",
-       {}, {}, false, {"displacement", "taylor-hood", "p1p1-stabilised"}},
+       {}, {}, false, formulations},
       {"fit.iterations_per_stage", std::int64_t(10), "",
        "iterations before the deformable model's rest shape is reset to its current shape "
        "(its elasticity then resists only the further change)",
