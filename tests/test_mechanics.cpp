@@ -362,8 +362,8 @@ TEST_P(JacobianTaylorTest, RemainderIsSecondOrder)
   la::Vector<double> r0(V.dofmap()->index_map, bs), r(V.dofmap()->index_map, bs),
       jd(V.dofmap()->index_map, bs);
   problem.residual(r0);
-  la::petsc::Matrix A(problem.create_matrix("aij"), false);
-  problem.jacobian(A.mat());
+  FormMatrix A = problem.jacobian_matrix();
+  problem.jacobian(A);
   la::petsc::Vector d_petsc(la::petsc::create_vector_wrap(*direction.x()), false);
   la::petsc::Vector jd_petsc(la::petsc::create_vector_wrap(jd), false);
   MatMult(A.mat(), d_petsc.vec(), jd_petsc.vec());
@@ -399,6 +399,40 @@ INSTANTIATE_TEST_SUITE_P(Mixed, JacobianTaylorTest,
                                                               "holzapfel-ogden"),
                                             ::testing::Bool(),
                                             ::testing::Values("taylor-hood", "p1p1-stabilised")));
+
+// FormMatrix's later assemblies add at the positions its second one
+// recorded; PETSc's MatSetValues, which a fresh matrix's first assembly
+// uses, searches for each entry. Both must give the same matrix, entry for
+// entry, at another displacement, with Dirichlet rows, for unknowns in 3 x 3
+// blocks and in none, and on 2 ranks with rows shared between processes.
+TEST(FormMatrix, RecordedPositionsGiveTheMatrixOfPetscsOwnInsertion)
+{
+  const HeartModel m = coarse_lv(9);
+  for (const std::string formulation : {"displacement", "p1p1-stabilised"})
+  {
+    MechanicsProblem problem(m, parameters_of("mooney-rivlin", formulation, 1));
+    problem.set_bcs(base_condition(problem, "sliding"));
+    apply_loads(problem, {1.5 * kpa, 0, 0}, 1);
+    FormMatrix reused = problem.jacobian_matrix();
+    for (int k = 0; k < 3; ++k)
+    {
+      // A displacement of a few percent of strain, another at each assembly.
+      auto w = problem.solution->x()->mutable_array();
+      for (std::size_t i = 0; i < w.size(); ++i)
+        w[i] = 1e-4 * std::sin(0.7 * double(i) + k);
+      problem.displacement_changed();
+      problem.jacobian(reused);
+    }
+    FormMatrix fresh = problem.jacobian_matrix();
+    problem.jacobian(fresh);
+    double size, difference;
+    MatNorm(fresh.mat(), NORM_FROBENIUS, &size);
+    MatAXPY(fresh.mat(), -1, reused.mat(), SAME_NONZERO_PATTERN);
+    MatNorm(fresh.mat(), NORM_FROBENIUS, &difference);
+    EXPECT_GT(size, 0) << formulation;
+    EXPECT_LE(difference, 1e-15 * size) << formulation;
+  }
+}
 
 TEST(LvInflation, PressureVolumeCurveIsMonotoneSmoothAndStartsAtTheAnalyticVolume)
 {

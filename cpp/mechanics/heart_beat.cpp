@@ -155,7 +155,7 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
         fem::create_form<double>(*dvol[c], {V}, {{"u", _problem->u}}, plane, facets));
   }
   _volumes = std::make_unique<CavityVolumes>(model, _problem->u);
-  _K = std::make_unique<la::petsc::Matrix>(_problem->create_matrix("baij"), false);
+  _K = std::make_unique<FormMatrix>(_problem->jacobian_matrix());
   _ksp = std::make_unique<la::petsc::KrylovSolver>(model.mesh->comm());
   if (_newton.linear == "mumps")
     use_direct_solver(_ksp->ksp(), "beat_");
@@ -334,7 +334,7 @@ void HeartBeat::factorise(double t, double dt)
   std::vector<la::Vector<double>> L(2, _problem->solution_vector()), g(L);
   {
     Stopwatch watch(_timings.assembly);
-    _problem->jacobian(_K->mat());
+    _problem->jacobian(*_K);
     assemble_cavity_vectors(L, g);
   }
   Stopwatch watch(_timings.linear_solve);

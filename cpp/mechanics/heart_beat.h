@@ -215,16 +215,17 @@ private:
   /// Assembles the Jacobian at the current u and keeps its factorisation,
   /// in the step to t.
   void factorise(double t, double dt);
-  /// Makes K (assembled, BAIJ) and g_c the Jacobian Newton keeps: its values
-  /// copied into the AIJ matrix the solver factorises (MUMPS solves a block
-  /// of right-hand sides at once only from AIJ). x_c is the caller's.
+  /// Makes K and g_c the Jacobian Newton keeps: its values copied into the
+  /// matrix the solver factorises, so that K can be assembled again (the
+  /// tangent's exact K is refined against the kept one). x_c is the
+  /// caller's.
   void keep_factorisation(Mat K, const std::vector<dolfinx::la::Vector<double>>& g, double t,
                           double dt);
   /// dR/dp_c into L[c] and dV_c/du into g[c] at the current u, for the
   /// cavities present, zero at the Dirichlet dofs.
   void assemble_cavity_vectors(std::vector<dolfinx::la::Vector<double>>& L,
                                std::vector<dolfinx::la::Vector<double>>& g) const;
-  /// X = K^-1 B for the exact Jacobian K (in _K_exact) of the converged
+  /// X = K^-1 B for the exact Jacobian K (in _K) of the converged
   /// step, by the tangent's solver; g_c = dV_c/du there (kept by Newton with
   /// a fresh factorisation).
   std::vector<dolfinx::la::Vector<double>> solve_exact(const std::vector<dolfinx::la::Vector<double>>& B,
@@ -252,9 +253,10 @@ private:
   NewtonSettings _newton;
   std::shared_ptr<dolfinx::fem::Form<double>> _pressure_load[2], _volume_derivative[2];
   std::unique_ptr<CavityVolumes> _volumes;
-  /// The Jacobian as assembled (3 x 3 blocks for the displacement
-  /// formulation) and as factorised (AIJ).
-  std::unique_ptr<dolfinx::la::petsc::Matrix> _K, _K_factorised;
+  /// The Jacobian as assembled (Newton's, or the tangent's exact one of the
+  /// converged step) and as factorised.
+  std::unique_ptr<FormMatrix> _K;
+  std::unique_ptr<dolfinx::la::petsc::Matrix> _K_factorised;
   std::unique_ptr<dolfinx::la::petsc::KrylovSolver> _ksp;
   /// GAMG's rigid-body modes (solver.linear = "gamg", the displacement
   /// formulation), set on the matrix it solves with.
@@ -267,10 +269,8 @@ private:
   };
   std::optional<Factorised> _factorised;
   std::vector<dolfinx::la::Vector<double>> _g, _x;
-  /// The tangent: the step's linearisation in its inputs, and the exact
-  /// Jacobian of the converged step.
+  /// The tangent: the step's linearisation in its inputs.
   std::unique_ptr<StepLinearisation> _linearisation;
-  std::unique_ptr<dolfinx::la::petsc::Matrix> _K_exact;
   std::string _tangent_solver; ///< "lu" or "refinement"
   BeatTimings _timings;
 };

@@ -102,9 +102,7 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
     d_in.push_back(step_inputs(d, rule));
   {
     Stopwatch watch(_timings.tangent_assembly);
-    if (!_K_exact)
-      _K_exact = std::make_unique<la::petsc::Matrix>(_problem->create_matrix("baij"), false);
-    _problem->jacobian(_K_exact->mat());
+    _problem->jacobian(*_K); // Newton's own is kept factorised, if needed
     assemble_cavity_vectors(B, g);
     if (!_linearisation) // made on first use: a forward beat needs none of it
       _linearisation = std::make_unique<StepLinearisation>(*_problem, *_law);
@@ -189,7 +187,7 @@ std::vector<la::Vector<double>> HeartBeat::solve_exact(const std::vector<la::Vec
       and _factorised->dt == dt and refine(B, X))
     return X;
   // A fresh factorisation of K, which Newton keeps with its g_c and x_c.
-  keep_factorisation(_K_exact->mat(), g, t, dt);
+  keep_factorisation(_K->mat(), g, t, dt);
   solve_block(_ksp->ksp(), B, X, fmt::format("time {:.4f} s: the tangent", t));
   for (int c = 0; c < 2; ++c)
     std::ranges::copy(X[c].array(), _x[c].mutable_array().begin());
@@ -219,7 +217,7 @@ bool HeartBeat::refine(const std::vector<la::Vector<double>>& B, std::vector<la:
     for (std::size_t j = 0; j < X.size(); ++j)
     {
       auto x = wrap(X[j]), r = wrap(R[j]);
-      MatMult(_K_exact->mat(), x.vec(), r.vec());
+      MatMult(_K->mat(), x.vec(), r.vec());
       R[j].scatter_fwd();
       std::ranges::transform(B[j].array(), R[j].array(), R[j].mutable_array().begin(), std::minus<>());
     }

@@ -322,20 +322,9 @@ void MechanicsProblem::residual(la::Vector<double>& b) const
   fem::set_bc<double>(b.mutable_array(), _bcs, solution->x()->array(), -1.0);
 }
 
-Mat MechanicsProblem::create_matrix(const std::string& type) const
+void MechanicsProblem::jacobian(FormMatrix& A) const
 {
-  return fem::petsc::create_matrix(*_J, mixed() ? "aij" : type);
-}
-
-void MechanicsProblem::jacobian(Mat A) const
-{
-  MatZeroEntries(A);
-  fem::assemble_matrix(la::petsc::Matrix::set_block_fn(A, ADD_VALUES), *_J, _bcs);
-  MatAssemblyBegin(A, MAT_FLUSH_ASSEMBLY);
-  MatAssemblyEnd(A, MAT_FLUSH_ASSEMBLY);
-  fem::set_diagonal<double>(la::petsc::Matrix::set_fn(A, INSERT_VALUES), *_W, _bcs);
-  MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY);
-  MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY);
+  A.assemble(_bcs);
 }
 
 std::shared_ptr<fem::Function<double>> MechanicsProblem::first_piola_stress() const

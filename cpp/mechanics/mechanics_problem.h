@@ -6,6 +6,7 @@
 #include "geometry/heart_model.h"
 #include "geometry/material_points.h"
 #include "io/config.h"
+#include "mechanics/form_matrix.h"
 
 #include <dolfinx/fem/DirichletBC.h>
 #include <dolfinx/fem/Form.h>
@@ -106,17 +107,16 @@ public:
 
   /// R(solution), with the rows of the Dirichlet dofs set to u - g.
   void residual(dolfinx::la::Vector<double>& b) const;
-  /// dR/d(solution), with identity rows and columns at the Dirichlet dofs.
-  void jacobian(Mat A) const;
+  /// dR/d(solution), with identity rows and columns at the Dirichlet dofs,
+  /// into A (of jacobian_matrix()).
+  void jacobian(FormMatrix& A) const;
   /// A generated form of forms/mechanics.py on `spaces` (test, then trial),
   /// bound to the problem's coefficients, constants and facet tags.
   std::shared_ptr<dolfinx::fem::Form<double>>
   bind(const ufcx_form& form,
        const std::vector<std::shared_ptr<const dolfinx::fem::FunctionSpace>>& spaces) const;
-  /// A matrix for the Jacobian: "baij" (3 x 3 blocks, the fastest to
-  /// assemble and factorise; aij for a mixed formulation, whose unknowns
-  /// come in no blocks) or "aij" (what GAMG in PETSc 3.18 needs).
-  Mat create_matrix(const std::string& type) const;
+  /// A matrix for the Jacobian.
+  FormMatrix jacobian_matrix() const { return FormMatrix(_J); }
 
   /// Stored elastic energy (passive law, penalty, springs) of `displacement`
   /// plus the kinetic energy of `velocity` (J); u is left as it is.

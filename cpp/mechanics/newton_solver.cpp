@@ -230,7 +230,7 @@ NewtonSettings NewtonSettings::from_config(const Config& c)
 }
 
 NewtonSolver::NewtonSolver(MechanicsProblem& problem, const NewtonSettings& settings)
-    : _problem(problem), _settings(settings), _A(problem.create_matrix(settings.linear == "mumps" ? "baij" : "aij"), false),
+    : _problem(problem), _settings(settings), _A(problem.jacobian_matrix()),
       _ksp(problem.space()->mesh()->comm())
 {
   // Configured on the KSP itself, not in PETSc's global options database, so
@@ -274,7 +274,7 @@ NewtonReport NewtonSolver::iterate()
       return {true, it, r, ""};
     if (it == _settings.max_iterations)
       break;
-    _problem.jacobian(_A.mat());
+    _problem.jacobian(_A);
     _ksp.set_operator(_A.mat());
     // J du = R, then u -= du (R already holds u - g at Dirichlet rows).
     try

@@ -76,7 +76,7 @@ private:
 
   MechanicsProblem& _problem;
   NewtonSettings _settings;
-  dolfinx::la::petsc::Matrix _A;
+  FormMatrix _A;
   dolfinx::la::petsc::KrylovSolver _ksp;
   MatNullSpace _near_null_space = nullptr;
 };

@@ -14,29 +14,28 @@ namespace
 constexpr int state_variables = 3, fibre_stress_output = 3;
 } // namespace
 
+namespace
+{
+/// Rows of the solution's space, columns of the previous displacement's and
+/// velocity's.
+FormMatrix input_derivative(const MechanicsProblem& problem, const ufcx_form& form)
+{
+  return FormMatrix(problem.bind(form, {problem.solution_space(), problem.space()}));
+}
+} // namespace
+
 StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const ActiveLaw& law)
     : _problem(problem), _law(law),
+      _R_u_prev_viscous(input_derivative(problem, *problem.step_forms().du_prev_viscous)),
+      _R_u_prev_motion(input_derivative(problem, *problem.step_forms().du_prev_motion)),
+      _R_v_prev(input_derivative(problem, *problem.step_forms().dv_prev)),
+      _R_sigma(problem.bind(*problem.step_forms().dsigma,
+                            {problem.solution_space(), law.kc->function_space()})),
       _fibre_stress_dot(law.kc->function_space()->dofmap()->index_map, 1),
       _fibre_strain_dot(_fibre_stress_dot.map(), 1),
       _u_prev_dot(problem.space()->dofmap()->index_map, 3),
       _v_prev_dot(problem.space()->dofmap()->index_map, 3)
 {
-  // Rows of the solution's space, columns of the previous displacement's
-  // and velocity's (or of the points').
-  const StepForms forms = problem.step_forms();
-  const auto W = problem.solution_space(), V = problem.space();
-  _dR_du_prev_viscous = problem.bind(*forms.du_prev_viscous, {W, V});
-  _dR_du_prev_motion = problem.bind(*forms.du_prev_motion, {W, V});
-  _dR_dv_prev = problem.bind(*forms.dv_prev, {W, V});
-  _dR_dsigma = problem.bind(*forms.dsigma, {W, law.kc->function_space()});
-  // 3 x 3 blocks (twice as fast to assemble) where rows and columns are
-  // displacements.
-  const char* displacements = problem.mixed() ? "aij" : "baij";
-  for (auto [A, a, type] : {std::tuple{&_R_u_prev_viscous, _dR_du_prev_viscous, displacements},
-                            std::tuple{&_R_u_prev_motion, _dR_du_prev_motion, displacements},
-                            std::tuple{&_R_v_prev, _dR_dv_prev, displacements},
-                            std::tuple{&_R_sigma, _dR_dsigma, "aij"}})
-    *A = std::make_unique<la::petsc::Matrix>(fem::petsc::create_matrix(*a, type), false);
   const MaterialPoints& points = *law.points();
   const std::vector<std::int32_t> dofs = points.point_dofs(*law.kc->function_space());
   _inverse_volumes.resize(dofs.size());
@@ -44,24 +43,15 @@ StepLinearisation::StepLinearisation(const MechanicsProblem& problem, const Acti
     _inverse_volumes[dofs[i]] = 1 / points.volumes()[i];
 }
 
-void StepLinearisation::assemble_into(la::petsc::Matrix& A, const fem::Form<double>& a)
-{
-  Mat M = A.mat();
-  MatZeroEntries(M);
-  fem::assemble_matrix(la::petsc::Matrix::set_block_fn(M, ADD_VALUES), a, {});
-  MatAssemblyBegin(M, MAT_FINAL_ASSEMBLY);
-  MatAssemblyEnd(M, MAT_FINAL_ASSEMBLY);
-}
-
 void StepLinearisation::assemble(double dt)
 {
-  assemble_into(*_R_u_prev_viscous, *_dR_du_prev_viscous);
-  assemble_into(*_R_sigma, *_dR_dsigma);
+  _R_u_prev_viscous.assemble();
+  _R_sigma.assemble();
   _partials = _law.partials(_problem.u);
   if (_motion_dt != dt)
   {
-    assemble_into(*_R_u_prev_motion, *_dR_du_prev_motion);
-    assemble_into(*_R_v_prev, *_dR_dv_prev);
+    _R_u_prev_motion.assemble();
+    _R_v_prev.assemble();
     _motion_dt = dt;
   }
 }
@@ -90,10 +80,10 @@ void StepLinearisation::residual_derivative(const std::vector<double>& u_prev_do
   const std::vector<double> sigma_dot = through_inputs(fibre_stress_output, law_dot);
   std::ranges::copy(sigma_dot, _fibre_stress_dot.mutable_array().begin());
   auto u = wrap(_u_prev_dot), v = wrap(_v_prev_dot), sigma = wrap(_fibre_stress_dot), r = wrap(b);
-  MatMult(_R_u_prev_viscous->mat(), u.vec(), r.vec());
-  MatMultAdd(_R_u_prev_motion->mat(), u.vec(), r.vec(), r.vec());
-  MatMultAdd(_R_v_prev->mat(), v.vec(), r.vec(), r.vec());
-  MatMultAdd(_R_sigma->mat(), sigma.vec(), r.vec(), r.vec());
+  MatMult(_R_u_prev_viscous.mat(), u.vec(), r.vec());
+  MatMultAdd(_R_u_prev_motion.mat(), u.vec(), r.vec(), r.vec());
+  MatMultAdd(_R_v_prev.mat(), v.vec(), r.vec(), r.vec());
+  MatMultAdd(_R_sigma.mat(), sigma.vec(), r.vec(), r.vec());
   b.scatter_fwd();
   fem::set_bc<double>(b.mutable_array(), _problem.bcs(), 0.0);
 }
@@ -103,7 +93,7 @@ ActiveState StepLinearisation::state_derivative(la::Vector<double>& u_dot,
 {
   // e_1D' = W^-1 dR/dsigma^T u' (forms/mechanics.py).
   auto u = wrap(u_dot), e = wrap(_fibre_strain_dot);
-  MatMultTranspose(_R_sigma->mat(), u.vec(), e.vec());
+  MatMultTranspose(_R_sigma.mat(), u.vec(), e.vec());
   _fibre_strain_dot.scatter_fwd();
   const auto strain_dot = _fibre_strain_dot.array();
   std::vector<double> d[state_variables];

@@ -52,16 +52,12 @@ private:
   /// sum_j d(output)/d(input j) law_dot_j at every point: the part of the
   /// output's derivative that does not come through e_1D.
   std::vector<double> through_inputs(int output, const LawInputDirection& law_dot) const;
-  static void assemble_into(dolfinx::la::petsc::Matrix& A, const dolfinx::fem::Form<double>& a);
 
   const MechanicsProblem& _problem;
   const ActiveLaw& _law;
   /// dR/du_prev is that of the viscous stress plus that of the motion
   /// terms (inertia, dampers), which, like dR/dv_prev, depends on dt alone.
-  std::shared_ptr<dolfinx::fem::Form<double>> _dR_du_prev_viscous, _dR_du_prev_motion, _dR_dv_prev,
-      _dR_dsigma;
-  std::unique_ptr<dolfinx::la::petsc::Matrix> _R_u_prev_viscous, _R_u_prev_motion, _R_v_prev,
-      _R_sigma;
+  FormMatrix _R_u_prev_viscous, _R_u_prev_motion, _R_v_prev, _R_sigma;
   std::optional<double> _motion_dt; ///< the dt of the motion terms' matrices
   /// ActiveLaw::partials at the step.
   std::vector<std::vector<double>> _partials;
