@@ -71,68 +71,70 @@ private:
   Mat _M;
 };
 
-/// Local dof indices of a list of dof blocks, expanded by the block size.
-std::vector<PetscInt> unblocked(std::span<const std::int32_t> blocks, int bs)
+/// Global indices of a list of local dof blocks, expanded by the block size.
+std::vector<PetscInt> global_dofs(std::span<const std::int32_t> blocks, int bs,
+                                  ISLocalToGlobalMapping map)
 {
   std::vector<PetscInt> dofs;
   dofs.reserve(blocks.size() * bs);
   for (std::int32_t b : blocks)
     for (int k = 0; k < bs; ++k)
       dofs.push_back(PetscInt(b) * bs + k);
+  ISLocalToGlobalMappingApply(map, PetscInt(dofs.size()), dofs.data(), dofs.data());
   return dofs;
 }
+
+/// Where an assembled AIJ matrix stores the entries of the rows this
+/// process owns: p in the diagonal block's values, or (number of those) + p
+/// in the off-diagonal block's. Holds PETSc's compressed rows while alive,
+/// for one recording pass.
+class StorageLayout
+{
+public:
+  explicit StorageLayout(Mat A) : _blocks(local_blocks(A)), _diagonal(_blocks.diagonal)
+  {
+    MatGetOwnershipRange(A, &_row_begin, &_row_end);
+    MatGetOwnershipRangeColumn(A, &_col_begin, &_col_end);
+    if (_blocks.off_diagonal)
+    {
+      _off_diagonal.emplace(_blocks.off_diagonal);
+      PetscInt count;
+      MatGetLocalSize(_blocks.off_diagonal, nullptr, &count);
+      _off_columns = {_blocks.off_diagonal_columns, std::size_t(count)};
+    }
+  }
+
+  std::int32_t diagonal_entries() const { return std::int32_t(_diagonal.start[_diagonal.count]); }
+
+  bool owns(PetscInt row) const { return row >= _row_begin and row < _row_end; }
+
+  /// The position of the entry (row, col), in global indices, of an owned row.
+  std::int32_t position(PetscInt row, PetscInt col) const
+  {
+    if (col >= _col_begin and col < _col_end)
+      return _diagonal.position(row - _row_begin, col - _col_begin);
+    const auto at = std::ranges::lower_bound(_off_columns, col);
+    if (at == _off_columns.end() or *at != col)
+      throw std::logic_error("FormMatrix: an element entry outside the form's sparsity");
+    const std::int64_t p = std::int64_t(diagonal_entries())
+                           + _off_diagonal->position(row - _row_begin, at - _off_columns.begin());
+    if (p > std::numeric_limits<std::int32_t>::max())
+      throw std::length_error("FormMatrix: more entries than 32-bit positions hold");
+    return std::int32_t(p);
+  }
+
+private:
+  LocalBlocks _blocks;
+  Rows _diagonal;
+  std::optional<Rows> _off_diagonal;
+  std::span<const PetscInt> _off_columns;
+  PetscInt _row_begin, _row_end, _col_begin, _col_end;
+};
 } // namespace
 
 FormMatrix::FormMatrix(std::shared_ptr<const fem::Form<double>> a)
     : _a(std::move(a)), _A(fem::petsc::create_matrix(*_a, "aij"), false)
 {
-}
-
-void FormMatrix::record(std::span<const std::int32_t> rows, std::span<const std::int32_t> cols)
-{
-  Mat A = _A.mat();
-  ISLocalToGlobalMapping row_map, col_map;
-  MatGetLocalToGlobalMapping(A, &row_map, &col_map);
-  std::vector<PetscInt> r = unblocked(rows, _a->function_spaces()[0]->dofmap()->bs());
-  std::vector<PetscInt> c = unblocked(cols, _a->function_spaces()[1]->dofmap()->bs());
-  ISLocalToGlobalMappingApply(row_map, PetscInt(r.size()), r.data(), r.data());
-  ISLocalToGlobalMappingApply(col_map, PetscInt(c.size()), c.data(), c.data());
-  PetscInt row_begin, row_end, col_begin, col_end;
-  MatGetOwnershipRange(A, &row_begin, &row_end);
-  MatGetOwnershipRangeColumn(A, &col_begin, &col_end);
-
-  const LocalBlocks b = local_blocks(A);
-  const Rows diagonal(b.diagonal);
-  _diagonal_entries = std::int32_t(diagonal.start[diagonal.count]);
-  std::optional<Rows> off_diagonal;
-  if (b.off_diagonal)
-    off_diagonal.emplace(b.off_diagonal);
-  PetscInt off_count = 0;
-  if (b.off_diagonal)
-    MatGetLocalSize(b.off_diagonal, nullptr, &off_count);
-  const PetscInt* off_columns_end = b.off_diagonal_columns + off_count;
-  for (PetscInt row : r)
-    for (PetscInt col : c)
-    {
-      if (row < row_begin or row >= row_end)
-      {
-        _off_process.push_back({row, col});
-        _positions.push_back(-std::int32_t(_off_process.size()));
-      }
-      else if (col >= col_begin and col < col_end)
-        _positions.push_back(diagonal.position(row - row_begin, col - col_begin));
-      else
-      {
-        const PetscInt* at = std::lower_bound(b.off_diagonal_columns, off_columns_end, col);
-        if (at == off_columns_end or *at != col)
-          throw std::logic_error("FormMatrix: an element entry outside the form's sparsity");
-        const std::int64_t p = std::int64_t(_diagonal_entries)
-                               + off_diagonal->position(row - row_begin, at - b.off_diagonal_columns);
-        if (p > std::numeric_limits<std::int32_t>::max())
-          throw std::length_error("FormMatrix: more entries than 32-bit positions hold");
-        _positions.push_back(std::int32_t(p));
-      }
-    }
 }
 
 void FormMatrix::assemble(const std::vector<std::shared_ptr<const fem::DirichletBC<double>>>& bcs)
@@ -143,7 +145,16 @@ void FormMatrix::assemble(const std::vector<std::shared_ptr<const fem::Dirichlet
     fem::assemble_matrix(la::petsc::Matrix::set_block_fn(A, ADD_VALUES), *_a, bcs);
   else
   {
-    const bool recording = _positions.empty();
+    std::optional<StorageLayout> layout; // made for the recording pass only
+    ISLocalToGlobalMapping row_map = nullptr, col_map = nullptr;
+    if (_positions.empty())
+    {
+      layout.emplace(A);
+      _diagonal_entries = layout->diagonal_entries();
+      MatGetLocalToGlobalMapping(A, &row_map, &col_map);
+    }
+    const int row_bs = _a->function_spaces()[0]->dofmap()->bs();
+    const int col_bs = _a->function_spaces()[1]->dofmap()->bs();
     const LocalBlocks b = local_blocks(A);
     PetscScalar *diagonal, *off_diagonal = nullptr;
     MatSeqAIJGetArray(b.diagonal, &diagonal);
@@ -153,8 +164,19 @@ void FormMatrix::assemble(const std::vector<std::shared_ptr<const fem::Dirichlet
     const auto add = [&](std::span<const std::int32_t> rows, std::span<const std::int32_t> cols,
                          std::span<const double> values)
     {
-      if (recording)
-        record(rows, cols);
+      if (layout)
+      {
+        const std::vector<PetscInt> columns = global_dofs(cols, col_bs, col_map);
+        for (PetscInt row : global_dofs(rows, row_bs, row_map))
+          for (PetscInt col : columns)
+            if (layout->owns(row))
+              _positions.push_back(layout->position(row, col));
+            else
+            {
+              _off_process.push_back({row, col});
+              _positions.push_back(-std::int32_t(_off_process.size()));
+            }
+      }
       if (k + values.size() > _positions.size())
         throw std::logic_error("FormMatrix: the form's cells came in another order");
       for (double v : values)

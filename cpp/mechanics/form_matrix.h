@@ -35,9 +35,6 @@ public:
   Mat mat() const { return _A.mat(); }
 
 private:
-  /// Appends where each entry of an element matrix goes (see _positions).
-  void record(std::span<const std::int32_t> rows, std::span<const std::int32_t> cols);
-
   std::shared_ptr<const dolfinx::fem::Form<double>> _a;
   dolfinx::la::petsc::Matrix _A;
   bool _structured = false; ///< PETSc's sparsity is final (after one assembly)

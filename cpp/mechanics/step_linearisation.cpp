@@ -12,10 +12,7 @@ namespace
 {
 /// The rows of ActiveLaw::partials: the outputs k_c, tau_c, e_c, sigma_1D.
 constexpr int state_variables = 3, fibre_stress_output = 3;
-} // namespace
 
-namespace
-{
 /// Rows of the solution's space, columns of the previous displacement's and
 /// velocity's.
 FormMatrix input_derivative(const MechanicsProblem& problem, const ufcx_form& form)
