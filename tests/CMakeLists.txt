@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+include(GoogleTest)
 set(MPIRUN mpirun --allow-run-as-root --oversubscribe -np 2)
 
 # Pieces with closed forms, no mesh.
@@ -30,10 +31,13 @@ add_test(NAME heart_beat_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_beat_tests>
 
 # The tangent of a beat against finite differences, serial and on two ranks
 # (Taylor-Hood, the longest, serially: its two parts, P2 and a pressure
-# field, are each checked on two ranks).
+# field, are each checked on two ranks). Serially each case is a CTest test
+# of its own ("beat_tangent:" and its name), so that CTest spreads them over
+# the cores.
 add_executable(beat_tangent_tests test_main.cpp test_beat_tangent.cpp)
 target_link_libraries(beat_tangent_tests PRIVATE heartlib GTest::gtest)
-add_test(NAME beat_tangent COMMAND beat_tangent_tests)
+gtest_discover_tests(beat_tangent_tests TEST_PREFIX "beat_tangent:" DISCOVERY_MODE PRE_TEST
+                     PROPERTIES COST 100)
 add_test(NAME beat_tangent_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:beat_tangent_tests>
          --gtest_filter=-BeatTangent.OfTaylorHood*)
 
@@ -86,6 +90,13 @@ set_tests_properties(heart_model_mpi2 mechanics_mpi2 heart_beat_mpi2 beat_tangen
                      estimation_cli paraview_views fit_cli image_cli mesh_serial_vs_mpi2
                      inflate_serial_vs_mpi2 simulate_serial_vs_mpi2 PROPERTIES
                      PROCESSORS 2 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+
+# The longest first (CTest's order where it has no timings of its own yet):
+# seconds they take.
+set_tests_properties(beat_tangent_mpi2 PROPERTIES COST 320)
+set_tests_properties(estimation_cli PROPERTIES COST 170)
+set_tests_properties(image_cli PROPERTIES COST 145)
+set_tests_properties(heart_beat PROPERTIES COST 110)
 
 # The checked-in reference of the configuration is the program's own.
 add_test(NAME config_reference_is_current

@@ -56,7 +56,8 @@ std::optional<int> end_systolic_frame(const std::filesystem::path& folder, int f
   {
     if (!std::filesystem::exists(folder / fmt::format("GPFile_{:03d}.txt", frame)))
       continue;
-    const auto& lv = read_guide_points(folder, frame).surface[0];
+    const GuidePoints points = read_guide_points(folder, frame);
+    const std::vector<Vec3>& lv = points.surface[0];
     if (lv.empty())
       continue;
     Vec3 c{0, 0, 0};
