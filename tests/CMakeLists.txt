@@ -33,7 +33,8 @@ add_test(NAME heart_beat_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_beat_tests>
 # (Taylor-Hood, the longest, serially: its two parts, P2 and a pressure
 # field, are each checked on two ranks). Serially each case is a CTest test
 # of its own ("beat_tangent:" and its name), so that CTest spreads them over
-# the cores.
+# the cores; COST 100 s places them all early (they take 10-60 s, P2 and
+# Taylor-Hood about 210 s).
 add_executable(beat_tangent_tests test_main.cpp test_beat_tangent.cpp)
 target_link_libraries(beat_tangent_tests PRIVATE heartlib GTest::gtest)
 gtest_discover_tests(beat_tangent_tests TEST_PREFIX "beat_tangent:" DISCOVERY_MODE PRE_TEST
