@@ -110,6 +110,10 @@ target_link_libraries(heartlib PUBLIC dolfinx tomlplusplus::tomlplusplus
 set_source_files_properties(${FORM_SOURCES} PROPERTIES COMPILE_FLAGS "-w")
 target_compile_options(heartlib PRIVATE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wno-comment>)
+# Parsing DOLFINx's headers takes about 8 s of each file's compile: parsed
+# once, for the library and the tests (tests/CMakeLists.txt). The kernels are C.
+target_precompile_headers(heartlib PRIVATE <dolfinx.h> <dolfinx/fem/petsc.h> <dolfinx/la/petsc.h>)
+set_source_files_properties(${FORM_SOURCES} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
 # The images (ITK): its headers stay inside this target; its interface is
 # plain data (cpp/imaging/*.h include no ITK header).

@@ -2,29 +2,33 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 set(MPIRUN mpirun --allow-run-as-root --oversubscribe -np 2)
 
+# A GoogleTest program on the library (test_main.cpp and SOURCES), compiled
+# with the library's precompiled headers.
+function(add_test_program name)
+  add_executable(${name} test_main.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE heartlib GTest::gtest)
+  target_precompile_headers(${name} REUSE_FROM heartlib)
+endfunction()
+
 # Pieces with closed forms, no mesh.
-add_executable(unit_tests test_main.cpp test_config.cpp test_mesh_quality.cpp
-               test_aha_segments.cpp test_generic_anatomy.cpp test_circulation.cpp
-               test_time_scheme.cpp)
-target_link_libraries(unit_tests PRIVATE heartlib GTest::gtest)
+add_test_program(unit_tests test_config.cpp test_mesh_quality.cpp
+                 test_aha_segments.cpp test_generic_anatomy.cpp test_circulation.cpp
+                 test_time_scheme.cpp)
 add_test(NAME unit COMMAND unit_tests)
 
 # The generic anatomy on meshes, serial and on two ranks.
-add_executable(heart_model_tests test_main.cpp test_heart_model.cpp)
-target_link_libraries(heart_model_tests PRIVATE heartlib GTest::gtest)
+add_test_program(heart_model_tests test_heart_model.cpp)
 add_test(NAME heart_model COMMAND heart_model_tests)
 add_test(NAME heart_model_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_model_tests>)
 
 # The mechanics core, serial and on two ranks.
-add_executable(mechanics_tests test_main.cpp test_mechanics.cpp)
-target_link_libraries(mechanics_tests PRIVATE heartlib GTest::gtest)
+add_test_program(mechanics_tests test_mechanics.cpp)
 add_test(NAME mechanics COMMAND mechanics_tests)
 add_test(NAME mechanics_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:mechanics_tests>)
 
 # Heart beats, serial and on two ranks (the time convergence study and the
 # finer healthy beat serially).
-add_executable(heart_beat_tests test_main.cpp test_heart_beat.cpp)
-target_link_libraries(heart_beat_tests PRIVATE heartlib GTest::gtest)
+add_test_program(heart_beat_tests test_heart_beat.cpp)
 add_test(NAME heart_beat COMMAND heart_beat_tests)
 add_test(NAME heart_beat_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_beat_tests>
                                       --gtest_filter=-TimeConvergence.*:HealthyBeat.*)
@@ -33,10 +37,8 @@ add_test(NAME heart_beat_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_beat_tests>
 # (Taylor-Hood, the longest, serially: its two parts, P2 and a pressure
 # field, are each checked on two ranks). Serially each case is a CTest test
 # of its own ("beat_tangent:" and its name), so that CTest spreads them over
-# the cores; COST 100 s places them all early (they take 10-60 s, P2 and
-# Taylor-Hood about 210 s).
-add_executable(beat_tangent_tests test_main.cpp test_beat_tangent.cpp)
-target_link_libraries(beat_tangent_tests PRIVATE heartlib GTest::gtest)
+# the cores; COST 100 s places them all early (they take 10-65 s).
+add_test_program(beat_tangent_tests test_beat_tangent.cpp)
 gtest_discover_tests(beat_tangent_tests TEST_PREFIX "beat_tangent:" DISCOVERY_MODE PRE_TEST
                      PROPERTIES COST 100)
 add_test(NAME beat_tangent_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:beat_tangent_tests>
@@ -46,9 +48,8 @@ add_test(NAME beat_tangent_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:beat_tangent_tes
 # otherwise).
 set(HEART_TEST_DATA ${CMAKE_SOURCE_DIR}/../shared/data CACHE PATH
     "folder of the shared test data (cine-patient1)")
-add_executable(imaging_tests test_main.cpp test_imaging.cpp test_phantom_fit.cpp
-               test_synthetic_images.cpp test_affine_registration.cpp)
-target_link_libraries(imaging_tests PRIVATE heartlib GTest::gtest)
+add_test_program(imaging_tests test_imaging.cpp test_phantom_fit.cpp
+                 test_synthetic_images.cpp test_affine_registration.cpp)
 target_compile_definitions(imaging_tests PRIVATE HEART_TEST_DATA="${HEART_TEST_DATA}")
 add_test(NAME imaging COMMAND imaging_tests)
 add_test(NAME fit_cli
@@ -94,10 +95,9 @@ set_tests_properties(heart_model_mpi2 mechanics_mpi2 heart_beat_mpi2 beat_tangen
 
 # The longest first (CTest's order where it has no timings of its own yet):
 # seconds they take.
-set_tests_properties(beat_tangent_mpi2 PROPERTIES COST 320)
-set_tests_properties(estimation_cli PROPERTIES COST 170)
-set_tests_properties(image_cli PROPERTIES COST 145)
-set_tests_properties(heart_beat PROPERTIES COST 110)
+set_tests_properties(beat_tangent_mpi2 PROPERTIES COST 205)
+set_tests_properties(heart_beat mechanics image_cli PROPERTIES COST 120)
+set_tests_properties(estimation_cli PROPERTIES COST 90)
 
 # The checked-in reference of the configuration is the program's own.
 add_test(NAME config_reference_is_current

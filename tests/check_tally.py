@@ -1,17 +1,30 @@
 """The tally of a script test's checks: every check is counted, a failed one
-is printed, and the script's exit code says whether any failed."""
+is printed, and the script's exit code says whether any failed. Checks may
+come from the lanes of in_parallel."""
+from concurrent.futures import ThreadPoolExecutor
+import threading
 
 passed, failed = 0, 0
+_lock = threading.Lock()
 
 
 def check(condition, message):
     """Counts a check; prints `message` when `condition` is false."""
     global passed, failed
-    if condition:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL", message)
+    with _lock:
+        if condition:
+            passed += 1
+        else:
+            failed += 1
+            print("FAIL", message, flush=True)
+
+
+def in_parallel(*lanes):
+    """Runs the lanes (functions without arguments) side by side, one per core
+    of the two a test holds; an exception in a lane is raised here."""
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        for lane in [pool.submit(lane) for lane in lanes]:
+            lane.result()
 
 
 def report():

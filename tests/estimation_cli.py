@@ -22,7 +22,7 @@ import sys
 import tempfile
 import time
 
-from check_tally import check, report
+from check_tally import check, in_parallel, report
 from csv_rows import csv_rows
 
 CASE = ["--set", "geometry.kind=lv", "--set", "mesh.size_mm=9", "--set", "time.period_ms=400",
@@ -80,28 +80,25 @@ def from_end_diastole(work):
         check(abs(s - t) <= 1e-4 * t, f"from end-diastole, group {j + 1}: {s} kPa for {t}")
 
 
-def main(work):
-    heart("observe", *CASE, "--out", f"{work}/clean")
-    heart("observe", *CASE, "--set", "observation.noise=0.15", "--out", f"{work}/noisy")
-
+def noiseless(work):
+    """The estimate from the clean observations (the others' reference)."""
     clean = estimate(work, "clean_estimate", f"{work}/clean")
     iterations = clean["iterations"][-1]["iteration"]
     check(iterations <= 8, f"no noise: {iterations} iterations")
     for j, (s, t) in enumerate(zip(clean["sigma0_kpa"], TRUTH)):
         check(abs(s - t) <= 1e-4 * t, f"no noise, group {j + 1}: {s} kPa for {t}")
     check(clean["truth_kpa"] == TRUTH, f"truth read back as {clean['truth_kpa']}")
+    return clean
 
+
+def noisy(work):
     noisy = estimate(work, "noisy_estimate", f"{work}/noisy")
     for j, (s, sd, t) in enumerate(zip(noisy["sigma0_kpa"], noisy["std_kpa"], TRUTH)):
         check(abs(s - t) <= 3 * sd, f"15 % noise, group {j + 1}: {s} +- {sd} kPa for {t}")
 
-    from_end_diastole(work)
 
-    parallel = estimate(work, "clean_estimate_np2", f"{work}/clean", launcher=MPI)
-    for j, (a, b) in enumerate(zip(clean["sigma0_kpa"], parallel["sigma0_kpa"])):
-        check(abs(a - b) <= 1e-6 * abs(a), f"group {j + 1}: {a} serially, {b} on 2 ranks")
-
-    # SIGKILL while the third iteration runs, then resume.
+def killed_and_resumed(work, clean):
+    """SIGKILL while the third iteration runs, then resume."""
     out = f"{work}/killed"
     command = [HEART, "estimate", *CASE, "--observations", f"{work}/clean/observations.csv",
                "--out", out]
@@ -129,6 +126,31 @@ def main(work):
         check(abs(a - b) <= 1e-10 * abs(a), f"group {j + 1}: {a} uninterrupted, {b} resumed")
     check(len(resumed["iterations"]) == len(clean["iterations"]),
           f"{len(resumed['iterations'])} iterations resumed, {len(clean['iterations'])} not")
+
+
+def on_two_ranks(work, clean):
+    parallel = estimate(work, "clean_estimate_np2", f"{work}/clean", launcher=MPI)
+    for j, (a, b) in enumerate(zip(clean["sigma0_kpa"], parallel["sigma0_kpa"])):
+        check(abs(a - b) <= 1e-6 * abs(a), f"group {j + 1}: {a} serially, {b} on 2 ranks")
+
+
+def main(work):
+    # Serial runs in two lanes, on the two cores the test holds.
+    in_parallel(lambda: heart("observe", *CASE, "--out", f"{work}/clean"),
+                lambda: heart("observe", *CASE, "--set", "observation.noise=0.15",
+                              "--out", f"{work}/noisy"))
+    clean = {}
+
+    def noiseless_then_killed():
+        clean.update(noiseless(work))
+        killed_and_resumed(work, clean)
+
+    def noisy_then_from_end_diastole():
+        noisy(work)
+        from_end_diastole(work)
+
+    in_parallel(noiseless_then_killed, noisy_then_from_end_diastole)
+    on_two_ranks(work, clean)
 
 
 if __name__ == "__main__":

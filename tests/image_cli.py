@@ -37,7 +37,7 @@ import subprocess
 import sys
 import tempfile
 
-from check_tally import check, report
+from check_tally import check, in_parallel, report
 
 MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2"]
 # The heart of the round trip: the 6 mm mesh, and the mechanics its figures
@@ -185,7 +185,6 @@ def round_trip(work, img, truth):
                   f"{surface}: {from_nifti[surface]['mean']:.3f} mm from NIfTI, "
                   f"{fitted[surface]['mean']:.3f} from DICOM")
     unloading(work, out, fit)
-    affine_refinement(work, img)
     edv = fit["volumes_ml"]["lv_cavity"][0]
     # The 3 % and 3 points are for the default heart (-1.4 %, -0.4
     # point); this 6 mm heart's coarser mesh gives -1.9 % and -1.1 points.
@@ -344,9 +343,15 @@ def main(work):
     if result.returncode == 0:
         truth = read_json(f"{img}/truth.json")
         truth_checks(sim, img, truth)
-        tag_fading(work, sim)
-        breath_holds(work, sim)
-        round_trip(work, img, truth)
+
+        def tags_then_breath_holds():
+            tag_fading(work, sim)
+            breath_holds(work, sim)
+
+        # Serial runs in two lanes, on the two cores the test holds; then
+        # the runs on two ranks.
+        in_parallel(lambda: round_trip(work, img, truth), tags_then_breath_holds)
+        affine_refinement(work, img)
         # Two ranks image their slices in turn: the same pixels.
         result = run("image", "--motion", f"{sim}/motion.xdmf", "--out", f"{work}/img2",
                      launcher=MPI)

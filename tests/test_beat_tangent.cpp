@@ -127,23 +127,26 @@ std::array<double, 4> errors(ObservedBeat& beat, const Figures& base, std::size_
   return e;
 }
 
-HeartModel coarse_lv(const Config& config)
+HeartModel coarse_lv(const Config& config, double size_mm = 9)
 {
-  return build_heart_model(MPI_COMM_WORLD, GenericAnatomy::from_config(config), 9, 70, -70);
+  return build_heart_model(MPI_COMM_WORLD, GenericAnatomy::from_config(config), size_mm, 70, -70);
 }
 
-/// The tangent of parameter j against central differences with h = 0.4,
-/// 0.1 and 0.025 kPa: second order, each quartering of h divides the error
-/// by 16.
-void expect_second_order(ObservedBeat& beat, const Figures& base, std::size_t j)
+/// The tangent of parameter j against central differences with steps hs
+/// (kPa), each a quarter of the one before: second order, each quartering
+/// divides the error by 16, down to 1e-6 at the last.
+void expect_second_order(ObservedBeat& beat, const Figures& base, std::size_t j,
+                         const std::vector<double>& hs = {0.4, 0.1, 0.025})
 {
-  const auto coarse = errors(beat, base, j, 0.4), medium = errors(beat, base, j, 0.1),
-             fine = errors(beat, base, j, 0.025);
+  std::vector<std::array<double, 4>> e;
+  for (double h : hs)
+    e.push_back(errors(beat, base, j, h));
   for (int q = 0; q < 4; ++q)
   {
-    EXPECT_LT(fine[q], 1e-6) << "group " << j + 1 << ", quantity " << q;
-    EXPECT_NEAR(coarse[q] / medium[q], 16, 3) << "group " << j + 1 << ", quantity " << q;
-    EXPECT_NEAR(medium[q] / fine[q], 16, 3) << "group " << j + 1 << ", quantity " << q;
+    EXPECT_LT(e.back()[q], 1e-6) << "group " << j + 1 << ", quantity " << q;
+    for (std::size_t k = 1; k < e.size(); ++k)
+      EXPECT_NEAR(e[k - 1][q] / e[k][q], 16, 3)
+          << "group " << j + 1 << ", quantity " << q << ", h " << hs[k];
   }
 }
 /// max |a - b| / max |b|.
@@ -188,14 +191,19 @@ TEST(BeatTangent, WithARobinBaseMatchesCentralDifferencesFallingAsHSquared)
 }
 
 // P2: the fibres and the law's state at the 14 material points of each cell
-// (a Quadrature space), through the same forms and linearisation.
+// (a Quadrature space), through the same forms and linearisation. P2 has 8
+// times the dofs: its beats run on a coarser mesh, and one quartering of h
+// shows the order (the first case shows it over two).
+const double p2_mesh_mm = 15;
+const std::vector<double> p2_steps = {0.1, 0.025};
+
 TEST(BeatTangent, AtTheMaterialPointsOfP2MatchesCentralDifferencesFallingAsHSquared)
 {
-  // P2 has 8 times the dofs, and its residual's round-off floor is higher.
+  // Its residual's round-off floor is higher.
   const Config config = beat_config("0", "refinement", {"mechanics.degree=2", "solver.atol=1e-11"});
-  const HeartModel model = coarse_lv(config);
+  const HeartModel model = coarse_lv(config, p2_mesh_mm);
   ObservedBeat beat(model, config, observed_points());
-  expect_second_order(beat, run(beat, theta, true), 0);
+  expect_second_order(beat, run(beat, theta, true), 0, p2_steps);
 }
 
 // The mixed formulations: the step's unknowns are the displacement and the
@@ -213,9 +221,9 @@ TEST(BeatTangent, OfTaylorHoodMatchesCentralDifferencesFallingAsHSquared)
   const Config config = beat_config("0", "refinement",
                                     {"mechanics.formulation=taylor-hood", "mechanics.degree=2",
                                      "solver.atol=1e-11"});
-  const HeartModel model = coarse_lv(config);
+  const HeartModel model = coarse_lv(config, p2_mesh_mm);
   ObservedBeat beat(model, config, observed_points());
-  expect_second_order(beat, run(beat, theta, true), 0);
+  expect_second_order(beat, run(beat, theta, true), 0, p2_steps);
 }
 
 // The second-order rule: every step reads the state one step earlier and the

@@ -2,6 +2,7 @@
 #include "io/config.h"
 
 #include <filesystem>
+#include <fmt/format.h>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,10 +12,18 @@ namespace fs = std::filesystem;
 
 namespace
 {
+/// This process's folder for the files the tests write, removed at exit.
+struct ScratchFolder
+{
+  const fs::path path = fs::temp_directory_path() / ("heart-config-" + std::to_string(getpid()));
+  ScratchFolder() { fs::create_directories(path); }
+  ~ScratchFolder() { fs::remove_all(path); }
+};
+
 fs::path write_file(const std::string& name, const std::string& text)
 {
-  const fs::path p = fs::temp_directory_path()
-                     / ("heart-config-" + std::to_string(getpid()) + "-" + name);
+  static const ScratchFolder folder;
+  const fs::path p = folder.path / name;
   std::ofstream(p) << text;
   return p;
 }
@@ -157,7 +166,8 @@ TEST(Config, NonFiniteNumbersAreErrorsNamingTheKey)
                                 "estimation.groups=[[1, inf]]"})
   {
     const std::string message = input_error([&] { Config::load(std::nullopt, {set}); });
-    EXPECT_NE(message.find("'" + set.substr(0, set.find('=')) + "'"), std::string::npos) << set;
+    const std::string key = set.substr(0, set.find('='));
+    EXPECT_NE(message.find(fmt::format("'{}'", key)), std::string::npos) << set;
     EXPECT_NE(message.find("finite"), std::string::npos) << set;
   }
   const auto p = write_file("nan.toml", "[load]\nrv_pressure_kpa = nan\n");
