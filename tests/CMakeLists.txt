@@ -21,10 +21,13 @@ add_test_program(heart_model_tests test_heart_model.cpp)
 add_test(NAME heart_model COMMAND heart_model_tests)
 add_test(NAME heart_model_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_model_tests>)
 
-# The mechanics core, serial and on two ranks.
+# The mechanics core, serial and on two ranks (the studies of the mesh, the
+# degree and the formulation serially: their figures, not their parallel
+# code, are what they add).
 add_test_program(mechanics_tests test_mechanics.cpp)
 add_test(NAME mechanics COMMAND mechanics_tests)
-add_test(NAME mechanics_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:mechanics_tests>)
+add_test(NAME mechanics_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:mechanics_tests>
+         --gtest_filter=-*ConvergesUnderRefinement*:*AsTheRefinedMesh:*InflateANearlyIncompressible*)
 
 # Heart beats, serial and on two ranks (the time convergence study and the
 # finer healthy beat serially).
@@ -33,16 +36,18 @@ add_test(NAME heart_beat COMMAND heart_beat_tests)
 add_test(NAME heart_beat_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_beat_tests>
                                       --gtest_filter=-TimeConvergence.*:HealthyBeat.*)
 
-# The tangent of a beat against finite differences, serial and on two ranks
-# (Taylor-Hood, the longest, serially: its two parts, P2 and a pressure
-# field, are each checked on two ranks). Serially each case is a CTest test
-# of its own ("beat_tangent:" and its name), so that CTest spreads them over
-# the cores; COST 100 s places them all early (they take 10-65 s).
+# The tangent of a beat against finite differences, serial and on two
+# ranks. Serially only: Taylor-Hood, the longest (its two parts, P2 and a
+# pressure field, are each checked on two ranks), and the Robin base, the
+# kinks and the refinement against LU, whose code is the same on any number
+# of ranks. Serially each case is a CTest test of its own ("beat_tangent:"
+# and its name), so that CTest spreads them over the cores; COST 100 s
+# places them all early (they take 10-65 s).
 add_test_program(beat_tangent_tests test_beat_tangent.cpp)
 gtest_discover_tests(beat_tangent_tests TEST_PREFIX "beat_tangent:" DISCOVERY_MODE PRE_TEST
                      PROPERTIES COST 100)
 add_test(NAME beat_tangent_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:beat_tangent_tests>
-         --gtest_filter=-BeatTangent.OfTaylorHood*)
+         --gtest_filter=-BeatTangent.OfTaylorHood*:*WithARobinBase*:*StrainRateKinks*:*RefinementAndFresh*)
 
 # The images: geometry, and the shared examination where it is (skipped
 # otherwise).

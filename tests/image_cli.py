@@ -136,6 +136,8 @@ def tag_fading(work, sim):
 
 
 def round_trip(work, img, truth):
+    """The fit of the DICOM folder against the truth; its end-diastolic
+    distances from the truth (None if it failed)."""
     out = f"{work}/fit"
     result = run("fit", *ROUND_TRIP, "--dicom", f"{img}/cine", "--reference", f"{img}/reference",
                  "--out", out)
@@ -171,19 +173,6 @@ def round_trip(work, img, truth):
     descent = fit["base_descent_mm"]
     check(len(descent) == phases and max(abs(d) for d in descent) < 2 * half_pixel,
           f"the base, held in the beat, tracked as descending by {descent} mm")
-    # The same images from their NIfTI files: the same fit, but for the
-    # DICOM's 16-bit rounding and NIfTI's single-precision geometry.
-    nifti_out = f"{work}/fit_nifti"
-    result = run("fit", *ROUND_TRIP, "--set", "fit.track_iterations=0", "--nifti",
-                 *sorted(glob.glob(f"{img}/nifti/cine_*.nii.gz")), "--reference",
-                 f"{img}/reference", "--out", nifti_out)
-    check(result.returncode == 0, f"the fit of the NIfTI images failed: {result.stderr}")
-    if result.returncode == 0:
-        from_nifti = read_json(f"{nifti_out}/summary.json")["distance_mm"]
-        for surface in fitted:
-            check(abs(from_nifti[surface]["mean"] - fitted[surface]["mean"]) < 0.05,
-                  f"{surface}: {from_nifti[surface]['mean']:.3f} mm from NIfTI, "
-                  f"{fitted[surface]['mean']:.3f} from DICOM")
     unloading(work, out, fit)
     edv = fit["volumes_ml"]["lv_cavity"][0]
     # The issue's 3 % and 3 points are for the default heart (-1.4 %, -0.4
@@ -191,6 +180,27 @@ def round_trip(work, img, truth):
     check(abs(edv / truth["lv"]["edv_ml"] - 1) < 0.04, f"EDV {edv:.1f} ml, truth {truth['lv']['edv_ml']:.1f}")
     ef = fit["ef_percent"]["lv"]
     check(abs(ef - truth["lv"]["ef_percent"]) < 2, f"LV EF {ef:.1f} %, truth {truth['lv']['ef_percent']:.1f}")
+    return fitted
+
+
+def nifti_fit(work, img):
+    """The end-diastolic fit of the same images from their NIfTI files: its
+    distances from the truth (None if it failed)."""
+    out = f"{work}/fit_nifti"
+    result = run("fit", *ROUND_TRIP, "--set", "fit.track_iterations=0", "--nifti",
+                 *sorted(glob.glob(f"{img}/nifti/cine_*.nii.gz")), "--reference",
+                 f"{img}/reference", "--out", out)
+    check(result.returncode == 0, f"the fit of the NIfTI images failed: {result.stderr}")
+    return read_json(f"{out}/summary.json")["distance_mm"] if result.returncode == 0 else None
+
+
+def same_fit(from_dicom, from_nifti):
+    """The NIfTI files give the DICOM files' fit, but for the DICOM's 16-bit
+    rounding and NIfTI's single-precision geometry."""
+    for surface in from_dicom:
+        check(abs(from_nifti[surface]["mean"] - from_dicom[surface]["mean"]) < 0.05,
+              f"{surface}: {from_nifti[surface]['mean']:.3f} mm from NIfTI, "
+              f"{from_dicom[surface]['mean']:.3f} from DICOM")
 
 
 def unloading(work, out, fit):
@@ -344,13 +354,21 @@ def main(work):
         truth = read_json(f"{img}/truth.json")
         truth_checks(sim, img, truth)
 
-        def tags_then_breath_holds():
+        fitted = {}
+
+        def from_dicom():
+            fitted["dicom"] = round_trip(work, img, truth)
+
+        def tags_breath_holds_and_nifti():
             tag_fading(work, sim)
             breath_holds(work, sim)
+            fitted["nifti"] = nifti_fit(work, img)
 
         # Serial runs in two lanes, on the two cores the test holds; then
         # the runs on two ranks.
-        in_parallel(lambda: round_trip(work, img, truth), tags_then_breath_holds)
+        in_parallel(from_dicom, tags_breath_holds_and_nifti)
+        if fitted["dicom"] and fitted["nifti"]:
+            same_fit(fitted["dicom"], fitted["nifti"])
         affine_refinement(work, img)
         # Two ranks image their slices in turn: the same pixels.
         result = run("image", "--motion", f"{sim}/motion.xdmf", "--out", f"{work}/img2",

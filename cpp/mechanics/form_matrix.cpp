@@ -102,6 +102,12 @@ public:
       MatGetLocalSize(_blocks.off_diagonal, nullptr, &count);
       _off_columns = {_blocks.off_diagonal_columns, std::size_t(count)};
     }
+    // Every position of an owned entry, in either block, is 32-bit.
+    const std::int64_t entries
+        = std::int64_t(_diagonal.start[_diagonal.count])
+          + (_off_diagonal ? std::int64_t(_off_diagonal->start[_off_diagonal->count]) : 0);
+    if (entries > std::numeric_limits<std::int32_t>::max())
+      throw std::length_error("FormMatrix: more entries than 32-bit positions hold");
   }
 
   std::int32_t diagonal_entries() const { return std::int32_t(_diagonal.start[_diagonal.count]); }
@@ -116,11 +122,7 @@ public:
     const auto at = std::ranges::lower_bound(_off_columns, col);
     if (at == _off_columns.end() or *at != col)
       throw std::logic_error("FormMatrix: an element entry outside the form's sparsity");
-    const std::int64_t p = std::int64_t(diagonal_entries())
-                           + _off_diagonal->position(row - _row_begin, at - _off_columns.begin());
-    if (p > std::numeric_limits<std::int32_t>::max())
-      throw std::length_error("FormMatrix: more entries than 32-bit positions hold");
-    return std::int32_t(p);
+    return diagonal_entries() + _off_diagonal->position(row - _row_begin, at - _off_columns.begin());
   }
 
 private:
