@@ -4,7 +4,7 @@
 # Sourced by run.sh and test.sh; BUILD_DIR overrides the build folder.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-packages=(build-essential cmake pkg-config git
+packages=(build-essential cmake ninja-build pkg-config git
   libdolfinx-dev python3-dolfinx python3-ffcx python3-ufl python3-basix
   libbasix-dev petsc-dev libopenmpi-dev openmpi-bin gmsh libgmsh-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
@@ -30,5 +30,9 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1
 
 BUILD_DIR=${BUILD_DIR:-$root/build}
-cmake -S "$root" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release --log-level=WARNING
+# Ninja for a new build folder (it compiles a library's files while the one
+# it links to is still building); an existing folder keeps its generator.
+generator=()
+[[ -f $BUILD_DIR/CMakeCache.txt ]] || generator=(-G Ninja)
+cmake -S "$root" -B "$BUILD_DIR" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release --log-level=WARNING
 cmake --build "$BUILD_DIR" -j "$(nproc)"

@@ -38,16 +38,16 @@ add_test(NAME heart_beat_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_beat_tests>
 
 # The tangent of a beat against finite differences, serial and on two
 # ranks. Serially only: Taylor-Hood, the longest (its two parts, P2 and a
-# pressure field, are each checked on two ranks), and the Robin base, the
-# kinks and the refinement against LU, whose code is the same on any number
-# of ranks. Serially each case is a CTest test of its own ("beat_tangent:"
+# pressure field, are each checked on two ranks), the second and third of
+# the three groups, and the Robin base, the kinks and the refinement against
+# LU, whose code is the same on any number of ranks. Serially each case is a CTest test of its own ("beat_tangent:"
 # and its name), so that CTest spreads them over the cores; COST 100 s
 # places them all early (they take 10-65 s).
 add_test_program(beat_tangent_tests test_beat_tangent.cpp)
 gtest_discover_tests(beat_tangent_tests TEST_PREFIX "beat_tangent:" DISCOVERY_MODE PRE_TEST
                      PROPERTIES COST 100)
 add_test(NAME beat_tangent_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:beat_tangent_tests>
-         --gtest_filter=-BeatTangent.OfTaylorHood*:*WithARobinBase*:*StrainRateKinks*:*RefinementAndFresh*)
+         --gtest_filter=-BeatTangent.OfTaylorHood*:*OfGroup.*/1:*OfGroup.*/2:*WithARobinBase*:*StrainRateKinks*:*RefinementAndFresh*)
 
 # The images: geometry, and the shared examination where it is (skipped
 # otherwise).
@@ -100,7 +100,7 @@ set_tests_properties(heart_model_mpi2 mechanics_mpi2 heart_beat_mpi2 beat_tangen
 
 # The longest first (CTest's order where it has no timings of its own yet):
 # seconds they take.
-set_tests_properties(beat_tangent_mpi2 PROPERTIES COST 205)
+set_tests_properties(beat_tangent_mpi2 PROPERTIES COST 125)
 set_tests_properties(heart_beat mechanics image_cli PROPERTIES COST 120)
 set_tests_properties(estimation_cli PROPERTIES COST 90)
 

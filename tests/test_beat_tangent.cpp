@@ -162,7 +162,13 @@ double relative_difference(const std::vector<double>& a, const std::vector<doubl
 }
 } // namespace
 
-TEST(BeatTangent, MatchesCentralDifferencesOfWholeBeatsFallingAsHSquared)
+// Each group is a test of its own, so that CTest spreads them over the cores
+// (and two ranks run the first alone: tests/CMakeLists.txt).
+class BeatTangentOfGroup : public testing::TestWithParam<std::size_t>
+{
+};
+
+TEST_P(BeatTangentOfGroup, MatchesCentralDifferencesOfWholeBeatsFallingAsHSquared)
 {
   const Config config = beat_config("0");
   const HeartModel model = coarse_lv(config);
@@ -172,9 +178,10 @@ TEST(BeatTangent, MatchesCentralDifferencesOfWholeBeatsFallingAsHSquared)
                   Phase::isovolumetric_relaxation, Phase::filling})
     ASSERT_NE(std::find(base.phases.begin(), base.phases.end(), int(p)), base.phases.end())
         << phase_name(p);
-  for (std::size_t j = 0; j < theta.size(); ++j)
-    expect_second_order(beat, base, j);
+  expect_second_order(beat, base, GetParam());
 }
+
+INSTANTIATE_TEST_SUITE_P(BeatTangent, BeatTangentOfGroup, testing::Range<std::size_t>(0, 3));
 
 // The Robin base (springs and dampers in all directions, no Dirichlet
 // condition) enters the tangent through ufl.derivative of the same residual;
