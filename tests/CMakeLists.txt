@@ -40,9 +40,10 @@ add_test(NAME heart_beat_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_beat_tests>
 # ranks. Serially only: Taylor-Hood, the longest (its two parts, P2 and a
 # pressure field, are each checked on two ranks), the second and third of
 # the three groups, and the Robin base, the kinks and the refinement against
-# LU, whose code is the same on any number of ranks. Serially each case is a CTest test of its own ("beat_tangent:"
-# and its name), so that CTest spreads them over the cores; COST 100 s
-# places them all early (they take 10-65 s).
+# LU, whose code is the same on any number of ranks. Serially each case is a
+# CTest test of its own ("beat_tangent:" and its name), so that CTest
+# spreads them over the cores; COST 100 s places them all early (they take
+# 10-65 s).
 add_test_program(beat_tangent_tests test_beat_tangent.cpp)
 gtest_discover_tests(beat_tangent_tests TEST_PREFIX "beat_tangent:" DISCOVERY_MODE PRE_TEST
                      PROPERTIES COST 100)

@@ -21,10 +21,10 @@ def check(condition, message):
 
 def in_parallel(*lanes):
     """Runs the lanes (functions without arguments) side by side, one per core
-    of the two a test holds; an exception in a lane is raised here."""
+    of the two a test holds: their results, in order; an exception in a lane
+    is raised here."""
     with ThreadPoolExecutor(max_workers=2) as pool:
-        for lane in [pool.submit(lane) for lane in lanes]:
-            lane.result()
+        return [lane.result() for lane in [pool.submit(lane) for lane in lanes]]
 
 
 def report():

@@ -139,17 +139,17 @@ def main(work):
     in_parallel(lambda: heart("observe", *CASE, "--out", f"{work}/clean"),
                 lambda: heart("observe", *CASE, "--set", "observation.noise=0.15",
                               "--out", f"{work}/noisy"))
-    clean = {}
 
     def noiseless_then_killed():
-        clean.update(noiseless(work))
+        clean = noiseless(work)
         killed_and_resumed(work, clean)
+        return clean
 
     def noisy_then_from_end_diastole():
         noisy(work)
         from_end_diastole(work)
 
-    in_parallel(noiseless_then_killed, noisy_then_from_end_diastole)
+    clean, _ = in_parallel(noiseless_then_killed, noisy_then_from_end_diastole)
     on_two_ranks(work, clean)
 
 

@@ -354,21 +354,18 @@ def main(work):
         truth = read_json(f"{img}/truth.json")
         truth_checks(sim, img, truth)
 
-        fitted = {}
-
-        def from_dicom():
-            fitted["dicom"] = round_trip(work, img, truth)
 
         def tags_breath_holds_and_nifti():
             tag_fading(work, sim)
             breath_holds(work, sim)
-            fitted["nifti"] = nifti_fit(work, img)
+            return nifti_fit(work, img)
 
         # Serial runs in two lanes, on the two cores the test holds; then
         # the runs on two ranks.
-        in_parallel(from_dicom, tags_breath_holds_and_nifti)
-        if fitted["dicom"] and fitted["nifti"]:
-            same_fit(fitted["dicom"], fitted["nifti"])
+        from_dicom, from_nifti = in_parallel(lambda: round_trip(work, img, truth),
+                                             tags_breath_holds_and_nifti)
+        if from_dicom and from_nifti:
+            same_fit(from_dicom, from_nifti)
         affine_refinement(work, img)
         # Two ranks image their slices in turn: the same pixels.
         result = run("image", "--motion", f"{sim}/motion.xdmf", "--out", f"{work}/img2",

@@ -1,5 +1,6 @@
 // The configuration: defaults, files, overrides, and every kind of bad input.
 #include "io/config.h"
+#include "temporary_folder.h"
 
 #include <filesystem>
 #include <fmt/format.h>
@@ -12,17 +13,10 @@ namespace fs = std::filesystem;
 
 namespace
 {
-/// This process's folder for the files the tests write, removed at exit.
-struct ScratchFolder
-{
-  const fs::path path = fs::temp_directory_path() / ("heart-config-" + std::to_string(getpid()));
-  ScratchFolder() { fs::create_directories(path); }
-  ~ScratchFolder() { fs::remove_all(path); }
-};
-
+/// A file in this process's folder, removed at exit.
 fs::path write_file(const std::string& name, const std::string& text)
 {
-  static const ScratchFolder folder;
+  static const TemporaryFolder folder("heart-config-" + std::to_string(getpid()));
   const fs::path p = folder.path / name;
   std::ofstream(p) << text;
   return p;

@@ -7,6 +7,7 @@
 #include "imaging/nifti_writer.h"
 #include "io/errors.h"
 #include "synthesis/slice_rasteriser.h"
+#include "temporary_folder.h"
 
 #include <filesystem>
 #include <fstream>
@@ -125,19 +126,13 @@ TEST(SliceRasteriser, BloodOfAClosedSurfaceIsItsSection)
 
 namespace
 {
-/// A temporary folder removed at the end of the test.
-struct TemporaryFolder
+/// The running test's temporary folder, removed at its end.
+TemporaryFolder test_folder()
 {
-  std::filesystem::path path;
-  TemporaryFolder()
-      : path(std::filesystem::temp_directory_path()
-             / ("heart_dicom_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed())
-                + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name()))
-  {
-    std::filesystem::remove_all(path);
-  }
-  ~TemporaryFolder() { std::filesystem::remove_all(path); }
-};
+  const auto* unit = ::testing::UnitTest::GetInstance();
+  return TemporaryFolder("heart_dicom_" + std::to_string(unit->random_seed()) + "_"
+                         + unit->current_test_info()->name());
+}
 
 /// A slice through `centre` with the given in-plane directions, `phases`
 /// frames of integer intensities.
@@ -181,7 +176,7 @@ CineExamination oblique_examination(int phases)
 
 TEST(DicomWriter, TheReaderGetsBackTheGeometryTimesAndPixels)
 {
-  TemporaryFolder folder;
+  const TemporaryFolder folder = test_folder();
   const CineExamination written = oblique_examination(3);
   write_dicom(written, folder.path, "cine");
   const CineExamination read = read_cine_dicom(folder.path);
@@ -214,7 +209,7 @@ TEST(DicomWriter, TheReaderGetsBackTheGeometryTimesAndPixels)
 
 TEST(DicomReader, RefusesASliceNeitherAcrossNorAlongTheStack)
 {
-  TemporaryFolder folder;
+  const TemporaryFolder folder = test_folder();
   CineExamination exam = oblique_examination(3);
   const SliceGeometry& g = exam.short_axis[0].geometry;
   // Turned 45 degrees about its row from the stack.
@@ -236,7 +231,7 @@ TEST(DicomReader, RefusesASeriesOfOnePhaseOrOfAnotherNumberOfPhases)
 {
   for (int phases : {1, 2})
   {
-    TemporaryFolder folder;
+    const TemporaryFolder folder = test_folder();
     CineExamination exam = oblique_examination(3);
     exam.long_axis[0] = slice(exam.long_axis[0].geometry.point(12, 10), exam.long_axis[0].geometry.row,
                               exam.long_axis[0].geometry.column, phases, 5);
@@ -256,7 +251,7 @@ TEST(DicomReader, RefusesASeriesOfOnePhaseOrOfAnotherNumberOfPhases)
 
 TEST(NiftiWriter, TheReaderGetsBackTheGeometryTimesAndPixels)
 {
-  TemporaryFolder folder;
+  const TemporaryFolder folder = test_folder();
   const CineExamination written = oblique_examination(3);
   write_nifti(written, folder.path, "cine");
   const CineExamination read
@@ -293,8 +288,7 @@ TEST(NiftiWriter, TheReaderGetsBackTheGeometryTimesAndPixels)
 
 TEST(NiftiReader, RefusesAMissingFileAndAFileThatIsNotNifti)
 {
-  TemporaryFolder folder;
-  std::filesystem::create_directories(folder.path);
+  const TemporaryFolder folder = test_folder();
   EXPECT_THROW(read_cine_nifti({folder.path / "none.nii.gz"}), InputError);
   {
     std::ofstream(folder.path / "notes.nii") << "not an image\n";
