@@ -183,10 +183,9 @@ def patient_fit(work, dicom, contours):
     check(lv["points"] > 300 and lv["mean"] <= 1.5, f"LV endocardium {lv}")
     check(lv_epi["points"] > 300 and lv_epi["mean"] <= 2.5, f"LV epicardium {lv_epi}")
     # At the analyst's end-systole (the smallest LV contours: phase 9 to 10),
-    # the tracked surfaces: the LV epicardium within its 2.5 mm; the
-    # endocardium 1.8 mm today, its 1.5 not reached.
+    # the tracked surfaces: the LV within the same 1.5 and 2.5 mm.
     es = summary["distance_mm_es"]
-    check(es["phase"] in (9, 10) and es["lv_endocardium"]["mean"] < 2.0
+    check(es["phase"] in (9, 10) and es["lv_endocardium"]["mean"] <= 1.5
           and es["lv_epicardium"]["mean"] <= 2.5, f"end-systole: {es}")
     # The distances by slice: the slices of the analyst's contours of each
     # surface, whose points and points-weighted means make the whole's.

@@ -12,13 +12,14 @@ images fitted back by heart fit.
 - the round trip: heart fit reads the DICOM folder as a scanner's, writes
   overlays at end-diastole and at the true end-systole and the pools' label
   images, and the
-  fitted LV surfaces lie within half a pixel (mean) of the true ones; the
+  fitted surfaces, LV and RV, lie within half a pixel (mean) of the true
+  ones; the
   base, which the beat holds along its normal, tracked within a pixel of
   where it was at every phase; the NIfTI files give the same fit;
 - the unloading: the written mesh preloaded is the fitted heart, its wall
   volume kept, the preload's share of the LV the truth's;
 - breath-holds: slices displaced in their planes by known shifts, found
-  again by the fit (to 30 % of their size, after the heart's own
+  again by the fit (to half a pixel RMS, after the heart's own
   translation), its LV closer to the truth than without the correction;
 - the same images from two ranks;
 - a missing motion file, one without displacement frames or without its
@@ -158,15 +159,12 @@ def round_trip(work, img, truth):
           "pool label images")
     half_pixel = truth["images"]["pixel_mm"] / 2
     fitted, placed = fit["distance_mm"], fit["placement_distance_mm"]
-    for surface in ("lv_endocardium", "lv_epicardium"):
-        check(fitted[surface]["mean"] < half_pixel,
-              f"{surface}: {fitted[surface]['mean']:.2f} mm from the truth (half a pixel: {half_pixel})")
-    # The RV: the issue's half pixel is not reached (1 to 1.3 mm on this
-    # heart); these bounds keep what is.
-    for surface in ("rv_endocardium", "rv_epicardium"):
-        check(fitted[surface]["mean"] < min(placed[surface]["mean"], 2 * half_pixel),
-              f"{surface}: {fitted[surface]['mean']:.2f} mm from the truth, "
-              f"{placed[surface]['mean']:.2f} after the placement")
+    # Each surface nearer the truth than the placement left it, and within
+    # the issue's half pixel.
+    for surface in ("lv_endocardium", "lv_epicardium", "rv_endocardium", "rv_epicardium"):
+        check(fitted[surface]["mean"] < min(placed[surface]["mean"], half_pixel),
+              f"{surface}: {fitted[surface]['mean']:.2f} mm from the truth (half a pixel: "
+              f"{half_pixel}), {placed[surface]['mean']:.2f} after the placement")
     # The beat's base slides in its plane (boundary.base = "sliding" holds
     # its normal displacement at zero): the base tracked by block matching
     # stays within a pixel of where it was.
@@ -307,7 +305,7 @@ def breath_holds(work, sim):
         errors.append(sum((a - b) ** 2 for a, b in zip(expected, found[s["slice"]])))
         sizes.append(sum(a * a for a in expected))
     rms, size = math.sqrt(sum(errors) / len(errors)), math.sqrt(sum(sizes) / len(sizes))
-    # Found to half a pixel (0.64 mm of 3.8 today).
+    # Found to half a pixel (0.45 mm of 3.8 today).
     pixel = truth["images"]["pixel_mm"]
     check(rms < 0.5 * pixel, f"slice shifts of {size:.2f} mm RMS found to {rms:.2f} mm "
           f"(half a pixel: {pixel / 2} mm)")

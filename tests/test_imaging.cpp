@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <gtest/gtest.h>
 
 using namespace heart;
@@ -26,6 +27,23 @@ const std::filesystem::path contours = data / "guidepoints" / "default" / "patie
 #define REQUIRE_DATA()                                                                             \
   if (!std::filesystem::is_directory(dicom))                                                      \
   GTEST_SKIP() << "no cine examination at " << dicom << " (set HEART_TEST_DATA when configuring)"
+
+/// A slice of 48 x 16 pixels of 1 mm in the plane z = 0, one phase, whose
+/// intensity is `column(i)` in column i.
+CineSlice slice_of_columns(const std::function<float(int)>& column)
+{
+  CineSlice slice;
+  SliceGeometry& g = slice.geometry;
+  g.origin = {0, 0, 0}, g.row = {1, 0, 0}, g.column = {0, 1, 0}, g.normal = {0, 0, 1};
+  g.spacing = {1, 1}, g.size = {48, 16}, g.thickness = 1;
+  std::vector<float> frame(48 * 16);
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 48; ++i)
+      frame[i + 48 * j] = column(i);
+  slice.frames = {frame};
+  slice.trigger_ms = {0};
+  return slice;
+}
 
 /// Area (mm^2) of the contour through the points of a slice, ordered by
 /// angle about their centroid (a star-shaped closed contour).
@@ -123,17 +141,7 @@ TEST(SliceEdges, SteepestChangeIsTheBlurredStepItself)
   // A step from 80 to 300 between columns 20 and 21 (1 mm pixels), blurred
   // by a Gaussian of 1.5 mm: the level 278 is crossed at 20.5 + 1.5
   // Phi^-1((278 - 80) / 220) = 22.42 mm, the steepest change is the step.
-  CineSlice slice;
-  SliceGeometry& g = slice.geometry;
-  g.origin = {0, 0, 0}, g.row = {1, 0, 0}, g.column = {0, 1, 0}, g.normal = {0, 0, 1};
-  g.spacing = {1, 1}, g.size = {48, 16}, g.thickness = 1;
-  std::vector<float> frame(48 * 16);
-  for (int j = 0; j < 16; ++j)
-    for (int i = 0; i < 48; ++i)
-      frame[i + 48 * j] = i <= 20 ? 80 : 300;
-  slice.frames = {frame};
-  slice.trigger_ms = {0};
-  const SliceEdges edges(slice, 0, 1.5);
+  const SliceEdges edges(slice_of_columns([](int i) { return i <= 20 ? 80 : 300; }), 0, 1.5);
   const Vec3 x = {12, 8, 0}, along = {1, 0, 0};
   const auto crossing = edges.crossing(x, along, 15, 278, true);
   ASSERT_TRUE(crossing);
@@ -156,6 +164,45 @@ TEST(SliceEdges, SteepestChangeIsTheBlurredStepItself)
     bias += error / starts;
   }
   EXPECT_NEAR(bias, 0, 0.01);
+}
+
+TEST(SliceEdges, ThinWallsOuterEdgeIsItsOwnNotTheInnerOnesTail)
+{
+  // The RV free wall across a row (1 mm pixels): blood 300 up to column 20,
+  // wall 80 over columns 21-24 (4 mm), background 30 beyond, blurred by a
+  // Gaussian of 1.2 mm. From wall to background the blurred intensity falls
+  // fastest at 24.5 - 0.084 mm (the maximum near 24.5 of 220 phi((x -
+  // 20.5) / 1.2) + 50 phi((x - 24.5) / 1.2)), and halfway, 55, near 24.5.
+  // Within 2 mm of there, the drop from blood to wall, 4.4 times larger,
+  // falls faster still at 22.5 mm than the outer edge does at its peak.
+  const SliceEdges edges(slice_of_columns([](int i) { return i <= 20 ? 300 : i <= 24 ? 80 : 30; }),
+                         0, 1.2);
+  const Vec3 x = {23, 8, 0}, outwards = {1, 0, 0};
+  const auto crossing = edges.crossing(x, outwards, 8, 55, false);
+  ASSERT_TRUE(crossing);
+  EXPECT_NEAR(23 + *crossing, 24.5, 0.25);
+  EXPECT_NEAR(23 + edges.steepest(x, outwards, *crossing, 2, false), 24.5 - 0.084, 0.125);
+}
+
+TEST(GuidePoints, MoveWithTheSliceTheyWereDrawnOn)
+{
+  // Two parallel slices 10 mm apart, 6 mm thick; the first corrected by
+  // (1, -2, 0) in its plane, the second by (0, 3, 0). A point within 3 mm
+  // of a plane moves with that slice; one 5 mm from both stays.
+  SliceGeometry a{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1}, {64, 64}, 6};
+  SliceGeometry b = a;
+  b.origin = {0, 0, 10};
+  std::vector<SliceGeometry> corrected = {a, b};
+  corrected[0].origin = corrected[0].origin + Vec3{1, -2, 0};
+  corrected[1].origin = corrected[1].origin + Vec3{0, 3, 0};
+  GuidePoints points;
+  points.surface[0] = {{5, 5, 0.5}, {7, 1, 9}, {3, 3, 5}};
+  points.slice[0] = {1, 2, 1};
+  const GuidePoints moved = moved_with_slices(points, {a, b}, corrected);
+  const std::vector<Vec3> expected = {{6, 3, 0.5}, {7, 4, 9}, {3, 3, 5}};
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    EXPECT_LT(norm(moved.surface[0][i] - expected[i]), 1e-12) << "point " << i;
+  EXPECT_EQ(moved.slice[0], points.slice[0]);
 }
 
 TEST(PatchTracking, RecoversAKnownInPlaneMotion)

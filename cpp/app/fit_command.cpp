@@ -212,6 +212,16 @@ AffineMap refine_placement(const Config& config, const HeartModel& model,
   return r.map.after(placement.map);
 }
 
+/// The geometry of every slice, short axis then long axis.
+std::vector<SliceGeometry> slice_geometries(const CineExamination& exam)
+{
+  std::vector<SliceGeometry> g;
+  for (const auto* slices : {&exam.short_axis, &exam.long_axis})
+    for (const CineSlice& s : *slices)
+      g.push_back(s.geometry);
+  return g;
+}
+
 /// The distances from each surface's reference points to its triangles.
 nlohmann::json surface_distances(const GuidePoints& points,
                                  const std::array<std::vector<Triangle>, 4>& surfaces)
@@ -470,6 +480,14 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   if (placement_surfaces[0].empty())
     placement_surfaces = placed;
 
+  // The analyst's points are scored where the slices' breath-hold
+  // corrections move them, as the fitted heart is.
+  const std::vector<SliceGeometry> acquired = slice_geometries(exam);
+  const auto on_corrected_slices = [&](const std::optional<GuidePoints>& points)
+  {
+    return points ? std::optional(moved_with_slices(*points, acquired, slice_geometries(exam)))
+                  : std::nullopt;
+  };
   nlohmann::json deformable = {{"iterations", options.iterations}};
   nlohmann::json shifts = nlohmann::json::array();
   std::optional<DeformableFit> deform;
@@ -504,6 +522,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   const QualityStatistics after = mesh_quality(*model.mesh);
   const Volumes v = measure_volumes(model);
   const std::array<std::vector<Triangle>, 4> surfaces = all_surfaces();
+  const std::optional<GuidePoints> reference_fitted = on_corrected_slices(reference);
 
   nlohmann::json slices = nlohmann::json::array();
   for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
@@ -549,7 +568,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
                v.lv_cavity / ml, v.rv_cavity / ml, v.myocardium / ml, after.mean, after.min);
   if (reference)
   {
-    const nlohmann::json distances = surface_distances(*reference, surfaces),
+    const nlohmann::json distances = surface_distances(*reference_fitted, surfaces),
                          placement_distances = surface_distances(*reference, placement_surfaces),
                          affine_distances = surface_distances(*reference, placed);
     for (HeartSurface s : heart_surfaces)
@@ -638,8 +657,8 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
                                                                 [](const Volumes& a, const Volumes& b)
                                                                 { return a.lv_cavity < b.lv_cavity; })
                                                - volumes.begin());
-    const std::optional<GuidePoints> es_points
-        = analysts ? std::optional(read_guide_points(*reference_folder, es)) : std::nullopt;
+    const std::optional<GuidePoints> es_points = on_corrected_slices(
+        analysts ? std::optional(read_guide_points(*reference_folder, es)) : std::nullopt);
     summary["end_systole_phase"] = es;
     if (es_points)
     {
@@ -651,7 +670,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   }
   add_volumes(summary, t_ms, volumes);
   if (rank == 0)
-    write_overlays(exam, end_diastole, "ed", surfaces, reference, results);
+    write_overlays(exam, end_diastole, "ed", surfaces, reference_fitted, results);
   results.commit(summary, start);
 }
 } // namespace heart

@@ -45,29 +45,32 @@ AffineMap image_transform(const Config& config)
 
 /// The true surfaces' sections by every slice plane, as an analyst's
 /// contour points (the GPFile format `heart fit --reference` reads): the
-/// midpoints of the section segments.
-std::string contour_points(const HeartShape& heart, const CineExamination& exam, int frame)
+/// midpoints of the section segments, where the images show them. A slice
+/// whose heart lies `shift` from where its geometry puts it shows the section
+/// at its points + shift.
+std::string contour_points(const HeartShape& heart, const CineExamination& exam,
+                           const SlicePlan& plan, int frame)
 {
   constexpr std::array<const char*, 4> kinds
       = {"LV_ENDOCARDIAL", "LV_EPICARDIAL", "RV_FREEWALL", "RV_EPICARDIAL"};
   std::string text = "x\ty\tz\tcontour type\tframeID\tweight\ttime frame\n";
   int id = 0;
-  const auto add = [&](const CineSlice& slice, const char* axis)
+  const auto add = [&](const CineSlice& slice, const Vec3& shift, const char* axis)
   {
     ++id;
+    const SliceGeometry& g = slice.geometry;
     for (HeartSurface s : heart_surfaces)
-      for (const auto& [p, q] : plane_section(heart.surfaces[static_cast<int>(s)],
-                                              slice.geometry.origin, slice.geometry.normal))
+      for (const auto& [p, q] : plane_section(heart.surfaces[static_cast<int>(s)], g.origin, g.normal))
       {
-        const Vec3 m = 0.5 * (p + q);
+        const Vec3 m = 0.5 * (p + q) + shift;
         text += fmt::format("{:.5f}\t{:.5f}\t{:.5f}\t{}_{}\t{}\t1.0\t{}\n", m[0], m[1], m[2], axis,
                             kinds[static_cast<int>(s)], id, frame);
       }
   };
-  for (const CineSlice& slice : exam.short_axis)
-    add(slice, "SAX");
-  for (const CineSlice& slice : exam.long_axis)
-    add(slice, "LAX");
+  for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
+    add(exam.short_axis[k], plan.short_axis_shift[k], "SAX");
+  for (std::size_t k = 0; k < exam.long_axis.size(); ++k)
+    add(exam.long_axis[k], plan.long_axis_shift[k], "LAX");
   return text;
 }
 
@@ -144,7 +147,7 @@ void run_image(const Config& config, const std::filesystem::path& motion_file,
     std::filesystem::create_directories(reference);
     for (int f : {0, es})
       std::ofstream(reference / fmt::format("GPFile_{:03d}.txt", f))
-          << contour_points(shapes[f], mri.cine, f);
+          << contour_points(shapes[f], mri.cine, plan, f);
   }
   const SliceGeometry& g = plan.short_axis.front();
   nlohmann::json truth = {

@@ -32,6 +32,13 @@ DeformableFitOptions DeformableFitOptions::from_config(const Config& config)
 
 namespace
 {
+/// The least in-plane part of a surface's unit normal for its nodes to
+/// search a slice for edges: to pull them, and to find the slice's shift.
+constexpr double pulls_in_plane = 0.5, shifts_in_plane = 0.9;
+/// The fewest edges' worth along a slice's least determined direction for a
+/// shift of that slice (DeformableFit::slice_shifts).
+constexpr double fewest_edges = 10;
+
 std::shared_ptr<const fem::Constant<double>> constant(double value)
 {
   return std::make_shared<const fem::Constant<double>>(value);
@@ -147,7 +154,7 @@ void DeformableFit::displacement_since(std::span<const double> positions,
 }
 
 void DeformableFit::for_each_edge(const std::vector<SliceEdges>& edges,
-                                  const IntensityMixture& classes,
+                                  const IntensityMixture& classes, double least_in_plane,
                                   const EdgeVisitor& visit) const
 {
   const std::int32_t owned = _V->dofmap()->index_map->size_local();
@@ -175,7 +182,7 @@ void DeformableFit::for_each_edge(const std::vector<SliceEdges>& edges,
         // The search runs in the plane; a surface nearly parallel to the
         // plane has no edge across it there.
         const Vec3 in_plane = n - dot(n, g.normal) * g.normal;
-        if (norm(in_plane) < 0.5)
+        if (norm(in_plane) < least_in_plane)
           continue;
         const Vec3 direction = normalised(in_plane);
         std::optional<double> edge = e.crossing(x, direction, _options.search_mm, blood, true);
@@ -242,7 +249,7 @@ FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges,
   std::vector<Vec3> sum(nodes, Vec3{0, 0, 0}), lv_sum(sum);
   std::vector<int> count(nodes, 0), lv_count(count);
   double found[2] = {0, 0}; // nodes on an edge, sum of their distances (mm)
-  for_each_edge(edges, classes,
+  for_each_edge(edges, classes, pulls_in_plane,
                 [&](std::int32_t d, int surface, std::size_t, const Vec3& direction, double edge)
                 {
                   const Vec3 pull = (k * edge) * direction;
@@ -283,7 +290,10 @@ std::vector<std::optional<Vec3>> DeformableFit::slice_shifts(const CineExaminati
   // Per slice, the normal equations of the translation t in its plane that
   // best explains the edge offsets: sum d d^T t = sum edge d.
   std::vector<double> sums(12 * edges.size(), 0.0);
-  for_each_edge(edges, classes,
+  // Only where the surface crosses the slice nearly square: where it slopes
+  // through the slice's thickness (an apical cap, the base's rim), its edge
+  // moves with the slope's partial volume as much as with a shift.
+  for_each_edge(edges, classes, shifts_in_plane,
                 [&](std::int32_t, int, std::size_t k, const Vec3& direction, double edge)
                 {
                   double* m = &sums[12 * k];
@@ -314,8 +324,12 @@ std::vector<std::optional<Vec3>> DeformableFit::slice_shifts(const CineExaminati
     const double a = quadratic(g.row, g.row), b = quadratic(g.row, g.column),
                  c = quadratic(g.column, g.column);
     const double det = a * c - b * b, r = dot(rhs, g.row), s = dot(rhs, g.column);
-    // Edges in one direction only (or none) fix no shift.
-    if (a + c > 0 && det > 1e-3 * (a + c) * (a + c))
+    // A shift needs edges across both of the plane's directions: along its
+    // least determined one (the smaller eigenvalue of the 2 x 2 system, in
+    // edges' worth) at least `fewest_edges` (an apical cap's few edges let
+    // the shift wander by millimetres from round to round).
+    const double weakest = 0.5 * (a + c) - std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+    if (weakest >= fewest_edges)
       shifts.push_back(((c * r - b * s) / det) * g.row + ((a * s - b * r) / det) * g.column);
     else
       shifts.push_back(std::nullopt);

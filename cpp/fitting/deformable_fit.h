@@ -86,19 +86,21 @@ public:
   /// best brings its edges (least squares along the search directions) onto
   /// the surface nodes now on it, in the order of the short-axis then the
   /// long-axis slices. A slice whose images were taken in another
-  /// breath-hold is displaced by it; a slice without edges across two
-  /// directions has none (nullopt). Collective.
+  /// breath-hold is displaced by it. Only the edges where the surface
+  /// crosses the slice nearly square count; a slice without enough of them
+  /// across both its directions has none (nullopt). Collective.
   std::vector<std::optional<Vec3>> slice_shifts(const CineExamination& exam,
                                                 const IntensityMixture& classes, int phase) const;
 
 private:
   /// Calls visit(dof, surface, slice, direction, edge) for every node of a
-  /// surface (its tag) and slice within reach where an edge is found `edge`
-  /// mm along the in-plane `direction` from the node at reference + u.
+  /// surface (its tag) and slice within reach, whose unit normal's part in
+  /// the plane is at least `least_in_plane` long, where an edge is found
+  /// `edge` mm along the in-plane `direction` from the node at reference + u.
   using EdgeVisitor = std::function<void(std::int32_t dof, int surface, std::size_t slice,
                                          const Vec3& direction, double edge)>;
   void for_each_edge(const std::vector<SliceEdges>& edges, const IntensityMixture& classes,
-                     const EdgeVisitor& visit) const;
+                     double least_in_plane, const EdgeVisitor& visit) const;
   /// The image forces at the nodes reference + u; returns the iteration's
   /// figures.
   FitIteration image_forces(const std::vector<SliceEdges>& edges, const IntensityMixture& classes);

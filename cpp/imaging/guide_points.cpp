@@ -1,6 +1,7 @@
 #include "imaging/guide_points.h"
 #include "io/errors.h"
 
+#include <cmath>
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
@@ -46,6 +47,25 @@ GuidePoints read_guide_points(const std::filesystem::path& folder, int frame)
     }
   }
   return points;
+}
+
+GuidePoints moved_with_slices(const GuidePoints& points, const std::vector<SliceGeometry>& acquired,
+                              const std::vector<SliceGeometry>& corrected)
+{
+  GuidePoints moved = points;
+  for (std::vector<Vec3>& surface : moved.surface)
+    for (Vec3& x : surface)
+    {
+      std::optional<std::size_t> on;
+      double nearest = 0;
+      for (std::size_t k = 0; k < acquired.size(); ++k)
+        if (const double off = std::abs(acquired[k].pixel(x)[2]);
+            off < 0.5 * acquired[k].thickness and (!on or off < nearest))
+          on = k, nearest = off;
+      if (on)
+        x = x + (corrected[*on].origin - acquired[*on].origin);
+    }
+  return moved;
 }
 
 std::optional<int> end_systolic_frame(const std::filesystem::path& folder, int frames)

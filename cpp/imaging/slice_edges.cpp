@@ -62,27 +62,43 @@ double SliceEdges::steepest(const Vec3& x, const Vec3& direction, double around_
     if (before && after)
       offsets.push_back(offset), changes.push_back((rising ? 1 : -1) * (*after - *before));
   }
-  const auto best = std::ranges::max_element(changes);
-  if (best == changes.end() or *best <= 0)
+  if (offsets.empty())
     return around_mm;
-  // Along a pixel row the bilinear image changes at one rate across a
-  // pixel: the steepest change is then a run of equal steps, whose middle
-  // is the edge (its first would put every edge up to half a pixel back
-  // along the search). A single steepest step is refined by the parabola
-  // through it and its neighbours.
-  const std::size_t k = best - changes.begin();
-  const double level = *best * (1 - 1e-6);
-  std::size_t first = k, last = k;
-  while (first > 0 and changes[first - 1] >= level)
-    --first;
-  while (last + 1 < changes.size() and changes[last + 1] >= level)
-    ++last;
+  // The edge is the peak of the change that the crossing lies on, climbed
+  // from the crossing: not the window's largest change, which beside a thin
+  // wall is the tail of the wall's other, larger edge (the RV free wall's
+  // drop from blood to wall, 220, against its drop from wall to background,
+  // 50). Along a pixel row the bilinear image changes at one rate across a
+  // pixel, so that the climb goes by runs of equal quarter-pixel steps.
+  std::size_t k = std::ranges::min_element(offsets, {}, [&](double o) { return std::abs(o - around_mm); })
+                  - offsets.begin();
+  if (changes[k] <= 0)
+    return around_mm;
+  std::size_t first, last;
+  for (;;)
+  {
+    const double level = changes[k] * (1 - 1e-6);
+    first = k, last = k;
+    while (first > 0 and changes[first - 1] >= level and changes[first - 1] <= changes[k] / (1 - 1e-6))
+      --first;
+    while (last + 1 < changes.size() and changes[last + 1] >= level
+           and changes[last + 1] <= changes[k] / (1 - 1e-6))
+      ++last;
+    const double left = first > 0 ? changes[first - 1] : 0;
+    const double right = last + 1 < changes.size() ? changes[last + 1] : 0;
+    if (std::max(left, right) <= changes[k])
+      break;
+    k = left > right ? first - 1 : last + 1;
+  }
+  // The run's middle is the edge (its first would put every edge up to half
+  // a pixel back along the search); a single steepest step is refined by
+  // the parabola through it and its neighbours.
   if (last > first)
     return 0.5 * (offsets[first] + offsets[last]);
   if (k == 0 or k + 1 == changes.size())
     return offsets[k];
   const double below = changes[k - 1], above = changes[k + 1];
-  const double curvature = below - 2 * *best + above;
+  const double curvature = below - 2 * changes[k] + above;
   return curvature < 0 ? offsets[k] + 0.5 * step * (below - above) / curvature : offsets[k];
 }
 } // namespace heart

@@ -342,7 +342,7 @@ const std::vector<ConfigKey>& config_schema()
        0.0, {}, true},
       {"fit.slice_reach_mm", 3.0, "mm",
        "a surface node takes the edges of the slices within this distance of it", 0.0, {}, true},
-      {"fit.smoothing_mm", 1.0, "mm", "Gaussian smoothing of the images before the edge search",
+      {"fit.smoothing_mm", 0.5, "mm", "Gaussian smoothing of the images before the edge search",
        0.0, {}, true},
       {"fit.lv_spread_mm", 8.0, "mm",
        "a node of the LV endocardium that finds no edge of its own is pulled by the mean of "
