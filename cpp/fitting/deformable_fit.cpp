@@ -279,14 +279,20 @@ FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges,
   return {static_cast<int>(found[0]), found[0] > 0 ? found[1] / found[0] : 0.0};
 }
 
-std::vector<std::optional<Vec3>> DeformableFit::slice_shifts(const CineExamination& exam,
-                                                             const IntensityMixture& classes,
-                                                             int phase) const
+std::vector<SliceEdges> DeformableFit::slice_edges(const CineExamination& exam, int phase) const
 {
   std::vector<SliceEdges> edges;
   for (const auto* slices : {&exam.short_axis, &exam.long_axis})
     for (const CineSlice& s : *slices)
       edges.emplace_back(s, phase, _options.smoothing_mm);
+  return edges;
+}
+
+std::vector<std::optional<Vec3>> DeformableFit::slice_shifts(const CineExamination& exam,
+                                                             const IntensityMixture& classes,
+                                                             int phase) const
+{
+  const std::vector<SliceEdges> edges = slice_edges(exam, phase);
   // Per slice, the normal equations of the translation t in its plane that
   // best explains the edge offsets: sum d d^T t = sum edge d.
   std::vector<double> sums(12 * edges.size(), 0.0);
@@ -351,10 +357,7 @@ std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam,
                                              const IntensityMixture& classes, int phase,
                                              int iterations)
 {
-  std::vector<SliceEdges> edges;
-  for (const auto* slices : {&exam.short_axis, &exam.long_axis})
-    for (const CineSlice& s : *slices)
-      edges.emplace_back(s, phase, _options.smoothing_mm);
+  const std::vector<SliceEdges> edges = slice_edges(exam, phase);
 
   // The forms are integrated on the rest shape.
   auto x = _model.mesh->geometry().x();

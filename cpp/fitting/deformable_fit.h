@@ -93,6 +93,9 @@ public:
                                                 const IntensityMixture& classes, int phase) const;
 
 private:
+  /// The edges of every slice's image of `phase`, smoothed by
+  /// fit.smoothing_mm: the short-axis slices, then the long-axis ones.
+  std::vector<SliceEdges> slice_edges(const CineExamination& exam, int phase) const;
   /// Calls visit(dof, surface, slice, direction, edge) for every node of a
   /// surface (its tag) and slice within reach, whose unit normal's part in
   /// the plane is at least `least_in_plane` long, where an edge is found
