@@ -321,7 +321,7 @@ void write_overlays(const CineExamination& exam, int phase, const std::string& l
       OverlayCurve points{{}, {0, 255, 0}};
       for (const auto& surface : reference->surface)
         for (const Vec3& x : surface)
-          if (std::abs(g.pixel(x)[2]) < 0.5 * g.thickness)
+          if (g.holds(x))
           {
             const Vec3 a = 0.7 * g.spacing[0] * g.row, b = 0.7 * g.spacing[1] * g.column;
             points.segments.push_back({x - a, x + a});

@@ -60,7 +60,7 @@ GuidePoints moved_with_slices(const GuidePoints& points, const std::vector<Slice
       double nearest = 0;
       for (std::size_t k = 0; k < acquired.size(); ++k)
         if (const double off = std::abs(acquired[k].pixel(x)[2]);
-            off < 0.5 * acquired[k].thickness and (!on or off < nearest))
+            acquired[k].holds(x) and (!on or off < nearest))
           on = k, nearest = off;
       if (on)
         x = x + (corrected[*on].origin - acquired[*on].origin);

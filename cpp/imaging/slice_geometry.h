@@ -4,6 +4,8 @@
 // index (along a row), j the row index.
 #include "geometry/vec3.h"
 
+#include <cmath>
+
 namespace heart
 {
 struct SliceGeometry
@@ -26,5 +28,8 @@ struct SliceGeometry
     return {dot(d, row) / spacing[0], dot(d, column) / spacing[1], dot(d, normal)};
   }
   double pixel_area() const { return spacing[0] * spacing[1]; }
+  /// Whether x lies in the slab the slice images: within half its
+  /// thickness of its plane.
+  bool holds(const Vec3& x) const { return std::abs(pixel(x)[2]) < 0.5 * thickness; }
 };
 } // namespace heart
