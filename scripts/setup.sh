@@ -23,8 +23,11 @@ if ((${#missing[@]})); then
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
-# OpenBLAS (one thread per MPI rank) instead of the reference BLAS.
+# OpenBLAS (one thread per MPI rank) instead of the reference BLAS, with
+# the kernels for this CPU.
 export OPENBLAS_NUM_THREADS=1
+core=$(bash "$root/scripts/openblas_core.sh")
+[[ -z $core ]] || export OPENBLAS_CORETYPE=$core
 # mpirun as root (CI and these machines run as root).
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1

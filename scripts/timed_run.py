@@ -5,12 +5,19 @@ import os
 import re
 import subprocess
 
+# The OpenBLAS kernels for this CPU, as scripts/setup.sh chooses them.
+CORE = subprocess.run(["bash", os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                            "openblas_core.sh")],
+                      capture_output=True, text=True, check=True).stdout.strip()
+
 
 def timed_run(command, ranks):
     """Wall time (s) and peak resident memory of the largest process (MiB)."""
     if ranks > 1:
         command = ["mpirun", "--allow-run-as-root", "-np", str(ranks)] + command
     env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
+    if CORE:
+        env["OPENBLAS_CORETYPE"] = CORE
     timed = subprocess.run(["/usr/bin/time", "-v"] + command, env=env, check=True,
                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     rss_kb = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", timed.stderr).group(1))
@@ -23,7 +30,7 @@ def machine():
     """'N cores, M GiB'."""
     cpu = subprocess.run(["nproc"], capture_output=True, text=True).stdout.strip()
     memory = subprocess.run(["free", "-g"], capture_output=True, text=True).stdout.split()[7]
-    return f"{cpu} cores, {memory} GiB"
+    return f"{cpu} cores, {memory} GiB, OpenBLAS kernels {CORE or 'of its own choice'}"
 
 
 def write_table(output, lines):
