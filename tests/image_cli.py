@@ -181,6 +181,25 @@ def round_trip(work, img, truth):
     return fitted
 
 
+def incompressible_tracking(work, img, truth):
+    """The tracking by a nearly incompressible model (fit.track_poisson =
+    0.49) keeps the wall's volume as the beat's wall keeps it: at every
+    phase its change from end-diastole within 3 % of the truth's (2.5 % on
+    this heart, whose wall changes by 2.4 %; with the default Poisson's
+    ratio, 0.3, the tracked wall strays by 8.6 %)."""
+    out = f"{work}/fit_incompressible"
+    result = run("fit", *ROUND_TRIP, "--set", "fit.track_poisson=0.49", "--dicom", f"{img}/cine",
+                 "--out", out)
+    check(result.returncode == 0, f"the incompressible tracking failed: {result.stderr}")
+    if result.returncode:
+        return
+    wall = read_json(f"{out}/summary.json")["volumes_ml"]["myocardium"]
+    true_wall = truth["volumes_ml"]["myocardium"]
+    check(len(wall) == len(true_wall)
+          and max(abs(w / wall[0] - t / true_wall[0]) for w, t in zip(wall, true_wall)) < 0.03,
+          f"tracked wall volumes {wall} ml, truth {true_wall} ml")
+
+
 def nifti_fit(work, img):
     """The end-diastolic fit of the same images from their NIfTI files: its
     distances from the truth (None if it failed)."""
@@ -356,6 +375,7 @@ def main(work):
         def tags_breath_holds_and_nifti():
             tag_fading(work, sim)
             breath_holds(work, sim)
+            incompressible_tracking(work, img, truth)
             return nifti_fit(work, img)
 
         # Serial runs in two lanes, on the two cores the test holds; then

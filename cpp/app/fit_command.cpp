@@ -627,7 +627,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     std::optional<AnnulusTracking> annulus;
     if (config.real("fit.annulus_patch_mm") > 0)
       annulus.emplace(model, exam, AnnulusTrackingOptions::from_config(config));
-    deform->set_stiffness(options.track_stiffness_kpa);
+    deform->set_elasticity(options.track_stiffness_kpa, options.track_poisson);
     const TrackedMotion tracked = track_motion(
         *deform, model, exam, pools.mixture, options.track_iterations, timing.phase_ms,
         observed_surfaces(config), reference_nodes, motion, annulus ? &*annulus : nullptr,

@@ -24,7 +24,8 @@ DeformableFitOptions DeformableFitOptions::from_config(const Config& config)
           static_cast<int>(config.integer("fit.track_iterations")),
           static_cast<int>(config.integer("fit.iterations_per_stage")),
           config.real("fit.stiffness_kpa"),      config.real("fit.track_stiffness_kpa"),
-          config.real("fit.poisson"),            config.real("fit.edge_force_kpa_per_mm"),
+          config.real("fit.poisson"),            config.real("fit.track_poisson"),
+          config.real("fit.edge_force_kpa_per_mm"),
           config.real("fit.inertia_kpa_per_mm2"), config.real("fit.search_mm"),
           config.real("fit.slice_reach_mm"), config.real("fit.smoothing_mm"),
           config.real("fit.edge_window_mm"),     config.real("fit.lv_spread_mm")};
@@ -71,9 +72,10 @@ DeformableFit::DeformableFit(HeartModel& model, const DeformableFitOptions& opti
   _history = std::make_shared<fem::Function<double>>(_V);
   // SI: Pa, and Pa / m^2 for rho / dt^2.
   _stiffness = std::make_shared<fem::Constant<double>>(options.stiffness_kpa * units::kpa);
+  _poisson = std::make_shared<fem::Constant<double>>(options.poisson);
   const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> constants
       = {{"stiffness", _stiffness},
-         {"poisson", constant(options.poisson)},
+         {"poisson", _poisson},
          {"inertia", constant(options.inertia_kpa_per_mm2 * units::kpa / (units::mm * units::mm))}};
   const std::map<fem::IntegralType, const mesh::MeshTags<int>*> surfaces
       = {{fem::IntegralType::exterior_facet, model.boundary.get()}};
@@ -115,9 +117,10 @@ void DeformableFit::restart_from(std::span<const double> positions, double kpa)
   rereference();
 }
 
-void DeformableFit::set_stiffness(double kpa)
+void DeformableFit::set_elasticity(double kpa, double poisson)
 {
   _stiffness->value = {kpa * units::kpa};
+  _poisson->value = {poisson};
   rereference();
 }
 

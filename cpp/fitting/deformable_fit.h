@@ -22,7 +22,8 @@ struct DeformableFitOptions
   int iterations, track_iterations; ///< for the first phase, for each later one
   int iterations_per_stage;         ///< before the rest shape is reset to the current one
   double stiffness_kpa, track_stiffness_kpa; ///< for the first phase, for the later ones
-  double poisson, edge_force_kpa_per_mm, inertia_kpa_per_mm2;
+  double poisson, track_poisson;             ///< for the first phase, for the later ones
+  double edge_force_kpa_per_mm, inertia_kpa_per_mm2;
   double search_mm, slice_reach_mm, smoothing_mm, edge_window_mm;
   double lv_spread_mm; ///< the LV endocardium's pulls spread into its gaps (pull_spreading.h); 0: not
 
@@ -66,8 +67,11 @@ public:
   /// last ones).
   void set_point_targets(std::vector<PointTarget> targets) { _targets = std::move(targets); }
 
-  /// Young's modulus (kPa) of the model from now on, at rest where it is.
-  void set_stiffness(double kpa);
+  /// Young's modulus (kPa) and Poisson's ratio of the model from now on,
+  /// at rest where it is.
+  void set_elasticity(double kpa, double poisson);
+  /// Young's modulus (kPa) from now on, Poisson's ratio kept.
+  void set_stiffness(double kpa) { set_elasticity(kpa, _poisson->value[0]); }
   double stiffness_kpa() const;
 
   /// The mesh's nodes back at `positions` (earlier coordinates of the mesh
@@ -128,6 +132,7 @@ private:
   std::shared_ptr<dolfinx::fem::FunctionSpace> _V;
   std::shared_ptr<dolfinx::fem::Function<double>> _u, _force, _history;
   std::shared_ptr<dolfinx::fem::Constant<double>> _stiffness; ///< Pa, in the bilinear form
+  std::shared_ptr<dolfinx::fem::Constant<double>> _poisson;   ///< in the bilinear form
   std::array<std::shared_ptr<dolfinx::fem::Function<double>>, 3> _normals; ///< per surface tag
   std::array<std::shared_ptr<dolfinx::fem::Form<double>>, 3> _normal_forms;
   std::shared_ptr<dolfinx::fem::Form<double>> _a, _L;

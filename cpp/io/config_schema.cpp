@@ -334,6 +334,11 @@ const std::vector<ConfigKey>& config_schema()
        "quality, and the later ones follow the wall's thickening)",
        0.0, {}, true},
       {"fit.poisson", 0.3, "", "Poisson's ratio of the deformable model", 0.0, 0.49},
+      {"fit.track_poisson", 0.3, "",
+       "Poisson's ratio of the deformable model in the tracking; 0.49 (nearly "
+       "incompressible) keeps the tracked wall's volume over the cycle, as the myocardium "
+       "keeps it",
+       0.0, 0.49},
       {"fit.edge_force_kpa_per_mm", 0.03, "kPa/mm",
        "image force on the surfaces per mm between a surface node and its edge", 0.0, {}},
       {"fit.inertia_kpa_per_mm2", 0.05, "kPa/mm^2",
