@@ -27,7 +27,7 @@ def timed_run(command, ranks):
 
 
 def machine():
-    """'N cores, M GiB'."""
+    """'N cores, M GiB, OpenBLAS kernels K'."""
     cpu = subprocess.run(["nproc"], capture_output=True, text=True).stdout.strip()
     memory = subprocess.run(["free", "-g"], capture_output=True, text=True).stdout.split()[7]
     return f"{cpu} cores, {memory} GiB, OpenBLAS kernels {CORE or 'of its own choice'}"

@@ -372,7 +372,7 @@ def main(work):
         truth_checks(sim, img, truth)
 
 
-        def tags_breath_holds_and_nifti():
+        def tags_breath_holds_tracking_and_nifti():
             tag_fading(work, sim)
             breath_holds(work, sim)
             incompressible_tracking(work, img, truth)
@@ -381,7 +381,7 @@ def main(work):
         # Serial runs in two lanes, on the two cores the test holds; then
         # the runs on two ranks.
         from_dicom, from_nifti = in_parallel(lambda: round_trip(work, img, truth),
-                                             tags_breath_holds_and_nifti)
+                                             tags_breath_holds_tracking_and_nifti)
         if from_dicom and from_nifti:
             same_fit(from_dicom, from_nifti)
         affine_refinement(work, img)
