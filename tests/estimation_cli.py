@@ -7,6 +7,9 @@ group, every 10 ms.
 - the same estimate serially and on two ranks (to 1e-6);
 - killed with SIGKILL in the middle of an iteration, no estimate.json is left,
   and --resume reaches the uninterrupted answer (to 1e-10);
+- normal components (observation.components = "normal", what edges in
+  images measure): from every surface node, the groups recovered to 0.01 %;
+  of a point inside the wall, an error naming it and no estimate.json;
 - observations from end-diastole (as images measure them): each point's
   displacements differ from those from the reference by one vector at every
   time (the preload's, not zero), the LV volume changes from the volumes by
@@ -80,6 +83,29 @@ def from_end_diastole(work):
         check(abs(s - t) <= 1e-4 * t, f"from end-diastole, group {j + 1}: {s} kPa for {t}")
 
 
+def normal_components(work):
+    normal = ["--set", 'observation.components="normal"']
+    heart("observe", *CASE, "--set", "observation.surfaces=true", "--out", f"{work}/surfaces")
+    recovered = estimate(work, "normal_estimate", f"{work}/surfaces", *normal)
+    for j, (s, t) in enumerate(zip(recovered["sigma0_kpa"], TRUTH)):
+        check(abs(s - t) <= 1e-4 * t, f"normal components, group {j + 1}: {s} kPa for {t}")
+    # One value per observed row: the rows of the surface nodes' file.
+    rows = sum(len(series) for series in read_rows(f"{work}/surfaces").values())
+    check(recovered["observed_components"] == "normal" and recovered["observed_values"] == rows,
+          f"{recovered['observed_values']} {recovered['observed_components']} values of {rows} rows")
+    # A point halfway through the wall at the equator (the LV's endocardium
+    # and epicardium have semi-axes of 25 and 35 mm there).
+    with open(f"{work}/mid_wall.csv", "w") as f:
+        f.write("t_ms,x_mm,y_mm,z_mm,ux_mm,uy_mm,uz_mm\n10,30,0,0,0.1,0,0\n")
+    off = subprocess.run([HEART, "estimate", *CASE, *normal, "--observations",
+                          f"{work}/mid_wall.csv", "--out", f"{work}/normal_off"],
+                         capture_output=True, text=True)
+    check(off.returncode != 0 and "(30.000, 0.000, 0.000) mm is" in off.stderr
+          and "from the heart's surface" in off.stderr
+          and not os.path.exists(f"{work}/normal_off/estimate.json"),
+          f"normal components of a point inside the wall: exit {off.returncode}, {off.stderr!r}")
+
+
 def noiseless(work):
     """The estimate from the clean observations (the others' reference)."""
     clean = estimate(work, "clean_estimate", f"{work}/clean")
@@ -148,6 +174,7 @@ def main(work):
     def noisy_then_from_end_diastole():
         noisy(work)
         from_end_diastole(work)
+        normal_components(work)
 
     clean, _ = in_parallel(noiseless_then_killed, noisy_then_from_end_diastole)
     on_two_ranks(work, clean)

@@ -251,7 +251,8 @@ def patient_fit(work, dicom, contours):
           f"base descent {rms:.2f} mm RMS from the analyst's mitral points' at {len(misses)} phases")
     with open(f"{out}/patient.toml") as f:
         patient = f.read()
-    for line in (f"dt_ms = {dt!r}", 'origin = "end-diastole"', 'base = "robin"'):
+    for line in (f"dt_ms = {dt!r}", 'origin = "end-diastole"', 'components = "normal"',
+                 'base = "robin"'):
         check(f"\n{line}\n" in patient, f"patient.toml lacks {line!r}")
 
     # The same fit on two ranks, observing the LV only: the same figures, and

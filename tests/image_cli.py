@@ -18,6 +18,11 @@ images fitted back by heart fit.
   where it was at every phase; the NIfTI files give the same fit;
 - the unloading: the written mesh preloaded is the fitted heart, its wall
   volume kept, the preload's share of the LV the truth's;
+- the estimation from the tracking: one sigma_0 for the LV, estimated from
+  the normal components of the tracked displacements (patient.toml's
+  observation.components), at least twice as near the truth's 120 kPa as
+  from the whole displacements (on this heart 19 % low against 42 %; on the
+  default heart 3.6 % against 27 %, README);
 - breath-holds: slices displaced in their planes by known shifts, found
   again by the fit (to half a pixel RMS, after the heart's own
   translation), its LV closer to the truth than without the correction;
@@ -179,6 +184,27 @@ def round_trip(work, img, truth):
     ef = fit["ef_percent"]["lv"]
     check(abs(ef - truth["lv"]["ef_percent"]) < 2, f"LV EF {ef:.1f} %, truth {truth['lv']['ef_percent']:.1f}")
     return fitted
+
+
+def estimation_from_tracking(work):
+    """One sigma_0 for the LV from the round trip's tracked displacements:
+    their normal components, and the whole vectors."""
+    out, errors = f"{work}/fit", {}
+    for components in ("normal", "vector"):
+        result = run("estimate", "--config", f"{out}/patient.toml", "--mesh", f"{out}/mesh.xdmf",
+                     "--observations", f"{out}/observations.csv",
+                     "--set", f'observation.components="{components}"',
+                     "--set", "estimation.groups=[[" + ", ".join(map(str, range(1, 18))) + "]]",
+                     "--set", "estimation.tolerance=1e-3", "--out", f"{work}/estimate_{components}")
+        check(result.returncode == 0, f"the estimation from the {components} components failed: "
+                                      f"{result.stderr}")
+        if result.returncode:
+            return
+        sigma0 = read_json(f"{work}/estimate_{components}/estimate.json")["sigma0_kpa"][0]
+        errors[components] = abs(sigma0 / 120 - 1)
+    check(errors["normal"] < 0.5 * errors["vector"],
+          f"sigma_0 {100 * errors['normal']:.1f} % from the truth by the normal components, "
+          f"{100 * errors['vector']:.1f} % by the whole displacements")
 
 
 def incompressible_tracking(work, img, truth):
@@ -380,7 +406,13 @@ def main(work):
 
         # Serial runs in two lanes, on the two cores the test holds; then
         # the runs on two ranks.
-        from_dicom, from_nifti = in_parallel(lambda: round_trip(work, img, truth),
+        def round_trip_and_estimation():
+            fitted = round_trip(work, img, truth)
+            if fitted:
+                estimation_from_tracking(work)
+            return fitted
+
+        from_dicom, from_nifti = in_parallel(round_trip_and_estimation,
                                              tags_breath_holds_tracking_and_nifti)
         if from_dicom and from_nifti:
             same_fit(from_dicom, from_nifti)

@@ -7,6 +7,7 @@
 #include "geometry/heart_model.h"
 #include "geometry/material_points.h"
 #include "geometry/mesh_quality.h"
+#include "geometry/surface_normals.h"
 #include "geometry/surface_triangles.h"
 
 #include <basix/quadrature.h>
@@ -192,6 +193,52 @@ TEST(DefaultLv, VolumesWithinTwoPercentOfTheTruncatedEllipsoids)
   EXPECT_NEAR(v.lv_cavity / (g.lv_cavity_volume() * 1e-9), 1, 0.02);
   EXPECT_NEAR(v.myocardium / (g.lv_wall_volume() * 1e-9), 1, 0.02);
   EXPECT_GE(mesh_quality(*m.mesh).min, 0.2); // no sliver
+}
+
+// The outward normal of the wall at its surface nodes against the
+// ellipsoids' (into the cavity on the endocardium): the interpolated
+// area-weighted normals approach them as the mesh is refined. A point off
+// the surface is refused.
+TEST(DefaultLv, SurfaceNormalsApproachTheEllipsoidsNormals)
+{
+  const GenericAnatomy g = anatomy({"geometry.kind=lv"});
+  const auto ellipsoid_normal = [](const Ellipsoid& e, const Vec3& p, double sign)
+  {
+    Vec3 n;
+    for (int i = 0; i < 3; ++i)
+      n[i] = sign * (p[i] - e.centre[i]) / (e.semi_axes[i] * e.semi_axes[i]);
+    return normalised(n);
+  };
+  std::vector<double> mean_degrees;
+  for (double size_mm : {8.0, 4.0})
+  {
+    const HeartModel m = model(g, size_mm);
+    const auto x = m.mesh->geometry().x();
+    double sum = 0, count = 0;
+    for (const auto& [surface, e, sign] : {std::tuple{HeartSurface::lv_endocardium, &g.lv_endo, -1.0},
+                                           std::tuple{HeartSurface::lv_epicardium, &g.lv_epi, 1.0}})
+    {
+      std::vector<Vec3> points;
+      for (std::int32_t n : surface_nodes(m, surface))
+        points.push_back({x[3 * n] * 1e3, x[3 * n + 1] * 1e3, x[3 * n + 2] * 1e3});
+      const std::vector<Vec3> normals = surface_normals(m, points, 1e-9);
+      for (std::size_t i = 0; i < points.size(); ++i)
+      {
+        const double cosine = std::min(1.0, dot(normals[i], ellipsoid_normal(*e, points[i], sign)));
+        sum += std::acos(cosine) * 180 / M_PI, ++count;
+      }
+    }
+    mean_degrees.push_back(sum_over_ranks(sum) / sum_over_ranks(count));
+    if (size_mm == 8.0)
+    {
+      // Half the wall's thickness inside it: off the surface.
+      const Vec3 inside = {0.5 * (g.lv_endo.semi_axes[0] + g.lv_epi.semi_axes[0]), 0, 0};
+      EXPECT_THROW(surface_normals(m, {inside}, 0.01), InputError);
+    }
+  }
+  // First order at least: half the size, half the error (or less).
+  EXPECT_LT(mean_degrees[0], 1.0);
+  EXPECT_LT(mean_degrees[1], 0.6 * mean_degrees[0]) << mean_degrees[0] << " then " << mean_degrees[1];
 }
 
 TEST(DefaultBiventricle, QualitySegmentsSurfacesAndVolumes)

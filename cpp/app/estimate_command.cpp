@@ -85,7 +85,7 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
   const SegmentParameters& parameters = beat.parameters();
   std::vector<double> theta0 = parameters.initial(config);
   const json truth = group_truth(observations_file ? *observations_file : *volumes_file, parameters);
-  const std::vector<double> y = observations.values();
+  const std::vector<double>& y = beat.measured();
   if (y.size() <= parameters.size())
     throw InputError(fmt::format("{} observed values cannot determine {} parameters", y.size(),
                                  parameters.size()));
@@ -202,7 +202,8 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
                    {"reason", result.reason},
                    {"iterations", history},
                    {"forward_beats", forward_beats},
-                   {"observed_values", y.size()}};
+                   {"observed_values", y.size()},
+                   {"observed_components", config.string("observation.components")}};
   const BeatTimings& split = beat.beat().timings();
   estimate["time_split_s"] = {{"assembly", split.assembly},
                               {"linear_solve", split.linear_solve},

@@ -381,9 +381,9 @@ std::vector<double> write_reference_mesh(HeartModel& model, const Config& patien
 /// The configuration of a beat and an estimation on the fitted heart: the
 /// fit's own, with the cine's cycle as the beat's time grid (observations at
 /// every phase), the Robin base (the fitted base is not normal to z) held in
-/// its plane, displacements observed from end-diastole as the tracking
-/// measures them and, unless groups are configured, one sigma_0 per AHA
-/// segment.
+/// its plane, displacements observed from end-diastole and along the
+/// surface's normal, as the tracking measures them, and, unless groups are
+/// configured, one sigma_0 per AHA segment.
 Config patient_config(Config config, const CineTiming& timing)
 {
   // The cavity pressures' resultant on the fitted base's openings has a part
@@ -398,6 +398,7 @@ Config patient_config(Config config, const CineTiming& timing)
   config.set_text("time.beats", "1");
   config.set_text("observation.every_ms", fmt::format("{}", timing.frame_ms));
   config.set_text("observation.origin", "\"end-diastole\"");
+  config.set_text("observation.components", "\"normal\"");
   config.set_text("boundary.base", "\"robin\"");
   config.set_text("mechanics.formulation",
                   fmt::format("\"{}\"", config.string("fit.formulation")));

@@ -64,7 +64,11 @@ void run_observe(const Config& config, const std::optional<std::filesystem::path
   if (volumes)
     for (double t : times)
       o.volumes.push_back({t, 0, rv_facets > 0 ? 0.0 : NAN});
-  ObservedBeat observed(model, config, o);
+  // The truth's displacements are whole vectors; observation.components is
+  // what heart estimate compares of them.
+  Config truth_config = config;
+  truth_config.set_text("observation.components", "\"vector\"");
+  ObservedBeat observed(model, truth_config, o);
   spdlog::info("truth beat: {} points at {} times{}", points.size(), times.size(),
                volumes ? ", and the cavity volumes" : "");
   const std::vector<double> clean = observed.predict({}, false).values;

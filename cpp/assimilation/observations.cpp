@@ -52,18 +52,4 @@ std::string Observations::volume_csv() const
                : fmt::format("{},{:.17g}\n", v.t_ms, v.lv_ml));
   return out.str();
 }
-
-std::vector<double> Observations::values() const
-{
-  std::vector<double> y;
-  for (const Displacement& d : displacements)
-    y.insert(y.end(), d.u_mm.begin(), d.u_mm.end());
-  for (const Volumes& v : volumes)
-  {
-    y.push_back(v.lv_ml);
-    if (std::isfinite(v.rv_ml))
-      y.push_back(v.rv_ml);
-  }
-  return y;
-}
 } // namespace heart

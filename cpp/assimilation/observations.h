@@ -32,9 +32,5 @@ struct Observations
                            const std::optional<std::filesystem::path>& volumes);
   std::string displacement_csv() const;
   std::string volume_csv() const;
-
-  /// The measured values in the order of ObservedBeat's predictions:
-  /// displacements (mm, 3 per row), then volumes (ml, LV then RV per row).
-  std::vector<double> values() const;
 };
 } // namespace heart

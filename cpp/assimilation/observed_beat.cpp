@@ -1,4 +1,5 @@
 #include "assimilation/observed_beat.h"
+#include "geometry/surface_normals.h"
 #include "io/units.h"
 
 #include <cmath>
@@ -47,7 +48,30 @@ ObservedBeat::ObservedBeat(const HeartModel& model, const Config& config,
     _displacement_rows[step_at(d.t_ms, dt_ms, _steps, "--observations")].push_back(r);
   }
   _points = std::make_unique<PointObservation>(model, _beat.problem().space(), points);
-  _values = 3 * observations.displacements.size();
+  if (config.string("observation.components") == "normal")
+  {
+    std::vector<Vec3> points_mm;
+    for (const auto& x : points)
+      points_mm.push_back({x[0] / mm, x[1] / mm, x[2] / mm});
+    // The observed points of a fit are its surface nodes, written to 17 digits.
+    try
+    {
+      _normals = surface_normals(model, points_mm, 1e-3);
+    }
+    catch (const InputError& e)
+    {
+      throw InputError(fmt::format("--observations with observation.components = \"normal\": {}",
+                                   e.what()));
+    }
+  }
+  for (std::size_t r = 0; r < observations.displacements.size(); ++r)
+  {
+    const auto& u = observations.displacements[r].u_mm;
+    if (_normals.empty())
+      _measured.insert(_measured.end(), u.begin(), u.end());
+    else
+      _measured.push_back(dot(_normals[_point_of_row[r]], u));
+  }
   for (std::size_t r = 0; r < observations.volumes.size(); ++r)
   {
     const auto& v = observations.volumes[r];
@@ -55,9 +79,11 @@ ObservedBeat::ObservedBeat(const HeartModel& model, const Config& config,
     if (rv and !_beat.has_cavity(1))
       throw InputError("--volumes: the file observes an RV volume, but the heart has no RV");
     _volume_rows[step_at(v.t_ms, dt_ms, _steps, "--volumes")].push_back(r);
-    _volume_offset.push_back(_values);
+    _volume_offset.push_back(_measured.size());
     _rv_observed.push_back(rv);
-    _values += rv ? 2 : 1;
+    _measured.push_back(v.lv_ml);
+    if (rv)
+      _measured.push_back(v.rv_ml);
   }
   _preloaded = _beat.preload(config);
   // From end-diastole: the preloaded displacements and volumes, subtracted
@@ -110,8 +136,9 @@ ObservedBeat::Prediction ObservedBeat::predict(const std::vector<double>& theta,
     _beat.set_contractility(sigma0, k0);
   }
   const std::size_t n_parameters = with_tangents ? parameters().size() : 0;
-  Prediction p{std::vector<double>(_values, 0.0),
-               std::vector<std::vector<double>>(n_parameters, std::vector<double>(_values, 0.0))};
+  const std::size_t values = _measured.size();
+  Prediction p{std::vector<double>(values, 0.0),
+               std::vector<std::vector<double>>(n_parameters, std::vector<double>(values, 0.0))};
   BeatState s = _preloaded;
   std::vector<BeatState> ds(n_parameters, zero_tangent(s));
   for (int n = 1; n <= _steps; ++n)
@@ -127,11 +154,16 @@ ObservedBeat::Prediction ObservedBeat::predict(const std::vector<double>& theta,
       {
         const std::vector<double> u = (*_points)(state.u);
         for (std::size_t r : rows->second)
+        {
+          const std::size_t point = _point_of_row[r];
+          Vec3 d;
           for (int c = 0; c < 3; ++c)
-          {
-            const std::size_t i = 3 * _point_of_row[r] + c;
-            out[3 * r + c] = (u[i] - (from_origin ? _origin[i] : 0.0)) / mm;
-          }
+            d[c] = (u[3 * point + c] - (from_origin ? _origin[3 * point + c] : 0.0)) / mm;
+          if (_normals.empty())
+            std::copy(d.begin(), d.end(), out.begin() + 3 * r);
+          else
+            out[r] = dot(_normals[point], d);
+        }
       }
       if (auto rows = _volume_rows.find(n); rows != _volume_rows.end())
         for (std::size_t r : rows->second)

@@ -7,6 +7,7 @@
 #include "assimilation/observations.h"
 #include "assimilation/point_observation.h"
 #include "assimilation/segment_parameters.h"
+#include "geometry/vec3.h"
 #include "mechanics/heart_beat.h"
 
 #include <functional>
@@ -18,15 +19,21 @@ namespace heart
 class ObservedBeat
 {
 public:
-  /// What `observations` measure (where and when) is what is predicted. An
-  /// InputError if an observation time is not a time step of the beat, a
-  /// point lies outside the heart, or the RV is observed without an RV.
-  /// Without estimation.groups there are no parameters (a truth beat).
+  /// What `observations` measure (where and when) is what is predicted: of
+  /// each displacement, its three components or, with
+  /// observation.components = "normal", its component along the surface's
+  /// outward normal at the point. An InputError if an observation time is
+  /// not a time step of the beat, a point lies outside the heart (or off
+  /// its surface, for normal components), or the RV is observed without an
+  /// RV. Without estimation.groups there are no parameters (a truth beat).
   ObservedBeat(const HeartModel& model, const Config& config, const Observations& observations);
+
+  /// The observed values, in the order of the predictions' values.
+  const std::vector<double>& measured() const { return _measured; }
 
   struct Prediction
   {
-    std::vector<double> values; ///< in the order of Observations::values()
+    std::vector<double> values; ///< in the order of measured()
     /// d values / d theta_j (per kPa), one vector per parameter, with tangents
     std::vector<std::vector<double>> derivatives;
   };
@@ -57,11 +64,14 @@ private:
   std::map<int, std::vector<std::size_t>> _displacement_rows, _volume_rows;
   std::vector<std::size_t> _point_of_row;
   std::unique_ptr<PointObservation> _points;
+  /// Per point, the unit normal its displacement is observed along; empty
+  /// when all three components are.
+  std::vector<Vec3> _normals;
+  std::vector<double> _measured; ///< mm and ml, as observed
   /// What the displacements are measured from, at each point (3 per point),
   /// and the cavity volumes (LV, RV).
   std::vector<double> _origin;
   std::array<double, 2> _volume_origin = {0, 0};
-  std::size_t _values;
   std::vector<std::size_t> _volume_offset; ///< of each volume row in the values
   std::vector<bool> _rv_observed;
 };

@@ -77,10 +77,7 @@ std::vector<std::int32_t> septum_facets(const HeartModel& model)
   return facets;
 }
 
-namespace
-{
-/// The facets in mm, every rank's on every rank.
-std::vector<Triangle> triangles(const mesh::Mesh& mesh, const std::vector<std::int32_t>& facets)
+std::vector<Triangle> facet_triangles(const mesh::Mesh& mesh, const std::vector<std::int32_t>& facets)
 {
   const auto nodes = mesh::entities_to_geometry(mesh, 2, facets, false);
   const auto x = mesh.geometry().x();
@@ -96,11 +93,10 @@ std::vector<Triangle> triangles(const mesh::Mesh& mesh, const std::vector<std::i
       gathered[t][v] = {all[9 * t + 3 * v], all[9 * t + 3 * v + 1], all[9 * t + 3 * v + 2]};
   return gathered;
 }
-} // namespace
 
 std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface surface)
 {
-  return triangles(*model.mesh, surface_facets(model, surface));
+  return facet_triangles(*model.mesh, surface_facets(model, surface));
 }
 
 std::vector<Triangle> scored_triangles(const HeartModel& model, HeartSurface surface)
@@ -108,13 +104,10 @@ std::vector<Triangle> scored_triangles(const HeartModel& model, HeartSurface sur
   std::vector<std::int32_t> facets = surface_facets(model, surface);
   if (surface == HeartSurface::lv_epicardium)
     std::ranges::copy(septum_facets(model), std::back_inserter(facets));
-  return triangles(*model.mesh, facets);
+  return facet_triangles(*model.mesh, facets);
 }
 
-namespace
-{
-/// The point of triangle abc nearest to p (Ericson, Real-Time Collision
-/// Detection, 5.1.5): by the Voronoi region of p.
+// Ericson, Real-Time Collision Detection, 5.1.5: by the Voronoi region of p.
 Vec3 closest_point(const Vec3& p, const Triangle& t)
 {
   const Vec3 &a = t[0], &b = t[1], &c = t[2];
@@ -142,7 +135,6 @@ Vec3 closest_point(const Vec3& p, const Triangle& t)
   const double denominator = 1 / (va + vb + vc);
   return a + (vb * denominator) * ab + (vc * denominator) * ac;
 }
-} // namespace
 
 double distance_to_surface(const Vec3& x, const std::vector<Triangle>& triangles)
 {

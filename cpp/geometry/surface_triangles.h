@@ -24,6 +24,10 @@ std::vector<std::int32_t> base_nodes(const HeartModel& model);
 /// LV wall): the LV wall's outer boundary there.
 std::vector<std::int32_t> septum_facets(const HeartModel& model);
 
+/// The facets in mm, every rank's on every rank, in rank order. Collective.
+std::vector<Triangle> facet_triangles(const dolfinx::mesh::Mesh& mesh,
+                                      const std::vector<std::int32_t>& facets);
+
 /// The facets of `surface` in mm. Collective.
 std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface surface);
 
@@ -33,6 +37,9 @@ std::vector<Triangle> surface_triangles(const HeartModel& model, HeartSurface su
 /// septum is the RV endocardium (the shared examination's 4-chamber view
 /// draws it there, and its short-axis contours near the base). Collective.
 std::vector<Triangle> scored_triangles(const HeartModel& model, HeartSurface surface);
+
+/// The point of the triangle nearest to p.
+Vec3 closest_point(const Vec3& p, const Triangle& t);
 
 /// The distance (mm) from x to the nearest of the triangles.
 double distance_to_surface(const Vec3& x, const std::vector<Triangle>& triangles);

@@ -256,6 +256,12 @@ const std::vector<ConfigKey>& config_schema()
        "(displacements and volume changes from the state the beat starts from, after the "
        "preload: what images measure, as `heart fit` writes them)",
        {}, {}, false, {"reference", "end-diastole"}},
+      {"observation.components", std::string("vector"), "",
+       "what heart estimate compares of each observed displacement: 'vector' (its three "
+       "components) or 'normal' (its component along the outward normal of the heart's surface "
+       "at the point, which must lie on the surface: what edges in images measure, as "
+       "`heart fit` tracks them)",
+       {}, {}, false, {"vector", "normal"}},
       {"estimation.groups", std::vector<std::vector<double>>{}, "",
        "one estimated sigma_0 per group: a list of lists of segment labels (AHA 1-17, 18 "
        "the RV free wall), e.g. [[1, 2, 3], [7]]; segments in no group keep their "
