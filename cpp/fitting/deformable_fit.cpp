@@ -1,6 +1,7 @@
 #include "fitting/deformable_fit.h"
 #include "fitting/pull_spreading.h"
 #include "geometry/boundary_tags.h"
+#include "geometry/surface_normals.h"
 #include "imaging/slice_edges.h"
 #include "io/errors.h"
 #include "io/units.h"
@@ -77,22 +78,11 @@ DeformableFit::DeformableFit(HeartModel& model, const DeformableFitOptions& opti
       = {{"stiffness", _stiffness},
          {"poisson", _poisson},
          {"inertia", constant(options.inertia_kpa_per_mm2 * units::kpa / (units::mm * units::mm))}};
-  const std::map<fem::IntegralType, const mesh::MeshTags<int>*> surfaces
-      = {{fem::IntegralType::exterior_facet, model.boundary.get()}};
   _a = std::make_shared<fem::Form<double>>(
       fem::create_form<double>(*form_deformable_model_a, {_V, _V}, {}, constants, {}));
   _L = std::make_shared<fem::Form<double>>(fem::create_form<double>(
       *form_deformable_model_L, {_V}, {{"force", _force}, {"history", _history}}, constants, {}));
 
-  const ufcx_form* normal_forms[3] = {form_deformable_model_normal_1, form_deformable_model_normal_2,
-                                      form_deformable_model_normal_3};
-  for (int t = 0; t < 3; ++t)
-  {
-    _normal_forms[t] = std::make_shared<fem::Form<double>>(fem::create_form<double>(
-        *normal_forms[t], {_V}, std::map<std::string, std::shared_ptr<const fem::Function<double>>>{},
-        std::map<std::string, std::shared_ptr<const fem::Constant<double>>>{}, surfaces));
-    _normals[t] = std::make_shared<fem::Function<double>>(_V);
-  }
   _A = std::make_unique<la::petsc::Matrix>(fem::petsc::create_matrix(*_a), false);
   _solver = std::make_unique<la::petsc::KrylovSolver>(mesh->comm());
   _solver->set_options_prefix("fit_");
@@ -103,9 +93,7 @@ DeformableFit::DeformableFit(HeartModel& model, const DeformableFitOptions& opti
 
   _origin_volumes = signed_volumes(*mesh, mesh->geometry().x());
   _node_of_dof = p1_dof_nodes(*_V);
-  _dof_of_node.assign(mesh->geometry().x().size() / 3, -1);
-  for (std::size_t d = 0; d < _node_of_dof.size(); ++d)
-    _dof_of_node[_node_of_dof[d]] = static_cast<std::int32_t>(d);
+  _dof_of_node = p1_node_dofs(*_V);
   rereference();
 }
 
@@ -131,14 +119,7 @@ void DeformableFit::rereference()
   const auto x = _model.mesh->geometry().x();
   _reference.assign(x.begin(), x.end());
   std::fill(_u->x()->mutable_array().begin(), _u->x()->mutable_array().end(), 0.0);
-  for (int t = 0; t < 3; ++t)
-  {
-    la::Vector<double>& n = *_normals[t]->x();
-    std::fill(n.mutable_array().begin(), n.mutable_array().end(), 0.0);
-    fem::assemble_vector(n.mutable_array(), *_normal_forms[t]);
-    n.scatter_rev(std::plus<double>());
-    n.scatter_fwd();
-  }
+  _normals = nodal_area_normals(_model, _V);
   MatZeroEntries(_A->mat());
   fem::assemble_matrix(la::petsc::Matrix::set_block_fn(_A->mat(), ADD_VALUES), *_a, {});
   MatAssemblyBegin(_A->mat(), MAT_FINAL_ASSEMBLY);
@@ -171,7 +152,7 @@ void DeformableFit::for_each_edge(const std::vector<SliceEdges>& edges,
     const Vec3 x = node_mm(d);
     for (int t = 0; t < 3; ++t)
     {
-      const auto n_values = _normals[t]->x()->array();
+      const auto n_values = _normals[t].array();
       const Vec3 area_normal = {n_values[3 * d], n_values[3 * d + 1], n_values[3 * d + 2]};
       if (norm(area_normal) == 0)
         continue;
@@ -218,7 +199,7 @@ std::vector<std::optional<Vec3>> DeformableFit::spread_into_gaps(const std::vect
                                                                  const std::vector<int>& pulls) const
 {
   const std::int32_t owned = _V->dofmap()->index_map->size_local();
-  const auto n = _normals[tags::lv_endocardium - 1]->x()->array();
+  const auto n = _normals[tags::lv_endocardium - 1].array();
   std::vector<SurfacePull> found;
   std::vector<SurfacePoint> gaps;
   std::vector<std::int32_t> gap_dofs;

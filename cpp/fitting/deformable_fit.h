@@ -10,6 +10,7 @@
 #include "imaging/slice_edges.h"
 #include "io/config.h"
 #include <dolfinx/fem/Form.h>
+#include <dolfinx/la/Vector.h>
 #include <dolfinx/la/petsc.h>
 #include <functional>
 #include <optional>
@@ -133,8 +134,7 @@ private:
   std::shared_ptr<dolfinx::fem::Function<double>> _u, _force, _history;
   std::shared_ptr<dolfinx::fem::Constant<double>> _stiffness; ///< Pa, in the bilinear form
   std::shared_ptr<dolfinx::fem::Constant<double>> _poisson;   ///< in the bilinear form
-  std::array<std::shared_ptr<dolfinx::fem::Function<double>>, 3> _normals; ///< per surface tag
-  std::array<std::shared_ptr<dolfinx::fem::Form<double>>, 3> _normal_forms;
+  std::vector<dolfinx::la::Vector<double>> _normals; ///< area-weighted, per surface tag - 1
   std::shared_ptr<dolfinx::fem::Form<double>> _a, _L;
   std::unique_ptr<dolfinx::la::petsc::Matrix> _A;
   std::unique_ptr<dolfinx::la::petsc::KrylovSolver> _solver;

@@ -140,6 +140,15 @@ std::vector<std::int32_t> p1_dof_nodes(const fem::FunctionSpace& V)
   return nodes;
 }
 
+std::vector<std::int32_t> p1_node_dofs(const fem::FunctionSpace& V)
+{
+  const std::vector<std::int32_t> node_of_dof = p1_dof_nodes(V);
+  std::vector<std::int32_t> dof_of_node(V.mesh()->geometry().x().size() / 3, -1);
+  for (std::size_t d = 0; d < node_of_dof.size(); ++d)
+    dof_of_node[node_of_dof[d]] = static_cast<std::int32_t>(d);
+  return dof_of_node;
+}
+
 std::vector<std::int32_t> dg0_cell_dofs(const fem::FunctionSpace& Q)
 {
   const auto cells = Q.mesh()->topology().index_map(3);

@@ -64,6 +64,8 @@ p1_vector_space(const std::shared_ptr<dolfinx::mesh::Mesh>& mesh);
 /// The geometry node of each dof (block) of a P1 space of the mesh, owned
 /// dofs then ghosts.
 std::vector<std::int32_t> p1_dof_nodes(const dolfinx::fem::FunctionSpace& V);
+/// Its inverse: the dof (block) of each geometry node of this process.
+std::vector<std::int32_t> p1_node_dofs(const dolfinx::fem::FunctionSpace& V);
 
 /// Sets model.base_point and base_normal from the facets tagged base: their
 /// mean point and mean unit normal, the normal from the apex to the base.

@@ -38,24 +38,9 @@ struct NormalFacets
 NormalFacets normal_facets(const HeartModel& model)
 {
   const auto V = p1_vector_space(model.mesh);
-  const std::map<fem::IntegralType, const mesh::MeshTags<int>*> surfaces
-      = {{fem::IntegralType::exterior_facet, model.boundary.get()}};
-  la::Vector<double> n(V->dofmap()->index_map, 3);
-  for (const ufcx_form* form : {form_deformable_model_normal_1, form_deformable_model_normal_2,
-                                form_deformable_model_normal_3})
-    fem::assemble_vector(n.mutable_array(),
-                         fem::create_form<double>(
-                             *form, {V}, std::map<std::string, std::shared_ptr<const fem::Function<double>>>{},
-                             std::map<std::string, std::shared_ptr<const fem::Constant<double>>>{},
-                             surfaces));
-  n.scatter_rev(std::plus<double>());
-  n.scatter_fwd();
-
+  const auto per_surface = nodal_area_normals(model, V);
   const mesh::Mesh& mesh = *model.mesh;
-  std::vector<std::int32_t> dof_of_node(mesh.geometry().x().size() / 3, -1);
-  const std::vector<std::int32_t> node_of_dof = p1_dof_nodes(*V);
-  for (std::size_t d = 0; d < node_of_dof.size(); ++d)
-    dof_of_node[node_of_dof[d]] = static_cast<std::int32_t>(d);
+  const std::vector<std::int32_t> dof_of_node = p1_node_dofs(*V);
   std::vector<std::int32_t> facets;
   for (HeartSurface s : heart_surfaces)
     for (std::int32_t f : surface_facets(model, s))
@@ -63,11 +48,14 @@ NormalFacets normal_facets(const HeartModel& model)
   // The nodes' normals per facet, gathered in the order of the facets'
   // triangles.
   const auto nodes = mesh::entities_to_geometry(mesh, 2, facets, false);
-  const auto normal = n.array();
   std::vector<double> mine;
   for (std::int32_t node : nodes)
     for (int k = 0; k < 3; ++k)
-      mine.push_back(normal[3 * dof_of_node[node] + k]);
+    {
+      const std::int32_t i = 3 * dof_of_node[node] + k;
+      mine.push_back(per_surface[0].array()[i] + per_surface[1].array()[i]
+                     + per_surface[2].array()[i]);
+    }
   const std::vector<double> all = all_gathered(mine, mesh.comm());
   NormalFacets out{facet_triangles(mesh, facets), {}};
   for (std::size_t f = 0; f < all.size() / 9; ++f)
@@ -78,6 +66,28 @@ NormalFacets normal_facets(const HeartModel& model)
   return out;
 }
 } // namespace
+
+std::vector<la::Vector<double>>
+nodal_area_normals(const HeartModel& model, const std::shared_ptr<const fem::FunctionSpace>& V)
+{
+  const std::map<fem::IntegralType, const mesh::MeshTags<int>*> surfaces
+      = {{fem::IntegralType::exterior_facet, model.boundary.get()}};
+  const ufcx_form* forms[3]
+      = {form_deformable_model_normal_1, form_deformable_model_normal_2, form_deformable_model_normal_3};
+  std::vector<la::Vector<double>> normals;
+  for (int t = 0; t < 3; ++t)
+  {
+    normals.emplace_back(V->dofmap()->index_map, 3);
+    fem::assemble_vector(normals[t].mutable_array(),
+                         fem::create_form<double>(
+                             *forms[t], {V}, std::map<std::string, std::shared_ptr<const fem::Function<double>>>{},
+                             std::map<std::string, std::shared_ptr<const fem::Constant<double>>>{},
+                             surfaces));
+    normals[t].scatter_rev(std::plus<double>());
+    normals[t].scatter_fwd();
+  }
+  return normals;
+}
 
 std::vector<Vec3> surface_normals(const HeartModel& model, const std::vector<Vec3>& points_mm,
                                   double tolerance_mm)

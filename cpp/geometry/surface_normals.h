@@ -9,10 +9,18 @@
 #include "geometry/heart_model.h"
 #include "geometry/vec3.h"
 
+#include <dolfinx/la/Vector.h>
 #include <vector>
 
 namespace heart
 {
+/// The area-weighted outward normals of the nodes of each tagged surface
+/// (tags 1 to 3: the LV and RV endocardia and the epicardium), as values of
+/// the P1 vector space V: the surface integral of n times each node's hat
+/// function, zero off the surface; ghosts updated. Collective.
+std::vector<dolfinx::la::Vector<double>>
+nodal_area_normals(const HeartModel& model, const std::shared_ptr<const dolfinx::fem::FunctionSpace>& V);
+
 /// The normal at each of `points_mm`, the same on every rank. An InputError
 /// naming the first point farther than `tolerance_mm` from the surface.
 /// Collective.
