@@ -10,6 +10,10 @@ group, every 10 ms.
 - normal components (observation.components = "normal", what edges in
   images measure): from every surface node, the groups recovered to 0.01 %;
   of a point inside the wall, an error naming it and no estimate.json;
+- a smoothness prior (estimation.smoothing) so strong that it leaves no
+  difference between neighbouring groups gives the estimate of one group
+  for the whole LV (to 1e-3), from the 9 neighbouring pairs of segments
+  that the three groups part;
 - observations from end-diastole (as images measure them): each point's
   displacements differ from those from the reference by one vector at every
   time (the preload's, not zero), the LV volume changes from the volumes by
@@ -123,6 +127,17 @@ def noisy(work):
         check(abs(s - t) <= 3 * sd, f"15 % noise, group {j + 1}: {s} +- {sd} kPa for {t}")
 
 
+def smoothed(work):
+    all_lv = "estimation.groups=[[1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17]]"
+    one = estimate(work, "one_group", f"{work}/clean", "--set", all_lv)["sigma0_kpa"][0]
+    smooth = estimate(work, "smoothed", f"{work}/clean", "--set", "estimation.smoothing=1e4")
+    # (1, 7), (7, 8), (7, 12), (7, 13); (8, 13), (12, 13), (13, 14), (13, 16), (13, 17).
+    check(smooth["smoothing_pairs"] == 9, f"{smooth['smoothing_pairs']} neighbouring pairs")
+    check(abs(one - TRUTH[1]) > 0.1 * TRUTH[1], f"one group's estimate {one} kPa is AHA 7's truth")
+    for j, s in enumerate(smooth["sigma0_kpa"]):
+        check(abs(s - one) <= 1e-3 * one, f"smoothed, group {j + 1}: {s} kPa, one group {one}")
+
+
 def killed_and_resumed(work, clean):
     """SIGKILL while the third iteration runs, then resume."""
     out = f"{work}/killed"
@@ -169,6 +184,7 @@ def main(work):
     def noiseless_then_killed():
         clean = noiseless(work)
         killed_and_resumed(work, clean)
+        smoothed(work)
         return clean
 
     def noisy_then_from_end_diastole():

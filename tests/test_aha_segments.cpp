@@ -1,6 +1,7 @@
 // AHA labels of chosen points, from the standard's layout (Cerqueira 2002).
 #include "geometry/aha_segments.h"
 
+#include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
 
@@ -70,4 +71,24 @@ TEST(AhaSegments, AnchorRotatesTheSectors)
   EXPECT_EQ(aha_segment(g, at(0, 10)), 1);    // 30 deg past the anchor
   EXPECT_EQ(aha_segment(g, at(-60, 10)), 2);  // anteroseptal
   EXPECT_EQ(aha_segment(g, at(-90, -50)), 14); // septal centre at anchor - 60
+}
+
+TEST(AhaSegments, NeighboursAreTheBullsEyesBorders)
+{
+  // Written out from the standard's bull's-eye: the rings, basal over mid,
+  // each mid segment with the apical ones it borders, the apical ring
+  // around the cap.
+  std::vector<std::pair<int, int>> expected = {
+      {1, 2}, {2, 3}, {3, 4}, {4, 5}, {5, 6}, {1, 6},             // basal ring
+      {7, 8}, {8, 9}, {9, 10}, {10, 11}, {11, 12}, {7, 12},       // mid ring
+      {13, 14}, {14, 15}, {15, 16}, {13, 16},                     // apical ring
+      {1, 7}, {2, 8}, {3, 9}, {4, 10}, {5, 11}, {6, 12},          // basal-mid
+      {7, 13}, {8, 13}, {8, 14}, {9, 14}, {9, 15}, {10, 15},      // mid-apical
+      {11, 15}, {11, 16}, {12, 16}, {12, 13},
+      {13, 17}, {14, 17}, {15, 17}, {16, 17}};                    // the cap
+  for (auto& [a, b] : expected)
+    if (a > b)
+      std::swap(a, b);
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(aha_neighbours(), expected);
 }

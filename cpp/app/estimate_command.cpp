@@ -10,6 +10,7 @@
 #include "assimilation/gauss_newton.h"
 #include "assimilation/observed_beat.h"
 #include "assimilation/posterior.h"
+#include "assimilation/smoothness_prior.h"
 #include "io/result_directory.h"
 #include "io/stopwatch.h"
 
@@ -90,6 +91,12 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
     throw InputError(fmt::format("{} observed values cannot determine {} parameters", y.size(),
                                  parameters.size()));
 
+  double observed_norm = 0;
+  for (double v : y)
+    observed_norm += v * v;
+  const SmoothnessPrior prior(parameters.groups(), config.real("estimation.smoothing"),
+                              std::sqrt(observed_norm), config.real("active.sigma0_kpa"));
+
   ResultDirectory results(comm, out);
   const std::string key = fingerprint(config, observations);
   json history = json::array();
@@ -124,8 +131,8 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
                                  "estimation.max_iterations is {}",
                                  done, max_iterations));
 
-  // r = H(beat(theta)) - y and its Jacobian; the last point is kept for the
-  // posterior.
+  // r = H(beat(theta)) - y and its Jacobian, then the prior's rows; the last
+  // point's observed part is kept for the posterior.
   std::vector<double> last_theta, last_r;
   std::vector<std::vector<double>> last_J;
   double beats_time = 0;
@@ -142,6 +149,7 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
     last_theta = theta;
     last_r = r;
     last_J = J;
+    prior.append(theta, r, J);
   };
   const auto monitor = [&](int it, const GaussNewtonIteration& state)
   {
@@ -175,7 +183,7 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
   const GaussNewtonSettings settings = {config.real("estimation.lower_kpa"),
                                         config.real("estimation.upper_kpa"),
                                         config.real("estimation.tolerance"), max_iterations - done};
-  GaussNewton optimiser(settings, y.size(), residual, monitor);
+  GaussNewton optimiser(settings, y.size() + prior.size(), residual, monitor);
   double solve_time = 0;
   const GaussNewton::Result result = [&]
   {
@@ -189,7 +197,7 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
     std::vector<std::vector<double>> J;
     residual(result.theta, r, J);
   }
-  const Posterior post = posterior(last_r, last_J, result.theta);
+  const Posterior post = posterior(last_r, last_J, result.theta, prior.jacobian(parameters.size()));
 
   json estimate = {{"groups", json::array()},
                    {"group_names", json::array()},
@@ -203,7 +211,9 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
                    {"iterations", history},
                    {"forward_beats", forward_beats},
                    {"observed_values", y.size()},
-                   {"observed_components", config.string("observation.components")}};
+                   {"observed_components", config.string("observation.components")},
+                   {"smoothing", config.real("estimation.smoothing")},
+                   {"smoothing_pairs", prior.size()}};
   const BeatTimings& split = beat.beat().timings();
   estimate["time_split_s"] = {{"assembly", split.assembly},
                               {"linear_solve", split.linear_solve},

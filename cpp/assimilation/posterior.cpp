@@ -42,7 +42,7 @@ std::vector<double> normal_matrix(const std::vector<std::vector<double>>& A, con
 } // namespace
 
 Posterior posterior(const std::vector<double>& r, const std::vector<std::vector<double>>& J,
-                    const std::vector<double>& theta)
+                    const std::vector<double>& theta, const std::vector<std::vector<double>>& prior)
 {
   const std::size_t n = J.size(), m = r.size();
   if (m <= n)
@@ -54,7 +54,14 @@ Posterior posterior(const std::vector<double>& r, const std::vector<std::vector<
   const double s2 = rr / double(m - n);
   p.noise_std = std::sqrt(s2);
 
-  const auto [lambda, V] = eigen(normal_matrix(J, std::vector<double>(n, 1.0)), int(n));
+  std::vector<double> G = normal_matrix(J, std::vector<double>(n, 1.0));
+  if (!prior.empty())
+  {
+    const std::vector<double> H = normal_matrix(prior, std::vector<double>(n, 1.0));
+    for (std::size_t k = 0; k < G.size(); ++k)
+      G[k] += H[k];
+  }
+  const auto [lambda, V] = eigen(G, int(n));
   // (J^T J)^-1 = V diag(1/lambda) V^T; directions with lambda at round-off
   // level carry no information.
   const double floor = 1e-13 * lambda.back();

@@ -13,6 +13,8 @@
 //   septal, inferior, lateral.
 #include "geometry/generic_anatomy.h"
 #include <array>
+#include <utility>
+#include <vector>
 
 namespace heart
 {
@@ -26,4 +28,10 @@ AhaLevel aha_level(const GenericAnatomy& anatomy,
 
 /// AHA segment (1-17) of a point (mm) of the LV.
 int aha_segment(const GenericAnatomy& anatomy, const std::array<double, 3>& x);
+
+/// The pairs (a < b) of LV segments that share a border on the bull's-eye:
+/// neighbours in a ring, and the segments of adjacent levels whose sectors
+/// overlap (each basal with its mid segment; a mid with the one or two
+/// apical ones it borders; every apical with the cap, 17). 36 pairs.
+std::vector<std::pair<int, int>> aha_neighbours();
 } // namespace heart

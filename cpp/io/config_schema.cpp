@@ -284,6 +284,11 @@ const std::vector<ConfigKey>& config_schema()
        "a fresh one where it contracts slowly) or 'lu' (a fresh factorisation, which Newton "
        "then keeps)",
        {}, {}, false, {"lu", "refinement"}},
+      {"estimation.smoothing", 0.0, "",
+       "weight lambda of a penalty on the differences of sigma_0 between the groups of "
+       "neighbouring LV segments of the bull's-eye: its cost is lambda times the observations' "
+       "1/2 |y|^2 when neighbours differ by active.sigma0_kpa on average (0: none)",
+       0.0, {}},
       {"fit.affine_iterations", std::int64_t(0), "",
        "iterations of the affine refinement of the placement, by cross-correlation of an "
        "image rasterised from the placed model with the slices (0: none, the default: on the "
