@@ -12,8 +12,8 @@ group, every 10 ms.
   of a point inside the wall, an error naming it and no estimate.json;
 - a smoothness prior (estimation.smoothing) so strong that it leaves no
   difference between neighbouring groups gives the estimate of one group
-  for the whole LV (to 1e-3), from the 9 neighbouring pairs of segments
-  that the three groups part;
+  for the whole LV (to 1e-3) and its standard deviation (to 1 %), from the
+  9 neighbouring pairs of segments that the three groups part;
 - observations from end-diastole (as images measure them): each point's
   displacements differ from those from the reference by one vector at every
   time (the preload's, not zero), the LV volume changes from the volumes by
@@ -129,13 +129,18 @@ def noisy(work):
 
 def smoothed(work):
     all_lv = "estimation.groups=[[1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17]]"
-    one = estimate(work, "one_group", f"{work}/clean", "--set", all_lv)["sigma0_kpa"][0]
+    one_group = estimate(work, "one_group", f"{work}/clean", "--set", all_lv)
+    one, one_std = one_group["sigma0_kpa"][0], one_group["std_kpa"][0]
     smooth = estimate(work, "smoothed", f"{work}/clean", "--set", "estimation.smoothing=1e4")
     # (1, 7), (7, 8), (7, 12), (7, 13); (8, 13), (12, 13), (13, 14), (13, 16), (13, 17).
     check(smooth["smoothing_pairs"] == 9, f"{smooth['smoothing_pairs']} neighbouring pairs")
     check(abs(one - TRUTH[1]) > 0.1 * TRUTH[1], f"one group's estimate {one} kPa is AHA 7's truth")
-    for j, s in enumerate(smooth["sigma0_kpa"]):
+    for j, (s, sd) in enumerate(zip(smooth["sigma0_kpa"], smooth["std_kpa"])):
         check(abs(s - one) <= 1e-3 * one, f"smoothed, group {j + 1}: {s} kPa, one group {one}")
+        # The prior's rows in the covariance: the merged groups' uncertainty
+        # is the one group's.
+        check(abs(sd - one_std) <= 0.01 * one_std,
+              f"smoothed, group {j + 1}: std {sd} kPa, one group's {one_std}")
 
 
 def killed_and_resumed(work, clean):
