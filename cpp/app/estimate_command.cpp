@@ -91,11 +91,8 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
     throw InputError(fmt::format("{} observed values cannot determine {} parameters", y.size(),
                                  parameters.size()));
 
-  double observed_norm = 0;
-  for (double v : y)
-    observed_norm += v * v;
-  const SmoothnessPrior prior(parameters.groups(), config.real("estimation.smoothing"),
-                              std::sqrt(observed_norm), config.real("active.sigma0_kpa"));
+  const SmoothnessPrior prior(parameters.groups(), config.real("estimation.smoothing"), y,
+                              config.real("active.sigma0_kpa"));
 
   ResultDirectory results(comm, out);
   const std::string key = fingerprint(config, observations);

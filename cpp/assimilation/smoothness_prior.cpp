@@ -7,7 +7,7 @@
 namespace heart
 {
 SmoothnessPrior::SmoothnessPrior(const std::vector<std::vector<int>>& groups, double lambda,
-                                 double observed_norm, double sigma_ref_kpa)
+                                 const std::vector<double>& observed, double sigma_ref_kpa)
 {
   if (lambda == 0)
     return;
@@ -18,9 +18,12 @@ SmoothnessPrior::SmoothnessPrior(const std::vector<std::vector<int>>& groups, do
   for (const auto& [a, b] : aha_neighbours())
     if (group_of.count(a) and group_of.count(b) and group_of[a] != group_of[b])
       _pairs.emplace_back(group_of[a], group_of[b]);
-  _weight = _pairs.empty()
-                ? 0
-                : std::sqrt(lambda / double(_pairs.size())) * observed_norm / sigma_ref_kpa;
+  if (_pairs.empty())
+    return;
+  double yy = 0;
+  for (double v : observed)
+    yy += v * v;
+  _weight = std::sqrt(lambda / double(_pairs.size())) * std::sqrt(yy) / sigma_ref_kpa;
 }
 
 void SmoothnessPrior::append(const std::vector<double>& theta, std::vector<double>& r,

@@ -23,9 +23,10 @@ namespace heart
 class SmoothnessPrior
 {
 public:
-  /// groups: the segments of each parameter; lambda >= 0 (0: no rows).
+  /// groups: the segments of each parameter; lambda >= 0 (0: no rows);
+  /// observed: y.
   SmoothnessPrior(const std::vector<std::vector<int>>& groups, double lambda,
-                  double observed_norm, double sigma_ref_kpa);
+                  const std::vector<double>& observed, double sigma_ref_kpa);
 
   /// The number of rows.
   std::size_t size() const { return _pairs.size(); }

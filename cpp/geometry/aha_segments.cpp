@@ -6,17 +6,19 @@ namespace heart
 {
 namespace
 {
+/// An angle (deg) in [0, 360).
+double wrap_degrees(double a) { return a - 360 * std::floor(a / 360); }
+
 /// The segment of a level's sector at the clockwise angle s (deg, in [0,
 /// 360)) from the anterior insertion.
 int sector_segment(AhaLevel level, double s)
 {
   if (level == apex)
     return 17;
-  const auto wrap = [](double a) { return a - 360 * std::floor(a / 360); };
   if (level == apical)
   {
     // Septal sector centred on the septum, i.e. 60 degrees past the insertion.
-    const int k = int(wrap(s - 15) / 90);
+    const int k = int(wrap_degrees(s - 15) / 90);
     return 13 + (k + 1) % 4;
   }
   const int k = int(s / 60);
@@ -39,8 +41,7 @@ int aha_segment(const GenericAnatomy& g, const std::array<double, 3>& x)
 {
   // Clockwise angle from the anterior insertion, in [0, 360).
   const double phi = std::atan2(x[1], x[0]) * 180 / M_PI;
-  const double s = g.anchor_deg - phi;
-  return sector_segment(aha_level(g, x), s - 360 * std::floor(s / 360));
+  return sector_segment(aha_level(g, x), wrap_degrees(g.anchor_deg - phi));
 }
 
 std::vector<std::pair<int, int>> aha_neighbours()
@@ -57,7 +58,7 @@ std::vector<std::pair<int, int>> aha_neighbours()
   for (double s = 0.5; s < 360; s += 1)
     for (int l = 0; l < 4; ++l)
     {
-      add(sector_segment(levels[l], s), sector_segment(levels[l], std::fmod(s + 1, 360)));
+      add(sector_segment(levels[l], s), sector_segment(levels[l], wrap_degrees(s + 1)));
       if (l < 3)
         add(sector_segment(levels[l], s), sector_segment(levels[l + 1], s));
     }
