@@ -39,6 +39,22 @@ TEST(GenericAnatomy, TruncatedEllipsoidVolumeMatchesQuadrature)
   EXPECT_NEAR(e.volume_below(h) / v, 1.0, 1e-9);
 }
 
+TEST(GenericAnatomy, TiltedEllipsoidHasItsPolesOnTheTurnedAxis)
+{
+  // Tilted by t about x, the long axis is (0, sin t, cos t): the poles lie
+  // at c +- 65 (0, sin t, cos t), the ends of the y axis at c +- 30 (0, cos
+  // t, -sin t), and the untilted poles outside.
+  const double t = 30 * M_PI / 180;
+  const Ellipsoid e{{5, -3, 2}, {25, 30, 65}, 30};
+  for (double sign : {-1.0, 1.0})
+  {
+    EXPECT_NEAR(e.rho({5, -3 + sign * 65 * std::sin(t), 2 + sign * 65 * std::cos(t)}), 1, 1e-12);
+    EXPECT_NEAR(e.rho({5, -3 + sign * 30 * std::cos(t), 2 - sign * 30 * std::sin(t)}), 1, 1e-12);
+    EXPECT_NEAR(e.rho({5 + sign * 25, -3, 2}), 1, 1e-12);
+    EXPECT_GT(e.rho({5, -3, 2 + sign * 65}), 1.1);
+  }
+}
+
 TEST(GenericAnatomy, InsertionAngleOfTwoCirclesIsTheClosedForm)
 {
   // Spheres of radius R (LV) and rho (RV, centre at distance d): in z = 0 the

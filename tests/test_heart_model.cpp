@@ -278,9 +278,8 @@ TEST(DefaultBiventricle, QualitySegmentsSurfacesAndVolumes)
 // The nodes of each of the four surfaces an image shows lie on its
 // ellipsoids (the RV endocardium's septal part on the LV epicardium's), and
 // the LV's and RV's parts of the epicardium make all of it.
-TEST(DefaultBiventricle, SurfaceNodesLieOnTheirEllipsoids)
+void expect_surfaces_on_their_ellipsoids(const GenericAnatomy& g)
 {
-  const GenericAnatomy g = anatomy({});
   const HeartModel m = model(g, 6);
   const auto x = m.mesh->geometry().x();
   const std::vector<std::pair<HeartSurface, std::vector<const Ellipsoid*>>> surfaces
@@ -343,6 +342,23 @@ TEST(DefaultBiventricle, SurfaceNodesLieOnTheirEllipsoids)
     }
   }
   EXPECT_EQ(sum_over_ranks(on_ellipsoid), static_cast<double>(scored.size()));
+}
+
+TEST(DefaultBiventricle, SurfaceNodesLieOnTheirEllipsoids)
+{
+  expect_surfaces_on_their_ellipsoids(anatomy({}));
+}
+
+// Tilted, the RV's surfaces are meshed where Ellipsoid::rho puts them (gmsh
+// turns the CAD solids the same way), and the surfaces are told apart.
+TEST(TiltedRv, SurfaceNodesLieOnTheirEllipsoids)
+{
+  const GenericAnatomy g = anatomy({"geometry.rv_tilt_deg=25"});
+  ASSERT_EQ(g.rv_endo->tilt_deg, 25);
+  // The tilt leans the RV's top towards +y: its endocardium's highest point
+  // below the base is anterior.
+  EXPECT_LT(g.rv_endo->rho({30, 10, 14}), g.rv_endo->rho({30, -10, 14}));
+  expect_surfaces_on_their_ellipsoids(g);
 }
 
 // At 2.5 mm gmsh leaves a sliver with all four vertices on the endocardium,

@@ -9,6 +9,7 @@
 #include "imaging/blood_pools.h"
 #include "imaging/ellipsoid_phantom.h"
 #include "imaging/heart_placement.h"
+#include "imaging/rv_orientation.h"
 #include "imaging/rv_width.h"
 #include "io/units.h"
 
@@ -151,6 +152,38 @@ TEST(PhantomFit, RvWidthOfTheGenericHeartMatchesTheRvPools)
   const RvWidthFit at_bound = fit_rv_width(wide_exam, wide_pools, 0, wide_placement.map,
                                            *generic.rv_endo, generic.lv_epi, generic.base_z);
   EXPECT_TRUE(at_bound.at_bound) << "width " << at_bound.tangential_mm << " mm";
+}
+
+TEST(PhantomFit, RvOrientationOfTheGenericHeartMatchesTheRvPools)
+{
+  // The phantom's RV 26 mm wide, untilted and then tilted by 20 degrees, from
+  // the generic heart's 34 mm: the tilt is found to the degree the fit tries,
+  // the width to half a pixel (0.68 generic mm), and the pools' edge lies
+  // within half a pixel of the fitted RV. (The placement turns the heart
+  // towards the RV pools' mean direction, which the tilt moves; the fit's
+  // turn takes that back.)
+  const GenericAnatomy generic = GenericAnatomy::from_config(Config());
+  for (const double tilt : {0.0, 20.0})
+  {
+    Config narrow;
+    narrow.set_text("geometry.rv_endo_tangential_mm", "26");
+    narrow.set_text("geometry.rv_epi_tangential_mm", "30");
+    narrow.set_text("geometry.rv_tilt_deg", std::to_string(tilt));
+    const auto [phantom, exam, pools, placement]
+        = placed_phantom(GenericAnatomy::from_config(narrow), generic);
+    const RvOrientationFit fit = fit_rv_orientation(exam, pools, 0, placement.map,
+                                                    *generic.rv_endo, generic.lv_epi,
+                                                    generic.base_z);
+    std::cout << "RV tilted by " << fit.tilt_deg << " degrees (truth " << tilt
+              << "), the heart turned by " << fit.turn_deg << ", " << fit.tangential_mm
+              << " mm wide (truth 26); the pools' edge " << fit.misfit_mm << " mm from it\n";
+    EXPECT_NEAR(fit.tilt_deg, tilt, 1.0);
+    EXPECT_NEAR(fit.tangential_mm, 26.0, 0.5 * phantom.pixel_mm / scale);
+    EXPECT_LT(fit.misfit_mm, 0.5 * phantom.pixel_mm);
+    EXPECT_FALSE(fit.width_at_bound || fit.turn_at_bound || fit.tilt_at_bound);
+    if (tilt == 0)
+      EXPECT_NEAR(fit.turn_deg, 0.0, 1.0);
+  }
 }
 
 TEST(PullSpreading, GapsTakeTheGaussianMeanOfThePullsFacingTheirWay)

@@ -17,6 +17,7 @@
 #include "imaging/nifti_reader.h"
 #include "imaging/nifti_writer.h"
 #include "imaging/overlay.h"
+#include "imaging/rv_orientation.h"
 #include "imaging/rv_width.h"
 #include "io/heart_model_file.h"
 #include "io/result_directory.h"
@@ -125,11 +126,12 @@ nlohmann::json correct_slice_shifts(const DeformableFit& deform, CineExamination
 /// The generic anatomy reshaped to the images: its LV wall as thick, once
 /// placed with the LV cavity's `placed_radius`, as the images show it
 /// (`wall_mm`; the apex in proportion), and its RV cavity `rv_width_mm`
-/// wide when given (the semi-axis along y; the RV wall as thick as the
-/// generic one).
+/// wide when given (the semi-axis along its own y; the RV wall as thick as
+/// the generic one) and tilted by `rv_tilt_deg` when given.
 GenericAnatomy patient_anatomy(const Config& config, const GenericAnatomy& generic,
                                double wall_mm, double placed_radius,
-                               std::optional<double> rv_width_mm)
+                               std::optional<double> rv_width_mm,
+                               std::optional<double> rv_tilt_deg = std::nullopt)
 {
   const auto &endo = generic.lv_endo.semi_axes, &epi = generic.lv_epi.semi_axes;
   const double wall = wall_mm * endo[0] / placed_radius;
@@ -143,6 +145,8 @@ GenericAnatomy patient_anatomy(const Config& config, const GenericAnatomy& gener
     shaped.set_text("geometry.rv_endo_tangential_mm", fmt::format("{}", *rv_width_mm));
     shaped.set_text("geometry.rv_epi_tangential_mm", fmt::format("{}", *rv_width_mm + rv_wall));
   }
+  if (rv_tilt_deg)
+    shaped.set_text("geometry.rv_tilt_deg", fmt::format("{}", *rv_tilt_deg));
   return GenericAnatomy::from_config(shaped);
 }
 
@@ -437,7 +441,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   if (rank == 0)
     write_pool_labels(exam, pools, results.file("pools"));
   const DeformableFitOptions options = DeformableFitOptions::from_config(config);
-  const HeartPlacement placement = place_heart(
+  HeartPlacement placement = place_heart(
       exam, pools, end_diastole,
       {generic.lv_endo.semi_axes[0], generic.lv_endo.semi_axes[2], generic.base_z},
       options.edge_window_mm);
@@ -446,7 +450,21 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
       = patient_anatomy(config, generic, wall_mm, placement.radius, std::nullopt);
   nlohmann::json rv_record = {{"fitted", false}};
   GenericAnatomy anatomy = walled;
-  if (config.boolean("fit.rv_width_from_pools"))
+  if (config.boolean("fit.rv_orientation_from_pools"))
+  {
+    const RvOrientationFit rv = fit_rv_orientation(exam, pools, end_diastole, placement.map,
+                                                   *walled.rv_endo, walled.lv_epi, walled.base_z);
+    anatomy = patient_anatomy(config, generic, wall_mm, placement.radius, rv.tangential_mm,
+                              rv.tilt_deg);
+    placement = turned(placement, rv.turn_deg);
+    rv_record = {{"fitted", true},
+                 {"tangential_mm", rv.tangential_mm},
+                 {"turn_deg", rv.turn_deg},
+                 {"tilt_deg", rv.tilt_deg},
+                 {"at_bound", rv.width_at_bound || rv.turn_at_bound || rv.tilt_at_bound},
+                 {"misfit_mm", {{"generic", rv.misfit_generic_mm}, {"fitted", rv.misfit_mm}}}};
+  }
+  else if (config.boolean("fit.rv_width_from_pools"))
   {
     const RvWidthFit rv = fit_rv_width(exam, pools, end_diastole, placement.map,
                                        *walled.rv_endo, walled.lv_epi, walled.base_z);

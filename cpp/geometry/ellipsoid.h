@@ -1,5 +1,7 @@
 #pragma once
-// An axis-aligned ellipsoid: the building block of the generic anatomy.
+// An ellipsoid, the building block of the generic anatomy: axis-aligned, or
+// with its long axis tilted about x (the RV's, whose outflow leans over the
+// LV's anterior wall at the base).
 #include <array>
 #include <cmath>
 
@@ -9,21 +11,30 @@ struct Ellipsoid
 {
   std::array<double, 3> centre;
   std::array<double, 3> semi_axes;
+  /// The long (third) axis turned about x through the centre, from +z
+  /// towards +y, by this angle: the axis is (0, sin t, cos t).
+  double tilt_deg = 0;
 
-  /// rho(x) = |(x - c) / a|: < 1 inside, 1 on the surface, > 1 outside.
+  /// x - c in the ellipsoid's own axes.
+  std::array<double, 3> body(const std::array<double, 3>& x) const
+  {
+    const double t = tilt_deg * M_PI / 180, dy = x[1] - centre[1], dz = x[2] - centre[2];
+    return {x[0] - centre[0], std::cos(t) * dy - std::sin(t) * dz,
+            std::sin(t) * dy + std::cos(t) * dz};
+  }
+
+  /// rho(x) = |body(x) / a|: < 1 inside, 1 on the surface, > 1 outside.
   double rho(const std::array<double, 3>& x) const
   {
+    const std::array<double, 3> b = body(x);
     double s = 0;
     for (int i = 0; i < 3; ++i)
-    {
-      const double t = (x[i] - centre[i]) / semi_axes[i];
-      s += t * t;
-    }
+      s += (b[i] / semi_axes[i]) * (b[i] / semi_axes[i]);
     return std::sqrt(s);
   }
 
-  /// Volume of the part below the plane z = h (for an ellipsoid centred at
-  /// z = 0): pi a b [(h + c) - (h^3 + c^3) / (3 c^2)].
+  /// Volume of the part below the plane z = h, for an untilted ellipsoid
+  /// centred at z = 0: pi a b [(h + c) - (h^3 + c^3) / (3 c^2)].
   double volume_below(double h) const
   {
     const auto [a, b, c] = semi_axes;

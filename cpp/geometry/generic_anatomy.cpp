@@ -91,8 +91,9 @@ GenericAnatomy GenericAnatomy::from_config(const Config& c)
             "rv_offset_mm - rv_epi_radial_mm > -epi_short_mm");
     require(g.base_z < endo[2], "base_z_mm must cut the RV cavity: it must "
                                 "be less than rv_endo_long_mm");
-    g.rv_endo = Ellipsoid{{off, 0, 0}, endo};
-    g.rv_epi = Ellipsoid{{off, 0, 0}, epi};
+    const double tilt = c.real("geometry.rv_tilt_deg");
+    g.rv_endo = Ellipsoid{{off, 0, 0}, endo, tilt};
+    g.rv_epi = Ellipsoid{{off, 0, 0}, epi, tilt};
     const double mid_z = g.lv_apex_z() + 0.5 * (g.base_z - g.lv_apex_z());
     g.anchor_deg = anterior_insertion_deg(g.lv_epi, *g.rv_epi, mid_z);
   }

@@ -2,6 +2,7 @@
 #include "geometry/boundary_tags.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 #include <gmsh.h>
 #include <map>
@@ -31,6 +32,9 @@ int add_ellipsoid(const Ellipsoid& e)
   const int s = gmsh::model::occ::addSphere(cx, cy, cz, 1.0);
   gmsh::model::occ::dilate({{3, s}}, cx, cy, cz, e.semi_axes[0],
                            e.semi_axes[1], e.semi_axes[2]);
+  // Turning about +x by -t takes +z to the long axis (0, sin t, cos t).
+  if (e.tilt_deg != 0)
+    gmsh::model::occ::rotate({{3, s}}, cx, cy, cz, 1, 0, 0, -e.tilt_deg * M_PI / 180);
   return s;
 }
 

@@ -38,6 +38,10 @@ struct HeartPlacement
 /// the LV.
 HeartPlacement place_heart(const CineExamination& exam, const BloodPools& pools, int phase,
                            const GenericCavity& generic, double edge_window_mm);
+/// The placement of the generic heart turned first about its long axis (the
+/// generic z, from +x towards +y) by `turn_deg`: the LV, symmetric about
+/// that axis, is placed as before, the RV turned round it.
+HeartPlacement turned(const HeartPlacement& placement, double turn_deg);
 /// The LV wall's thickness (mm) at `phase`: the median, over rays from each
 /// short-axis LV pool's centroid every 10 degrees, of the distance from the
 /// pool's edge to where the smoothed intensity leaves the wall's class (below

@@ -10,9 +10,10 @@ RvWidthFit fit_rv_width(const CineExamination& exam, const BloodPools& pools, in
                         const AffineMap& placement, const Ellipsoid& rv_endo,
                         const Ellipsoid& lv_epi, double base_z)
 {
-  // A pixel at generic (x, y, z) is in the cavity of width b when it is
-  // below the base, outside the LV epicardium and (y / b)^2 < q, q = 1 - the
-  // other two terms of rv_endo: for b above |y| / sqrt(q).
+  // A pixel at generic x, at (x', y', z') in rv_endo's own axes, is in the
+  // cavity of width b when it is below the base, outside the LV epicardium
+  // and (y' / b)^2 < q, q = 1 - the other two terms of rv_endo: for b above
+  // |y'| / sqrt(q).
   struct Entry
   {
     double width, area_mm2;
@@ -21,7 +22,6 @@ RvWidthFit fit_rv_width(const CineExamination& exam, const BloodPools& pools, in
   std::vector<Entry> entries;
   double never_inside = 0; // pool area no width reaches
   const AffineMap to_generic = placement.inverse();
-  const auto& [cx, cy, cz] = rv_endo.centre;
   const auto& [a, b0, c] = rv_endo.semi_axes;
   for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
   {
@@ -33,9 +33,10 @@ RvWidthFit fit_rv_width(const CineExamination& exam, const BloodPools& pools, in
       {
         const Vec3 x = to_generic(g.point(i, j));
         const bool pool = labels[i + j * g.size[0]] == rv_pool;
-        const double q = 1 - std::pow((x[0] - cx) / a, 2) - std::pow((x[2] - cz) / c, 2);
+        const Vec3 body = rv_endo.body(x);
+        const double q = 1 - std::pow(body[0] / a, 2) - std::pow(body[2] / c, 2);
         if (q > 0 && x[2] < base_z && lv_epi.rho(x) > 1)
-          entries.push_back({std::abs(x[1] - cy) / std::sqrt(q), area, pool});
+          entries.push_back({std::abs(body[1]) / std::sqrt(q), area, pool});
         else if (pool)
           never_inside += area;
       }

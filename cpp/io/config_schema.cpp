@@ -49,6 +49,11 @@ const std::vector<ConfigKey>& config_schema()
        "biv: RV epicardium, semi-axis along y", 0.0, {}, true},
       {"geometry.rv_epi_long_mm", 58.0, "mm",
        "biv: RV epicardium, long semi-axis along z", 0.0, {}, true},
+      {"geometry.rv_tilt_deg", 0.0, "deg",
+       "biv: the RV ellipsoids' long axis turned about x through their centre, its basal end "
+       "towards +y (anterior) for a positive angle: the RV leaning over the LV's anterior wall "
+       "at the base and under its inferior wall at the apex",
+       -60.0, 60.0},
       {"mesh.size_mm", 3.7, "mm",
        "target edge length of the tetrahedra (3.7 mm: about 5,700 nodes and "
        "20,000 cells for the default biv)",
@@ -310,6 +315,12 @@ const std::vector<ConfigKey>& config_schema()
        "make the generic RV cavity as wide (its semi-axis along the generic y, across the "
        "septum) as the end-diastolic RV pools show it, before meshing (false: the generic "
        "width)"},
+      {"fit.rv_orientation_from_pools", false, "",
+       "fit the RV's orientation as well as its width to the end-diastolic RV pools (the "
+       "distance from their edge to the model's RV): turn the generic heart about its long "
+       "axis (up to 30 degrees) and tilt its RV (geometry.rv_tilt_deg, up to 45 degrees), as "
+       "an RV's crescent turns round the LV from base to apex (in place of "
+       "fit.rv_width_from_pools' width alone)"},
       {"fit.iterations", std::int64_t(40), "",
        "iterations of the deformable model towards the image edges (0: placement only)", 0.0,
        10000.0},
