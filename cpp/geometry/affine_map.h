@@ -63,4 +63,10 @@ struct AffineMap
     return normalised(n[0] * r0 + n[1] * r1 + n[2] * r2);
   }
 };
+/// The turn about the z axis by `deg`, from +x towards +y.
+inline AffineMap turn_about_z(double deg)
+{
+  const double c = std::cos(deg * M_PI / 180), s = std::sin(deg * M_PI / 180);
+  return {{{{c, -s, 0}, {s, c, 0}, {0, 0, 1}}}, {0, 0, 0}};
+}
 } // namespace heart

@@ -23,6 +23,14 @@ struct Ellipsoid
             std::sin(t) * dy + std::cos(t) * dz};
   }
 
+  /// A vector given in the ellipsoid's own axes, in the generic frame: the
+  /// inverse of body's turn.
+  std::array<double, 3> from_body(const std::array<double, 3>& v) const
+  {
+    const double t = tilt_deg * M_PI / 180;
+    return {v[0], std::cos(t) * v[1] + std::sin(t) * v[2], -std::sin(t) * v[1] + std::cos(t) * v[2]};
+  }
+
   /// rho(x) = |body(x) / a|: < 1 inside, 1 on the surface, > 1 outside.
   double rho(const std::array<double, 3>& x) const
   {

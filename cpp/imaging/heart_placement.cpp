@@ -127,10 +127,9 @@ HeartPlacement place_heart(const CineExamination& exam, const BloodPools& pools,
 
 HeartPlacement turned(const HeartPlacement& placement, double turn_deg)
 {
-  const double c = std::cos(turn_deg * M_PI / 180), s = std::sin(turn_deg * M_PI / 180);
-  const AffineMap turn{{{{c, -s, 0}, {s, c, 0}, {0, 0, 1}}}, {0, 0, 0}};
   HeartPlacement t = placement;
-  t.map = placement.map.after(turn);
+  t.map = placement.map.after(turn_about_z(turn_deg));
+  const double c = std::cos(turn_deg * M_PI / 180), s = std::sin(turn_deg * M_PI / 180);
   t.rv_direction = c * placement.rv_direction
                    + s * cross(placement.long_axis, placement.rv_direction);
   return t;

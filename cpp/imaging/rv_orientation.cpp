@@ -28,11 +28,7 @@ SurfaceDistance surface_distance(const Ellipsoid& e, const Vec3& x)
     g_body[i] = b[i] / (e.semi_axes[i] * e.semi_axes[i]);
   }
   const double rho = std::sqrt(rho2), g = norm(g_body) / rho, step = (rho - 1) / (g * g * rho);
-  // Back to the generic frame: the body's axes are x, (0, cos t, -sin t), (0, sin t, cos t).
-  const double t = e.tilt_deg * M_PI / 180;
-  const Vec3 grad = {g_body[0], std::cos(t) * g_body[1] + std::sin(t) * g_body[2],
-                     -std::sin(t) * g_body[1] + std::cos(t) * g_body[2]};
-  return {std::abs(rho - 1) / g, x - step * grad};
+  return {std::abs(rho - 1) / g, x - step * e.from_body(g_body)};
 }
 
 /// The distance from x to the RV cavity's boundary: the RV endocardium
@@ -51,12 +47,16 @@ double cavity_distance(const Ellipsoid& rv_endo, const Ellipsoid& lv_epi, const 
   return std::max(rv.distance, lv.distance);
 }
 
-/// x where a heart turned by turn_deg about the generic z sees it: turned
-/// back by -turn_deg.
-Vec3 turned_back(const Vec3& x, double turn_deg)
+/// The points where a heart turned by turn_deg about the generic z sees
+/// them: turned back by -turn_deg.
+std::vector<Vec3> turned_back(const std::vector<Vec3>& points, double turn_deg)
 {
-  const double c = std::cos(turn_deg * M_PI / 180), s = std::sin(turn_deg * M_PI / 180);
-  return {c * x[0] + s * x[1], -s * x[0] + c * x[1], x[2]};
+  const AffineMap back = turn_about_z(-turn_deg);
+  std::vector<Vec3> turned;
+  turned.reserve(points.size());
+  for (const Vec3& x : points)
+    turned.push_back(back(x));
+  return turned;
 }
 
 /// The RV pools of one phase on the short-axis slices, below the base, as
@@ -79,22 +79,25 @@ std::vector<Vec3> rv_pool_edge(const CineExamination& exam, const BloodPools& po
     // The edge lies between a pool's pixel and a neighbour outside it.
     for (int j = 0; j < g.size[1]; ++j)
       for (int i = 0; i < g.size[0]; ++i)
-        for (const auto [ni, nj] : {std::pair{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}})
-          if (pool(i, j) && !pool(ni, nj))
+      {
+        if (!pool(i, j))
+          continue;
+        for (const auto& [ni, nj] : {std::pair{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}})
+          if (!pool(ni, nj))
             if (const Vec3 x = to_generic(g.point(0.5 * (i + ni), 0.5 * (j + nj))); x[2] < base_z)
               edge.push_back(x);
+      }
   }
   return edge;
 }
 
-/// The mean distance from the pools' edge to the boundary of the RV cavity
-/// of `shape`, turned by turn_deg.
-double misfit(const std::vector<Vec3>& edge, const Ellipsoid& shape, const Ellipsoid& lv_epi,
-              double turn_deg)
+/// The mean distance from the pools' edge (as the turned heart sees it) to
+/// the boundary of the RV cavity of `shape`.
+double misfit(const std::vector<Vec3>& edge, const Ellipsoid& shape, const Ellipsoid& lv_epi)
 {
   double sum = 0;
   for (const Vec3& x : edge)
-    sum += cavity_distance(shape, lv_epi, turned_back(x, turn_deg));
+    sum += cavity_distance(shape, lv_epi, x);
   return sum / edge.size();
 }
 } // namespace
@@ -110,13 +113,13 @@ RvOrientationFit fit_rv_orientation(const CineExamination& exam, const BloodPool
                            "end-diastole (check pools/, or set fit.rv_orientation_from_pools = "
                            "false)");
   const double b0 = rv_endo.semi_axes[1], lowest = 0.5 * b0, highest = 1.5 * b0;
-  const auto misfit_of = [&](double turn, double tilt, double width)
+  const auto misfit_of = [&](const std::vector<Vec3>& points, double tilt, double width)
   {
     Ellipsoid shape = rv_endo;
     shape.tilt_deg = tilt, shape.semi_axes[1] = width;
-    return misfit(edge, shape, lv_epi, turn);
+    return misfit(points, shape, lv_epi);
   };
-  const double generic = misfit_of(0, rv_endo.tilt_deg, b0);
+  const double generic = misfit_of(edge, rv_endo.tilt_deg, b0);
   RvOrientationFit fit{b0, 0, rv_endo.tilt_deg, generic, generic, false, false, false};
   // A grid (2 degrees, 1 mm) over the ranges, then one of 1 degree and
   // 0.05 mm about its best. Each value is a whole multiple of its step.
@@ -135,11 +138,13 @@ RvOrientationFit fit_rv_orientation(const CineExamination& exam, const BloodPool
     const double angle_reach = around ? 2 : 1e9, width_reach = around ? 1 : 1e9;
     for (double turn :
          values(centre.turn_deg, angle_reach, -largest_rv_turn_deg, largest_rv_turn_deg, angle_step))
+    {
+      const std::vector<Vec3> points = turned_back(edge, turn);
       for (double tilt : values(centre.tilt_deg, angle_reach, -largest_rv_tilt_deg,
                                 largest_rv_tilt_deg, angle_step))
         for (double width :
              values(centre.tangential_mm, width_reach, lowest, highest, width_step))
-          if (const double m = misfit_of(turn, tilt, width); m < fit.misfit_mm)
+          if (const double m = misfit_of(points, tilt, width); m < fit.misfit_mm)
             fit = {width,
                    turn,
                    tilt,
@@ -148,6 +153,7 @@ RvOrientationFit fit_rv_orientation(const CineExamination& exam, const BloodPool
                    width - lowest < 1e-9 || highest - width < 1e-9,
                    largest_rv_turn_deg - std::abs(turn) < 1e-9,
                    largest_rv_tilt_deg - std::abs(tilt) < 1e-9};
+    }
   }
   if (fit.width_at_bound || fit.turn_at_bound || fit.tilt_at_bound)
     spdlog::warn("the RV pools ask for an RV {:.1f} mm wide, turned by {:.0f} and tilted by "
