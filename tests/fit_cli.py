@@ -74,6 +74,8 @@ def bad_inputs(work, dicom):
     with open(f"{work}/corrupt/broken.dcm", "wb") as f:
         f.write(b"\0" * 128 + b"DICM" + os.urandom(300))
     expect_error(work, "corrupt", "broken.dcm", "--dicom", f"{work}/corrupt")
+    expect_error(work, "guide_points_unnamed", "give their folder with --reference", "--dicom",
+                 f"{work}/empty", "--set", 'fit.forces="guide-points"')
     if dicom:
         os.makedirs(f"{work}/one_phase")
         shutil.copy(sorted(glob.glob(f"{dicom}/Se1/*.dcm"))[0], f"{work}/one_phase/")
@@ -307,6 +309,30 @@ def patient_fit(work, dicom, contours):
         check(len(costs) >= 2 and costs[-1] < costs[0], f"costs {costs}")
 
 
+def guide_point_fit(work, dicom, contours):
+    """The model pulled to the analyst's end-diastolic points instead of the
+    images' edges: the points' mean distance as the fit measures it while
+    pulling is the one the summary scores (by another search), it falls
+    from the placement's several millimetres to about a millimetre, and two
+    ranks give the serial figures."""
+    settings = ("--set", 'fit.forces="guide-points"', "--set", "fit.iterations=150", "--set",
+                "fit.track_iterations=0", "--set", "fit.unload_iterations=0")
+    serial = fit(work, "guided", dicom, contours, *settings)
+    parallel = fit(work, "guided_np2", dicom, contours, *settings, launcher=MPI)
+    if serial is None or parallel is None:
+        return
+    before, after = serial["deformable"]["guide_point_distance_mm"]
+    scored = serial["distance_mm"]
+    points = sum(d["points"] for d in scored.values())
+    mean = sum(d["points"] * d["mean"] for d in scored.values()) / points
+    check(abs(after - mean) <= 1e-9 * mean, f"guide points {after} mm from the surfaces as pulled, "
+          f"{mean} as scored")
+    check(before > 4 and after < 1.25, f"guide points {before} mm from the placed surfaces, {after} fitted")
+    for surface, d in scored.items():
+        p = parallel["distance_mm"][surface]["mean"]
+        check(abs(p - d["mean"]) <= 1e-6 * d["mean"], f"guided {surface}: {d['mean']} serially, {p} on 2 ranks")
+
+
 def main(work):
     patient = os.path.join(DATA, "cine-patient1")
     dicom = os.path.join(patient, "dicoms", "patient1")
@@ -316,6 +342,7 @@ def main(work):
     if have_data:
         patient_fit(work, dicom, contours)
         stiffened_tracking(work, dicom, contours)
+        guide_point_fit(work, dicom, contours)
     else:
         print(f"SKIP the patient fit: no examination at {dicom}")
     return report()

@@ -2,6 +2,7 @@
 // ellipsoids by a known map (imaging/ellipsoid_phantom.h): the truth is exact,
 // so the fitted surfaces' distance to it is the fit's error.
 #include "fitting/deformable_fit.h"
+#include "fitting/guide_point_fit.h"
 #include "fitting/pull_spreading.h"
 #include "geometry/cavity_volumes.h"
 #include "geometry/mapped_heart.h"
@@ -81,6 +82,17 @@ PlacedPhantom placed_phantom(const GenericAnatomy& truth, const GenericAnatomy& 
       Config().real("fit.edge_window_mm"));
   return p;
 }
+/// The placement made 8 % too narrow and moved 2 mm towards the RV: what a
+/// deformable model must correct.
+AffineMap perturbed(const HeartPlacement& placement)
+{
+  AffineMap start = placement.map;
+  for (auto& row : start.matrix)
+    for (int j = 0; j < 2; ++j)
+      row[j] *= 0.92;
+  start.offset = start.offset + 2.0 * placement.rv_direction;
+  return start;
+}
 } // namespace
 
 TEST(PhantomFit, PlacementAndDeformableModelRecoverTheLvOfAKnownMap)
@@ -102,12 +114,7 @@ TEST(PhantomFit, PlacementAndDeformableModelRecoverTheLvOfAKnownMap)
   // placement made 8 % too narrow and moved 2 mm sideways.
   HeartModel off = build_heart_model(MPI_COMM_WORLD, anatomy, 5.0, -60, 60);
   off.mesh->topology_mutable().create_connectivity(2, 3);
-  AffineMap start = placement.map;
-  for (auto& row : start.matrix)
-    for (int j = 0; j < 2; ++j)
-      row[j] *= 0.92;
-  start.offset = start.offset + 2.0 * placement.rv_direction;
-  map_heart_model(off, start, -60, 60);
+  map_heart_model(off, perturbed(placement), -60, 60);
   const double before = lv_endocardium_error(off, anatomy, to_generic);
   EXPECT_GT(before, 1.5);
   DeformableFit deform(off, DeformableFitOptions::from_config(config));
@@ -121,6 +128,53 @@ TEST(PhantomFit, PlacementAndDeformableModelRecoverTheLvOfAKnownMap)
   const double fitted_ml = measure_volumes(off).lv_cavity / units::ml;
   std::cout << "LV cavity " << fitted_ml << " ml, truth " << truth_ml << " ml\n";
   EXPECT_NEAR(fitted_ml, truth_ml, 0.03 * truth_ml);
+}
+
+TEST(GuidePointFit, SurfacesComeOntoAnAnalystsContoursOfAKnownHeart)
+{
+  // The "analyst" draws the truth's four surfaces exactly where the
+  // phantom's slices cut them (a finer mesh of the truth, carried by the
+  // known map); the model starts 8 % too narrow and 2 mm off, as above, and
+  // sees no image edges.
+  Config config;
+  config.set_text("fit.forces", "\"guide-points\"");
+  config.set_text("fit.iterations", "150"); // a guide-point fit converges more slowly
+  const GenericAnatomy anatomy = GenericAnatomy::from_config(config);
+  const auto [phantom, exam, pools, placement] = placed_phantom(anatomy, anatomy);
+  HeartModel truth = build_heart_model(MPI_COMM_WORLD, anatomy, 3.0, -60, 60);
+  truth.mesh->topology_mutable().create_connectivity(2, 3);
+  map_heart_model(truth, phantom.map, -60, 60);
+  GuidePoints drawn;
+  for (HeartSurface s : heart_surfaces)
+  {
+    const std::vector<Triangle> surface = surface_triangles(truth, s);
+    for (const auto* slices : {&exam.short_axis, &exam.long_axis})
+      for (const CineSlice& slice : *slices)
+        for (const auto& [a, b] : plane_section(surface, slice.geometry.origin, slice.geometry.normal))
+          drawn.surface[static_cast<int>(s)].push_back(0.5 * (a + b));
+    drawn.slice[static_cast<int>(s)].assign(drawn.surface[static_cast<int>(s)].size(), 0);
+    ASSERT_GT(drawn.surface[static_cast<int>(s)].size(), 100u) << name(s);
+  }
+
+  HeartModel model = build_heart_model(MPI_COMM_WORLD, anatomy, 5.0, -60, 60);
+  model.mesh->topology_mutable().create_connectivity(2, 3);
+  map_heart_model(model, perturbed(placement), -60, 60);
+  const AffineMap to_generic = phantom.map.inverse();
+  const double before = lv_endocardium_error(model, anatomy, to_generic);
+  EXPECT_GT(before, 1.5);
+  const DeformableFitOptions options = DeformableFitOptions::from_config(config);
+  ASSERT_FALSE(options.image_edges);
+  DeformableFit deform(model, options);
+  const auto [points_before, points_after] = fit_to_guide_points(deform, model, exam, 0, drawn, options);
+  const double fitted = lv_endocardium_error(model, anatomy, to_generic);
+  std::cout << "guide points " << points_before << " mm from the surfaces, then " << points_after
+            << "; LV endocardium to the truth " << before << " mm, then " << fitted << " mm\n";
+  // The points come onto the surfaces to within a quarter pixel (a 5 mm
+  // facet's sag on these ellipsoids, h^2 / 8 R, is about 0.1 mm), and the LV
+  // endocardium, between the slices too, within the half pixel the image
+  // fit is held to above.
+  EXPECT_LT(points_after, 0.25 * phantom.pixel_mm);
+  EXPECT_LT(fitted, 0.5 * phantom.pixel_mm);
 }
 
 TEST(PhantomFit, RvWidthOfTheGenericHeartMatchesTheRvPools)

@@ -1,5 +1,7 @@
 #include "app/commands.h"
+#include "fitting/annulus_tracking.h"
 #include "fitting/deformable_fit.h"
+#include "fitting/guide_point_fit.h"
 #include "fitting/motion_tracking.h"
 #include "fitting/unloading.h"
 #include "geometry/cavity_volumes.h"
@@ -422,6 +424,10 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   const GenericAnatomy generic = GenericAnatomy::from_config(config);
   if (!generic.biventricular())
     throw InputError("heart fit needs the bi-ventricular anatomy (geometry.kind = \"biv\")");
+  const bool guided = config.string("fit.forces") == "guide-points";
+  if (guided and !reference_folder)
+    throw InputError("fit.forces = \"guide-points\" pulls the model to an analyst's contour "
+                     "points: give their folder with --reference");
   const std::optional<GuidePoints> reference
       = reference_folder ? std::optional(read_guide_points(*reference_folder, end_diastole))
                          : std::nullopt;
@@ -507,7 +513,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     return points ? std::optional(moved_with_slices(*points, acquired, slice_geometries(exam)))
                   : std::nullopt;
   };
-  nlohmann::json deformable = {{"iterations", options.iterations}};
+  nlohmann::json deformable = {{"iterations", options.iterations}, {"forces", config.string("fit.forces")}};
   nlohmann::json shifts = nlohmann::json::array();
   std::optional<DeformableFit> deform;
   if (options.iterations > 0)
@@ -517,22 +523,32 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     const auto x = model.mesh->geometry().x();
     const std::vector<double> placed_nodes(x.begin(), x.end());
     deform.emplace(model, options);
-    std::vector<FitIteration> progress
-        = deform->fit(exam, pools.mixture, end_diastole, options.iterations);
-    // Each slice's breath-hold from the fitted heart, corrected, then the
-    // heart fitted again from its placement: the model bends part of the
-    // way towards a shifted slice, and only a fresh fit drops that part.
-    const int rounds = static_cast<int>(config.integer("fit.shift_rounds"));
-    for (int round = 0; round < rounds; ++round)
+    if (guided) // the analyst drew on the slices as they are: no breath-hold corrections
     {
-      shifts = correct_slice_shifts(*deform, exam, pools.mixture, shifts);
-      deform->restart_from(placed_nodes, deform->stiffness_kpa());
-      progress = deform->fit(exam, pools.mixture, end_diastole, options.iterations);
+      const auto [before, after]
+          = fit_to_guide_points(*deform, model, exam, end_diastole, *reference, options);
+      deformable["guide_point_distance_mm"] = {before, after};
     }
-    deformable["slice_shifts_mm"] = shifts;
-    deformable["nodes_on_edges"] = {progress.front().nodes_on_edges, progress.back().nodes_on_edges};
-    deformable["edge_distance_mm"]
-        = {progress.front().mean_edge_distance_mm, progress.back().mean_edge_distance_mm};
+    else
+    {
+      std::vector<FitIteration> progress
+          = deform->fit(exam, pools.mixture, end_diastole, options.iterations);
+      // Each slice's breath-hold from the fitted heart, corrected, then the
+      // heart fitted again from its placement: the model bends part of the
+      // way towards a shifted slice, and only a fresh fit drops that part.
+      const int rounds = static_cast<int>(config.integer("fit.shift_rounds"));
+      for (int round = 0; round < rounds; ++round)
+      {
+        shifts = correct_slice_shifts(*deform, exam, pools.mixture, shifts);
+        deform->restart_from(placed_nodes, deform->stiffness_kpa());
+        progress = deform->fit(exam, pools.mixture, end_diastole, options.iterations);
+      }
+      deformable["slice_shifts_mm"] = shifts;
+      deformable["nodes_on_edges"]
+          = {progress.front().nodes_on_edges, progress.back().nodes_on_edges};
+      deformable["edge_distance_mm"]
+          = {progress.front().mean_edge_distance_mm, progress.back().mean_edge_distance_mm};
+    }
     // The base plane and fibres of the fitted mesh, as it has them when read
     // from its file for a beat.
     find_base_plane(model);
@@ -638,18 +654,33 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     };
     std::vector<double> base_descent;
     const double base_first = base_height();
-    const auto keep_surfaces = [&](int)
+    std::optional<AnnulusTracking> annulus;
+    if (config.real("fit.annulus_patch_mm") > 0 and !guided)
+      annulus.emplace(model, exam, AnnulusTrackingOptions::from_config(config));
+    const auto keep_surfaces = [&](int phase)
     {
       tracked_surfaces.push_back(all_surfaces());
       base_descent.push_back(base_first - base_height());
+      if (annulus)
+        spdlog::info("  {} base points followed", annulus->followed(phase));
     };
-    std::optional<AnnulusTracking> annulus;
-    if (config.real("fit.annulus_patch_mm") > 0)
-      annulus.emplace(model, exam, AnnulusTrackingOptions::from_config(config));
+    // Each phase's points, pulling the surfaces where they are at every stage.
+    const auto prepare = [&](int phase)
+    {
+      if (guided)
+      {
+        const GuidePoints points = read_guide_points(*reference_folder, phase);
+        deform->set_stage_targets(
+            [&model, points, k = options.edge_force_kpa_per_mm]
+            { return guide_point_targets(model, points, k).targets; });
+      }
+      else if (annulus)
+        deform->set_point_targets(annulus->advance(model, phase));
+    };
     deform->set_elasticity(options.track_stiffness_kpa, options.track_poisson);
     const TrackedMotion tracked = track_motion(
         *deform, model, exam, pools.mixture, options.track_iterations, timing.phase_ms,
-        observed_surfaces(config), reference_nodes, motion, annulus ? &*annulus : nullptr,
+        observed_surfaces(config), reference_nodes, motion, prepare,
         keep_surfaces);
     summary["base_descent_mm"] = base_descent;
     summary["tracking_stiffening"] = tracked.stiffening;

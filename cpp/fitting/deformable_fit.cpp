@@ -29,7 +29,8 @@ DeformableFitOptions DeformableFitOptions::from_config(const Config& config)
           config.real("fit.edge_force_kpa_per_mm"),
           config.real("fit.inertia_kpa_per_mm2"), config.real("fit.search_mm"),
           config.real("fit.slice_reach_mm"), config.real("fit.smoothing_mm"),
-          config.real("fit.edge_window_mm"),     config.real("fit.lv_spread_mm")};
+          config.real("fit.edge_window_mm"),     config.real("fit.lv_spread_mm"),
+          config.string("fit.forces") == "images"};
 }
 
 namespace
@@ -242,14 +243,15 @@ FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges,
                     lv_sum[d] = lv_sum[d] + pull, ++lv_count[d];
                   found[0] += 1, found[1] += std::abs(edge);
                 });
-  if (_options.lv_spread_mm > 0)
+  if (_options.image_edges and _options.lv_spread_mm > 0)
   {
     const std::vector<std::optional<Vec3>> spread = spread_into_gaps(lv_sum, lv_count);
     for (std::size_t d = 0; d < nodes; ++d)
       if (spread[d])
         sum[d] = sum[d] + *spread[d], ++count[d];
   }
-  for (const PointTarget& p : _targets)
+  for (const auto* targets : {&_targets, &_stage_targets})
+  for (const PointTarget& p : *targets)
   {
     const std::int32_t d = _dof_of_node[p.node];
     sum[d] = sum[d] + (p.force_kpa_per_mm * units::kpa) * (p.target - node_mm(d));
@@ -341,7 +343,8 @@ std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam,
                                              const IntensityMixture& classes, int phase,
                                              int iterations)
 {
-  const std::vector<SliceEdges> edges = slice_edges(exam, phase);
+  const std::vector<SliceEdges> edges
+      = _options.image_edges ? slice_edges(exam, phase) : std::vector<SliceEdges>{};
 
   // The forms are integrated on the rest shape.
   auto x = _model.mesh->geometry().x();
@@ -364,6 +367,8 @@ std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam,
       std::fill(u1.begin(), u1.end(), 0.0);
       u2 = u1;
     }
+    if (_stage_source && it % _options.iterations_per_stage == 0)
+      _stage_targets = _stage_source(); // the mesh is where the stage starts
     progress.push_back(image_forces(edges, classes));
     auto h = _history->x()->mutable_array();
     const auto un = u.array();
@@ -376,7 +381,7 @@ std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam,
     u1.assign(un.begin(), un.end());
     solve_checked(_solver->ksp(), b_petsc.vec(), u_petsc.vec(), "the deformable model");
     u.scatter_fwd();
-    if (phase == 0 && (it % 10 == 0 || it + 1 == iterations))
+    if (_options.image_edges && phase == 0 && (it % 10 == 0 || it + 1 == iterations))
       spdlog::info("  phase {} iteration {}: {} surface nodes on edges, {:.2f} mm from them",
                    phase, it, progress.back().nodes_on_edges,
                    progress.back().mean_edge_distance_mm);

@@ -27,6 +27,7 @@ struct DeformableFitOptions
   double edge_force_kpa_per_mm, inertia_kpa_per_mm2;
   double search_mm, slice_reach_mm, smoothing_mm, edge_window_mm;
   double lv_spread_mm; ///< the LV endocardium's pulls spread into its gaps (pull_spreading.h); 0: not
+  bool image_edges;    ///< pulled to the images' edges; if not, by its point targets alone
 
   /// The [fit] keys.
   static DeformableFitOptions from_config(const Config& config);
@@ -67,6 +68,14 @@ public:
   /// The points the nodes are pulled to in the next fits (replacing the
   /// last ones).
   void set_point_targets(std::vector<PointTarget> targets) { _targets = std::move(targets); }
+
+  /// Points the nodes are pulled to besides, found anew from the mesh at the
+  /// start of every stage of the next fits (none if empty).
+  void set_stage_targets(std::function<std::vector<PointTarget>()> source)
+  {
+    _stage_source = std::move(source);
+    _stage_targets.clear();
+  }
 
   /// Young's modulus (kPa) and Poisson's ratio of the model from now on,
   /// at rest where it is.
@@ -142,6 +151,7 @@ private:
   std::vector<double> _origin_volumes; ///< signed cell volumes of the first rest shape
   std::vector<std::int32_t> _node_of_dof; ///< geometry node of each (local) dof block
   std::vector<std::int32_t> _dof_of_node; ///< its inverse, for the point targets
-  std::vector<PointTarget> _targets;
+  std::vector<PointTarget> _targets, _stage_targets;
+  std::function<std::vector<PointTarget>()> _stage_source;
 };
 } // namespace heart

@@ -90,7 +90,7 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
                            const std::vector<double>& phase_ms,
                            const std::vector<HeartSurface>& observed,
                            std::span<const double> reference, dolfinx::io::XDMFFile& motion,
-                           const AnnulusTracking* annulus,
+                           const std::function<void(int phase)>& prepare,
                            const std::function<void(int phase)>& at_phase)
 {
   auto x = model.mesh->geometry().x();
@@ -106,8 +106,8 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
     tracked.stiffening.push_back(1);
     if (phase > 0)
     {
-      if (annulus)
-        deform.set_point_targets(annulus->advance(model, phase));
+      if (prepare)
+        prepare(phase);
       tracked.stiffening.back() = fit_phase(deform, model, exam, classes, phase, iterations);
     }
     const Volumes& v = tracked.volumes.emplace_back(measure_volumes(model));
@@ -135,14 +135,13 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
         tracked.observations.displacements.push_back(
             {t, {all[r], all[r + 1], all[r + 2]}, {all[r + 3], all[r + 4], all[r + 5]}});
     }
-    spdlog::info("phase {} ({:.0f} ms): LV cavity {:.1f} ml, RV cavity {:.1f} ml{}", phase, t,
-                 v.lv_cavity / units::ml, v.rv_cavity / units::ml,
-                 annulus ? fmt::format(", {} base points followed", annulus->followed(phase))
-                         : std::string());
+    spdlog::info("phase {} ({:.0f} ms): LV cavity {:.1f} ml, RV cavity {:.1f} ml", phase, t,
+                 v.lv_cavity / units::ml, v.rv_cavity / units::ml);
     if (at_phase)
       at_phase(phase);
   }
   deform.set_point_targets({});
+  deform.set_stage_targets({});
   std::copy(first.begin(), first.end(), x.begin());
   return tracked;
 }

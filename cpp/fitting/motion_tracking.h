@@ -4,7 +4,6 @@
 // it, giving the cavity volumes of every phase and the motion of the surface
 // nodes, in the observations format of `heart estimate`.
 #include "assimilation/observations.h"
-#include "fitting/annulus_tracking.h"
 #include "fitting/deformable_fit.h"
 #include "geometry/cavity_volumes.h"
 #include "geometry/heart_surfaces.h"
@@ -30,14 +29,16 @@ struct TrackedMotion
 /// the mesh), at the phases' times `phase_ms`, and observing the nodes of the
 /// `observed` surfaces at their places in `reference` (node coordinates as
 /// the mesh's geometry holds them: the heart the beat starts from, the
-/// fitted one or the unloaded one). `annulus`, if given, follows the
-/// base's points on the long-axis slices, and the base is pulled to them.
+/// fitted one or the unloaded one). `prepare`, if given, is called before
+/// each later phase's fit with the mesh at the phase before, to give
+/// `deform` that phase's point targets (the base's points followed on the
+/// long-axis slices, an analyst's points); they are cleared on return.
 /// `at_phase`, if given, is called with the mesh at each phase. Collective.
 TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineExamination& exam,
                            const IntensityMixture& classes, int iterations,
                            const std::vector<double>& phase_ms,
                            const std::vector<HeartSurface>& observed,
                            std::span<const double> reference, dolfinx::io::XDMFFile& motion,
-                           const AnnulusTracking* annulus = nullptr,
+                           const std::function<void(int phase)>& prepare = {},
                            const std::function<void(int phase)>& at_phase = {});
 } // namespace heart

@@ -332,6 +332,11 @@ const std::vector<ConfigKey>& config_schema()
        "endocardia and the epicardium) or 'lv' (the LV endocardium and the LV's part of the "
        "epicardium, where the images' RV is too thin or too faint to track)",
        {}, {}, false, {"all", "lv"}},
+      {"fit.forces", std::string("images"), "",
+       "what the deformable model is pulled to: 'images' (the cine's edges, the automatic fit) "
+       "or 'guide-points' (the analyst's contour points of --reference, each phase's, as a "
+       "guide-point fit: how near the generic heart can come to them, not a fit of the images)",
+       {}, {}, false, {"images", "guide-points"}},
       {"fit.unload_iterations", std::int64_t(20), "",
        "iterations at most of the unloading: the written mesh is the heart whose preload to "
        "the atrial pressures is the fitted end-diastolic one (0: none, the fitted heart is "
