@@ -513,7 +513,8 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     return points ? std::optional(moved_with_slices(*points, acquired, slice_geometries(exam)))
                   : std::nullopt;
   };
-  nlohmann::json deformable = {{"iterations", options.iterations}, {"forces", config.string("fit.forces")}};
+  nlohmann::json deformable
+      = {{"iterations", options.iterations}, {"forces", config.string("fit.forces")}};
   nlohmann::json shifts = nlohmann::json::array();
   std::optional<DeformableFit> deform;
   if (options.iterations > 0)
@@ -664,7 +665,8 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
       if (annulus)
         spdlog::info("  {} base points followed", annulus->followed(phase));
     };
-    // Each phase's points, pulling the surfaces where they are at every stage.
+    // A phase's targets: its analyst's points, pulling the surfaces where
+    // they are at every stage, or the base's points followed.
     const auto prepare = [&](int phase)
     {
       if (guided)

@@ -251,12 +251,12 @@ FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges,
         sum[d] = sum[d] + *spread[d], ++count[d];
   }
   for (const auto* targets : {&_targets, &_stage_targets})
-  for (const PointTarget& p : *targets)
-  {
-    const std::int32_t d = _dof_of_node[p.node];
-    sum[d] = sum[d] + (p.force_kpa_per_mm * units::kpa) * (p.target - node_mm(d));
-    ++count[d];
-  }
+    for (const PointTarget& p : *targets)
+    {
+      const std::int32_t d = _dof_of_node[p.node];
+      sum[d] = sum[d] + (p.force_kpa_per_mm * units::kpa) * (p.target - node_mm(d));
+      ++count[d];
+    }
   for (std::size_t d = 0; d < nodes; ++d)
     for (int i = 0; i < 3 && count[d] > 0; ++i)
       force[3 * d + i] = sum[d][i] / count[d];

@@ -58,12 +58,14 @@ std::array<double, 2> fit_to_guide_points(DeformableFit& deform, const HeartMode
                                           const DeformableFitOptions& options)
 {
   const double k = options.edge_force_kpa_per_mm;
-  const double before = guide_point_targets(model, points, k).mean_distance_mm;
+  double before = 0; // the first stage's, where the fit starts
   int stage = 0;
   deform.set_stage_targets(
       [&]
       {
         const GuidePointTargets pulls = guide_point_targets(model, points, k);
+        if (stage == 0)
+          before = pulls.mean_distance_mm;
         spdlog::info("  iteration {}: {} guide points {:.2f} mm from their surfaces",
                      stage++ * options.iterations_per_stage, pulls.points, pulls.mean_distance_mm);
         return pulls.targets;

@@ -1,7 +1,7 @@
 #pragma once
 // Guide-point fitting: the deformable model pulled to an analyst's contour
 // points instead of the images' edges. Each point pulls the surface it was
-// drawn on where that surface is nearest to it, through the surface node
+// drawn on where that surface is nearest to it, through the surface vertex
 // nearest that place, by the point's offset from the surface: the surface
 // moves onto the points, and between them the model's elasticity carries it.
 #include "fitting/deformable_fit.h"
@@ -21,7 +21,8 @@ struct GuidePointTargets
 
 /// The pulls of `points` on the model's surfaces as they are now, each
 /// `force_kpa_per_mm` per mm of offset (the LV epicardial points pull the
-/// septum's RV side too, where their contour runs: scored_facets). Collective.
+/// septum's RV side too, where their contour runs: scored_triangles).
+/// Collective.
 GuidePointTargets guide_point_targets(const HeartModel& model, const GuidePoints& points,
                                       double force_kpa_per_mm);
 
