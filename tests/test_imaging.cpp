@@ -309,6 +309,58 @@ TEST(BloodPools, EndDiastolicLvPoolsMatchTheAnalystsContours)
   EXPECT_NEAR(ours, theirs, 0.06 * theirs);
 }
 
+TEST(BloodPools, LongAxisPoolsEdgesLieOnTheAnalystsContours)
+{
+  // On the long-axis slices the LV, the RV and the atria touch through thin
+  // septa and open valves (on the 4-chamber view the LV's bright region
+  // holds the RV's); split by the short-axis pools, each pool's edge must lie
+  // where the analyst drew that ventricle's endocardium.
+  REQUIRE_DATA();
+  const CineExamination& exam = examination();
+  const BloodPools pools = segment_blood_pools(exam);
+  const GuidePoints reference = read_guide_points(contours, 0);
+  for (const auto& [label, surface] : {std::pair{lv_pool, HeartSurface::lv_endocardium},
+                                       std::pair{rv_pool, HeartSurface::rv_endocardium}})
+  {
+    double sum = 0;
+    int points = 0;
+    for (const CineSlice& slice : exam.long_axis)
+    {
+      const SliceGeometry& g = slice.geometry;
+      const std::vector<std::uint8_t> labels = long_axis_pools(exam, slice, pools, 0);
+      // The pool's edge: midway between its pixels and their neighbours outside it.
+      std::vector<Vec3> edge;
+      for (int j = 0; j < g.size[1]; ++j)
+        for (int i = 0; i < g.size[0]; ++i)
+          if (labels[i + j * g.size[0]] == label)
+            for (const auto& [a, b] : {std::pair{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}})
+              if (a < 0 || b < 0 || a >= g.size[0] || b >= g.size[1]
+                  || labels[a + b * g.size[0]] != label)
+                edge.push_back(g.point(0.5 * (i + a), 0.5 * (j + b)));
+      double slice_sum = 0;
+      int slice_points = 0;
+      for (const Vec3& x : reference.surface[static_cast<int>(surface)])
+        if (std::abs(g.pixel(x)[2]) < 1 && !edge.empty())
+        {
+          double nearest = std::numeric_limits<double>::max();
+          for (const Vec3& e : edge)
+            nearest = std::min(nearest, norm(x - e));
+          slice_sum += nearest, ++slice_points;
+        }
+      if (slice_points > 0)
+        std::cout << name(surface) << " on " << slice.source << ": " << slice_points
+                  << " points, " << slice_sum / slice_points << " mm from the pool's edge\n";
+      sum += slice_sum, points += slice_points;
+    }
+    ASSERT_GT(points, 100) << name(surface);
+    std::cout << name(surface) << ": " << sum / points << " mm\n";
+    // Within a pixel of the LV's edge, and two of the RV's, whose
+    // trabeculae and open tricuspid valve blur it.
+    const double pixel = exam.long_axis.front().geometry.spacing[0];
+    EXPECT_LT(sum / points, (label == lv_pool ? 1 : 2) * pixel) << name(surface);
+  }
+}
+
 TEST(AffineMap, InverseUndoesTheMap)
 {
   const AffineMap m{{{{1.2, 0.3, -0.1}, {0.0, 0.8, 0.4}, {0.2, -0.5, 1.7}}}, {3, 4, 5}};

@@ -240,6 +240,52 @@ TEST(PhantomFit, RvOrientationOfTheGenericHeartMatchesTheRvPools)
   }
 }
 
+TEST(PhantomFit, LongAxisPoolsAreTheCavitiesSections)
+{
+  // The pools of the phantom's long-axis slices, split by its short-axis
+  // pools, against the true cavities' sections at the pixels' centres, as a
+  // Dice overlap: at end-diastole, and at the most contracted phase, where
+  // the short-axis pools (the seeds) miss the RV's apical crescent, thinner
+  // there than the opening's three pixels, so that only the LV is asked.
+  const GenericAnatomy truth = GenericAnatomy::from_config(Config());
+  const auto [phantom, exam, pools, placement] = placed_phantom(truth, truth);
+  const AffineMap to_generic = phantom.map.inverse();
+  for (const int phase : {0, phantom.phases / 2})
+  {
+    const GenericAnatomy shape = phantom_anatomy(truth, phantom, phase);
+    for (const CineSlice& slice : exam.long_axis)
+    {
+      const SliceGeometry& g = slice.geometry;
+      const std::vector<std::uint8_t> labels = long_axis_pools(exam, slice, pools, phase);
+      std::array<double, 3> both{}, found{}, true_pixels{};
+      for (int j = 0; j < g.size[1]; ++j)
+        for (int i = 0; i < g.size[0]; ++i)
+        {
+          const Vec3 p = to_generic(g.point(i, j));
+          const bool below = p[2] < shape.base_z;
+          const int cavity = below && shape.lv_endo.rho(p) < 1 ? lv_pool
+                             : below && shape.rv_endo->rho(p) < 1 && shape.lv_epi.rho(p) > 1
+                                 ? rv_pool
+                                 : no_pool;
+          const int label = labels[i + j * g.size[0]];
+          ++found[label], ++true_pixels[cavity];
+          if (label == cavity)
+            ++both[label];
+        }
+      for (const int pool : {lv_pool, rv_pool})
+      {
+        const double dice = 2 * both[pool] / (found[pool] + true_pixels[pool]);
+        if (true_pixels[pool] == 0)
+          continue;
+        std::cout << "phase " << phase << ", pool " << pool << ": Dice " << dice << " ("
+                  << true_pixels[pool] << " true pixels)\n";
+        if (true_pixels[pool] > 100 && (phase == 0 || pool == lv_pool))
+          EXPECT_GT(dice, 0.95) << "phase " << phase << ", pool " << pool;
+      }
+    }
+  }
+}
+
 TEST(PullSpreading, GapsTakeTheGaussianMeanOfThePullsFacingTheirWay)
 {
   // Two pulls 10 mm apart on a surface facing +y, and one on the far side

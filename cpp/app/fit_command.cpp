@@ -297,11 +297,8 @@ void write_pool_labels(const CineExamination& exam, const BloodPools& pools,
         exam.long_axis[k],
         [&](int phase)
         {
-          const CineSlice& slice = exam.long_axis[k];
-          std::vector<float> l(slice.frames[phase].size(), no_pool);
-          for (int p : long_axis_lv_pool(slice, pools, phase).pixels)
-            l[p] = lv_pool;
-          return l;
+          const auto l = long_axis_pools(exam, exam.long_axis[k], pools, phase);
+          return std::vector<float>(l.begin(), l.end());
         },
         fmt::format("lax_{:02d}.nii.gz", k + 1));
 }

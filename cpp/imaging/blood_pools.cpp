@@ -15,6 +15,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <queue>
 #include <spdlog/spdlog.h>
 
 namespace heart
@@ -181,8 +182,11 @@ struct Region
   Vec3 centroid;
 };
 
-std::vector<Region> bright_regions(const CineSlice& s, int phase, const std::vector<float>& motion,
-                                   double threshold, const Vec3& centre, const Vec3& axis)
+/// The blood of one image near the heart: brighter than `threshold`, within
+/// the search radius of the centre line, opened by a disc of one pixel to
+/// cut the thin bridges between pools (valves, trabeculae).
+MaskImage::Pointer bright_mask(const CineSlice& s, int phase, double threshold, const Vec3& centre,
+                               const Vec3& axis)
 {
   const SliceGeometry& g = s.geometry;
   std::vector<unsigned char> mask(s.frames[phase].size(), 0);
@@ -190,7 +194,6 @@ std::vector<Region> bright_regions(const CineSlice& s, int phase, const std::vec
     for (int i = 0; i < g.size[0]; ++i)
       mask[i + j * g.size[0]]
           = s.value(phase, i, j) > threshold && near_line(g, centre, axis, i, j, search_radius_mm);
-  // An opening cuts the thin bridges between pools (valves, trabeculae).
   using Ball = itk::BinaryBallStructuringElement<unsigned char, 2>;
   Ball ball;
   ball.SetRadius(1);
@@ -199,8 +202,16 @@ std::vector<Region> bright_regions(const CineSlice& s, int phase, const std::vec
   opening->SetInput(make<MaskImage>(g.size, mask));
   opening->SetKernel(ball);
   opening->SetForegroundValue(1);
+  opening->Update();
+  return opening->GetOutput();
+}
+
+std::vector<Region> bright_regions(const CineSlice& s, int phase, const std::vector<float>& motion,
+                                   double threshold, const Vec3& centre, const Vec3& axis)
+{
+  const SliceGeometry& g = s.geometry;
   auto components = itk::ConnectedComponentImageFilter<MaskImage, LabelImage>::New();
-  components->SetInput(opening->GetOutput());
+  components->SetInput(bright_mask(s, phase, threshold, centre, axis));
   components->Update();
   const auto labels = pixels<unsigned int>(*components->GetOutput());
   const unsigned int count = components->GetObjectCount();
@@ -400,6 +411,63 @@ LongAxisPool long_axis_lv_pool(const CineSlice& slice, const BloodPools& pools, 
       pool.highest = h, pool.highest_point = x;
   }
   return pool;
+}
+
+std::vector<std::uint8_t> long_axis_pools(const CineExamination& exam, const CineSlice& slice,
+                                          const BloodPools& pools, int phase)
+{
+  const SliceGeometry& g = slice.geometry;
+  const std::vector<unsigned char> blood = itk_images::pixels<unsigned char>(
+      *bright_mask(slice, phase, pools.mixture.blood_threshold, pools.centre, pools.axis));
+  const std::size_t n = blood.size();
+  // Dijkstra from every seed at once: a pixel is the pool's that reaches it
+  // first through blood, within one short-axis spacing of the seeds.
+  std::vector<double> distance(n, std::numeric_limits<double>::infinity());
+  std::vector<std::uint8_t> labels(n, no_pool);
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> front;
+  for (std::size_t s = 0; s < exam.short_axis.size(); ++s)
+  {
+    const SliceGeometry& sax = exam.short_axis[s].geometry;
+    const auto& sax_labels = pools.short_axis[s].labels[phase];
+    for (int k = 0; k < static_cast<int>(sax_labels.size()); ++k)
+    {
+      if (sax_labels[k] == no_pool)
+        continue;
+      const auto [i, j, off] = g.pixel(sax.point(k % sax.size[0], k / sax.size[0]));
+      const long pi = std::lround(i), pj = std::lround(j);
+      if (std::abs(off) >= 0.5 * sax.spacing[0] || pi < 0 || pj < 0 || pi >= g.size[0]
+          || pj >= g.size[1])
+        continue;
+      const int p = static_cast<int>(pi + pj * g.size[0]);
+      if (blood[p] && distance[p] > 0)
+        distance[p] = 0, labels[p] = sax_labels[k], front.push({0.0, p});
+    }
+  }
+  // A stack has two slices at least (arrange_examination).
+  const double reach = std::abs(dot(exam.short_axis[1].geometry.origin
+                                        - exam.short_axis[0].geometry.origin,
+                                    exam.short_axis_normal));
+  while (!front.empty())
+  {
+    const auto [d, p] = front.top();
+    front.pop();
+    if (d > distance[p])
+      continue;
+    const int i = p % g.size[0], j = p / g.size[0];
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di)
+      {
+        const int a = i + di, b = j + dj;
+        if ((di == 0 && dj == 0) || a < 0 || b < 0 || a >= g.size[0] || b >= g.size[1])
+          continue;
+        const int q = a + b * g.size[0];
+        const double step = std::hypot(di * g.spacing[0], dj * g.spacing[1]);
+        if (blood[q] && d + step < distance[q] && d + step <= reach)
+          distance[q] = d + step, labels[q] = labels[p], front.push({d + step, q});
+      }
+  }
+  return labels;
 }
 
 BloodPools segment_blood_pools(const CineExamination& exam)

@@ -4,7 +4,9 @@
 // Gaussian mixture of intensities; the heart found by its motion over the
 // cycle; each pool a connected region, the LV the largest round one (its
 // centre line through the stack), followed from phase to phase, the RV the
-// most moving region across a septum from it.
+// most moving region across a septum from it. On the long-axis slices the
+// short-axis pools, where the slices cut them, split the blood between the
+// two.
 #include "imaging/cine_examination.h"
 #include <cstdint>
 #include <vector>
@@ -43,7 +45,9 @@ Vec3 pool_centroid(const SliceGeometry& g, const std::vector<std::uint8_t>& labe
 
 /// The extent of the LV blood pool along the centre line on a long-axis
 /// slice: the heights (mm along `pools.axis`) of its lowest and highest
-/// pixels, and its pixels. Empty when the slice does not cross the LV.
+/// pixels, and its pixels, those of its bright region on the centre line,
+/// atria and all (the placement takes its lowest point, the apex, which may
+/// lie beyond the stack). Empty when the slice does not cross the LV.
 struct LongAxisPool
 {
   double lowest = 0, highest = 0;
@@ -51,4 +55,13 @@ struct LongAxisPool
   std::vector<int> pixels;
 };
 LongAxisPool long_axis_lv_pool(const CineSlice& slice, const BloodPools& pools, int phase);
+
+/// The LV and RV blood pools of a long-axis slice of `exam` at `phase`
+/// (PoolLabel per pixel). On a long-axis slice the two pools and the atria
+/// touch through thin septa and open valves, so each blood pixel is the
+/// pool's whose short-axis sections, where this slice's plane cuts them,
+/// reach it first through blood (the shortest path), and no pool's farther
+/// than one short-axis spacing from them.
+std::vector<std::uint8_t> long_axis_pools(const CineExamination& exam, const CineSlice& slice,
+                                          const BloodPools& pools, int phase);
 } // namespace heart
