@@ -11,7 +11,7 @@ images fitted back by heart fit.
   as 1 - 3/4 exp(-t / T1) (the mean of the SPAMM grid is 1/4), noiseless;
 - the round trip: heart fit reads the DICOM folder as a scanner's, writes
   overlays at end-diastole and at the true end-systole and the pools' label
-  images, and the
+  images (both pools on a long-axis slice), and the
   fitted surfaces, LV and RV, lie within half a pixel (mean) of the true
   ones; the
   base, which the beat holds along its normal, tracked within a pixel of
@@ -162,6 +162,12 @@ def round_trip(work, img, truth):
     check(phases == len(truth["volumes_ml"]["t_ms"]) and len(glob.glob(f"{out}/pools/*.nii.gz")) == 9
           and all(1 in labels[p * n * m:(p + 1) * n * m] for p in range(phases)),
           "pool label images")
+    # The long-axis slice through the RV: both pools at end-diastole.
+    both = []
+    for path in sorted(glob.glob(f"{out}/pools/lax_*.nii.gz")):
+        (n, m, _, _), _, _, labels = nifti(path)
+        both.append(1 in labels[:n * m] and 2 in labels[:n * m])
+    check(any(both), f"the LV and RV pools on no long-axis slice at end-diastole ({both})")
     half_pixel = truth["images"]["pixel_mm"] / 2
     fitted, placed = fit["distance_mm"], fit["placement_distance_mm"]
     # Each surface nearer the truth than the placement left it, and within
