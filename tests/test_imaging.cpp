@@ -327,16 +327,7 @@ TEST(BloodPools, LongAxisPoolsEdgesLieOnTheAnalystsContours)
     for (const CineSlice& slice : exam.long_axis)
     {
       const SliceGeometry& g = slice.geometry;
-      const std::vector<std::uint8_t> labels = long_axis_pools(exam, slice, pools, 0);
-      // The pool's edge: midway between its pixels and their neighbours outside it.
-      std::vector<Vec3> edge;
-      for (int j = 0; j < g.size[1]; ++j)
-        for (int i = 0; i < g.size[0]; ++i)
-          if (labels[i + j * g.size[0]] == label)
-            for (const auto& [a, b] : {std::pair{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}})
-              if (a < 0 || b < 0 || a >= g.size[0] || b >= g.size[1]
-                  || labels[a + b * g.size[0]] != label)
-                edge.push_back(g.point(0.5 * (i + a), 0.5 * (j + b)));
+      const std::vector<Vec3> edge = pool_edge(g, long_axis_pools(exam, slice, pools, 0), label);
       double slice_sum = 0;
       int slice_points = 0;
       for (const Vec3& x : reference.surface[static_cast<int>(surface)])

@@ -274,9 +274,9 @@ TEST(PhantomFit, LongAxisPoolsAreTheCavitiesSections)
         }
       for (const int pool : {lv_pool, rv_pool})
       {
-        const double dice = 2 * both[pool] / (found[pool] + true_pixels[pool]);
         if (true_pixels[pool] == 0)
           continue;
+        const double dice = 2 * both[pool] / (found[pool] + true_pixels[pool]);
         std::cout << "phase " << phase << ", pool " << pool << ": Dice " << dice << " ("
                   << true_pixels[pool] << " true pixels)\n";
         if (true_pixels[pool] > 100 && (phase == 0 || pool == lv_pool))

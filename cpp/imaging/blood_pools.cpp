@@ -504,6 +504,21 @@ BloodPools segment_blood_pools(const CineExamination& exam)
   return pools;
 }
 
+std::vector<Vec3> pool_edge(const SliceGeometry& g, const std::vector<std::uint8_t>& labels,
+                            PoolLabel label)
+{
+  const auto in = [&](int i, int j)
+  { return i >= 0 && j >= 0 && i < g.size[0] && j < g.size[1] && labels[i + j * g.size[0]] == label; };
+  std::vector<Vec3> edge;
+  for (int j = 0; j < g.size[1]; ++j)
+    for (int i = 0; i < g.size[0]; ++i)
+      if (in(i, j))
+        for (const auto& [ni, nj] : {std::pair{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}})
+          if (!in(ni, nj))
+            edge.push_back(g.point(0.5 * (i + ni), 0.5 * (j + nj)));
+  return edge;
+}
+
 Vec3 pool_centroid(const SliceGeometry& g, const std::vector<std::uint8_t>& labels, PoolLabel label)
 {
   double si = 0, sj = 0, n = 0;

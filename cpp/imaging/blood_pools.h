@@ -40,6 +40,11 @@ struct BloodPools
 
 BloodPools segment_blood_pools(const CineExamination& exam);
 
+/// The edge of the pixels with `label` in one image of a slice: midway
+/// between each of them and each 4-neighbour outside them (patient mm).
+std::vector<Vec3> pool_edge(const SliceGeometry& g, const std::vector<std::uint8_t>& labels,
+                            PoolLabel label);
+
 /// The centroid of the pixels with `label` in one image of a slice.
 Vec3 pool_centroid(const SliceGeometry& g, const std::vector<std::uint8_t>& labels, PoolLabel label);
 

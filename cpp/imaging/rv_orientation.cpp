@@ -68,26 +68,9 @@ std::vector<Vec3> rv_pool_edge(const CineExamination& exam, const BloodPools& po
   std::vector<Vec3> edge;
   const AffineMap to_generic = placement.inverse();
   for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
-  {
-    const SliceGeometry& g = exam.short_axis[k].geometry;
-    const auto& labels = pools.short_axis[k].labels[phase];
-    const auto pool = [&](int i, int j)
-    {
-      return i >= 0 && j >= 0 && i < g.size[0] && j < g.size[1]
-             && labels[i + j * g.size[0]] == rv_pool;
-    };
-    // The edge lies between a pool's pixel and a neighbour outside it.
-    for (int j = 0; j < g.size[1]; ++j)
-      for (int i = 0; i < g.size[0]; ++i)
-      {
-        if (!pool(i, j))
-          continue;
-        for (const auto& [ni, nj] : {std::pair{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}})
-          if (!pool(ni, nj))
-            if (const Vec3 x = to_generic(g.point(0.5 * (i + ni), 0.5 * (j + nj))); x[2] < base_z)
-              edge.push_back(x);
-      }
-  }
+    for (const Vec3& p : pool_edge(exam.short_axis[k].geometry, pools.short_axis[k].labels[phase], rv_pool))
+      if (const Vec3 x = to_generic(p); x[2] < base_z)
+        edge.push_back(x);
   return edge;
 }
 
