@@ -38,6 +38,9 @@ namespace
 /// The end-diastolic phase: the first after the R wave, as cine series start.
 constexpr int end_diastole = 0;
 
+/// The triangles of the four scored surfaces, in heart_surfaces' order.
+using SurfaceTriangles = std::array<std::vector<Triangle>, 4>;
+
 nlohmann::json quality_json(const QualityStatistics& q)
 {
   return {{"mean", q.mean}, {"std", q.std}, {"min", q.min}};
@@ -167,7 +170,7 @@ constexpr double largest_volume_change = 1.25;
 AffineMap refine_placement(const Config& config, const HeartModel& model,
                            const HeartPlacement& placement, const CineExamination& exam,
                            nlohmann::json& record,
-                           std::array<std::vector<Triangle>, 4>& placed_surfaces)
+                           SurfaceTriangles& placed_surfaces)
 {
   const AffineRegistrationOptions options{static_cast<int>(config.integer("fit.affine_iterations")),
                                           config.real("fit.affine_smoothing_mm"),
@@ -230,7 +233,7 @@ std::vector<SliceGeometry> slice_geometries(const CineExamination& exam)
 
 /// The distances from each surface's reference points to its triangles.
 nlohmann::json surface_distances(const GuidePoints& points,
-                                 const std::array<std::vector<Triangle>, 4>& surfaces)
+                                 const SurfaceTriangles& surfaces)
 {
   nlohmann::json distances;
   for (HeartSurface s : heart_surfaces)
@@ -307,7 +310,7 @@ void write_pool_labels(const CineExamination& exam, const BloodPools& pools,
 /// `label` ("ed", "es"), with the analyst's points of that phase if given
 /// (rank 0).
 void write_overlays(const CineExamination& exam, int phase, const std::string& label,
-                    const std::array<std::vector<Triangle>, 4>& surfaces,
+                    const SurfaceTriangles& surfaces,
                     const std::optional<GuidePoints>& reference, ResultDirectory& results)
 {
   constexpr std::array<std::array<unsigned char, 3>, 4> colours
@@ -410,6 +413,208 @@ Config patient_config(Config config, const CineTiming& timing)
                                          "[11], [12], [13], [14], [15], [16], [17]]");
   return config;
 }
+
+/// The triangles of the four scored surfaces, as the model has them now.
+SurfaceTriangles scored_surfaces(const HeartModel& model)
+{
+  SurfaceTriangles surfaces;
+  for (HeartSurface s : heart_surfaces)
+    surfaces[static_cast<int>(s)] = scored_triangles(model, s);
+  return surfaces;
+}
+
+/// The generic anatomy shaped to the images and its placement.
+struct ShapedAnatomy
+{
+  GenericAnatomy anatomy;
+  HeartPlacement placement;
+  double lv_wall_mm;
+  nlohmann::json rv; ///< the RV's fit to its pools, as summary.json keeps it
+};
+
+/// Places the generic heart by the end-diastolic pools, with its LV wall as
+/// thick as the images show it and, as configured, its RV's width
+/// (fit.rv_width_from_pools) or width, turn and tilt
+/// (fit.rv_orientation_from_pools) fitted to the RV pools.
+ShapedAnatomy shape_to_images(const Config& config, const GenericAnatomy& generic,
+                              const CineExamination& exam, const BloodPools& pools,
+                              double edge_window_mm)
+{
+  const HeartPlacement placement = place_heart(
+      exam, pools, end_diastole,
+      {generic.lv_endo.semi_axes[0], generic.lv_endo.semi_axes[2], generic.base_z},
+      edge_window_mm);
+  const double wall_mm = lv_wall_thickness(exam, pools, end_diastole, edge_window_mm);
+  spdlog::info("LV wall {:.1f} mm thick in the images", wall_mm);
+  const GenericAnatomy walled
+      = patient_anatomy(config, generic, wall_mm, placement.radius, std::nullopt);
+  if (config.boolean("fit.rv_orientation_from_pools"))
+  {
+    const RvOrientationFit rv = fit_rv_orientation(exam, pools, end_diastole, placement.map,
+                                                   *walled.rv_endo, walled.lv_epi, walled.base_z);
+    return {patient_anatomy(config, generic, wall_mm, placement.radius, rv.tangential_mm,
+                            rv.tilt_deg),
+            turned(placement, rv.turn_deg),
+            wall_mm,
+            {{"fitted", true},
+             {"tangential_mm", rv.tangential_mm},
+             {"turn_deg", rv.turn_deg},
+             {"tilt_deg", rv.tilt_deg},
+             {"at_bound", rv.width_at_bound || rv.turn_at_bound || rv.tilt_at_bound},
+             {"misfit_mm", {{"generic", rv.misfit_generic_mm}, {"fitted", rv.misfit_mm}}}}};
+  }
+  if (config.boolean("fit.rv_width_from_pools"))
+  {
+    const RvWidthFit rv = fit_rv_width(exam, pools, end_diastole, placement.map,
+                                       *walled.rv_endo, walled.lv_epi, walled.base_z);
+    return {patient_anatomy(config, generic, wall_mm, placement.radius, rv.tangential_mm),
+            placement,
+            wall_mm,
+            {{"fitted", true},
+             {"tangential_mm", rv.tangential_mm},
+             {"at_bound", rv.at_bound},
+             {"misfit_mm2", {{"generic", rv.misfit_generic_mm2}, {"fitted", rv.misfit_mm2}}}}};
+  }
+  return {walled, placement, wall_mm, {{"fitted", false}}};
+}
+
+/// The deformable model's fit of end-diastole from the placed heart: to the
+/// analyst's points with fit.forces = "guide-points" (as they were drawn, on
+/// the slices as acquired), else to the images' edges, with
+/// fit.shift_rounds rounds of breath-hold corrections of `exam`'s slices,
+/// each followed by a fresh fit from the placement (the model bends part of
+/// the way towards a shifted slice, and only a fresh fit drops that part).
+/// Then the fitted mesh's base plane and fibres, as it has them when read
+/// from its file for a beat. Returns what summary.json keeps.
+nlohmann::json fit_end_diastole(const Config& config, const DeformableFitOptions& options,
+                                DeformableFit& deform, HeartModel& model, CineExamination& exam,
+                                const BloodPools& pools, const std::optional<GuidePoints>& reference)
+{
+  spdlog::info("deformable model: {} iterations towards the edges of phase {}", options.iterations,
+               end_diastole);
+  nlohmann::json record;
+  if (config.string("fit.forces") == "guide-points")
+  {
+    const auto [before, after]
+        = fit_to_guide_points(deform, model, exam, end_diastole, *reference, options);
+    record["guide_point_distance_mm"] = {before, after};
+  }
+  else
+  {
+    const auto x = model.mesh->geometry().x();
+    const std::vector<double> placed_nodes(x.begin(), x.end());
+    std::vector<FitIteration> progress
+        = deform.fit(exam, pools.mixture, end_diastole, options.iterations);
+    nlohmann::json shifts = nlohmann::json::array();
+    for (int round = 0; round < config.integer("fit.shift_rounds"); ++round)
+    {
+      shifts = correct_slice_shifts(deform, exam, pools.mixture, shifts);
+      deform.restart_from(placed_nodes, deform.stiffness_kpa());
+      progress = deform.fit(exam, pools.mixture, end_diastole, options.iterations);
+    }
+    record["slice_shifts_mm"] = shifts;
+    record["nodes_on_edges"] = {progress.front().nodes_on_edges, progress.back().nodes_on_edges};
+    record["edge_distance_mm"]
+        = {progress.front().mean_edge_distance_mm, progress.back().mean_edge_distance_mm};
+  }
+  find_base_plane(model);
+  compute_fibres_by_segment(model, config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
+  return record;
+}
+
+/// The mean height (mm) of the `base` nodes on `long_axis`. Collective.
+double base_height(const HeartModel& model, const std::vector<std::int32_t>& base,
+                   const Vec3& long_axis)
+{
+  const auto x = model.mesh->geometry().x();
+  double sums[2] = {0, double(base.size())};
+  for (std::int32_t n : base)
+    sums[0] += dot(Vec3{x[3 * n], x[3 * n + 1], x[3 * n + 2]}, long_axis);
+  MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, model.mesh->comm());
+  return sums[0] / sums[1] / units::mm;
+}
+
+/// The tracked phases' volumes and scored surfaces.
+struct TrackedPhases
+{
+  std::vector<Volumes> volumes;
+  std::vector<SurfaceTriangles> surfaces;
+};
+
+/// Every later phase followed from the one before (fit.track_*), from the
+/// fitted end-diastole: to its analyst's points with fit.forces =
+/// "guide-points", else to the images' edges with the base's points
+/// followed (fit.annulus_patch_mm). Writes motion.xdmf, observations.csv
+/// (displacements from `reference_nodes`, the beat's reference) and
+/// volumes.csv; `summary` gets the base's descent, the tracking's
+/// stiffening and the annulus's points. Collective.
+TrackedPhases track_phases(const Config& config, const DeformableFitOptions& options,
+                           DeformableFit& deform, HeartModel& model, const CineExamination& exam,
+                           const BloodPools& pools, const CineTiming& timing, const Vec3& long_axis,
+                           const std::optional<std::filesystem::path>& reference_folder,
+                           const std::vector<double>& reference_nodes, ResultDirectory& results,
+                           nlohmann::json& summary)
+{
+  spdlog::info("tracking {} phases, {} iterations each", exam.phases() - 1,
+               options.track_iterations);
+  const bool guided = config.string("fit.forces") == "guide-points";
+  dolfinx::io::XDMFFile motion(model.mesh->comm(), results.file("motion.xdmf", {"motion.h5"}),
+                               "w");
+  write_heart_model(motion, model);
+  TrackedPhases tracked;
+  const std::vector<std::int32_t> base = base_nodes(model);
+  const double base_first = base_height(model, base, long_axis);
+  std::vector<double> base_descent;
+  std::optional<AnnulusTracking> annulus;
+  if (config.real("fit.annulus_patch_mm") > 0 and !guided)
+    annulus.emplace(model, exam, AnnulusTrackingOptions::from_config(config));
+  const auto keep_surfaces = [&](int phase)
+  {
+    tracked.surfaces.push_back(scored_surfaces(model));
+    base_descent.push_back(base_first - base_height(model, base, long_axis));
+    if (annulus)
+      spdlog::info("  {} base points followed", annulus->followed(phase));
+  };
+  // A phase's targets: its analyst's points, pulling the surfaces where
+  // they are at every stage, or the base's points followed.
+  const auto prepare = [&](int phase)
+  {
+    if (guided)
+    {
+      const GuidePoints points = read_guide_points(*reference_folder, phase);
+      deform.set_stage_targets([&model, points, k = options.edge_force_kpa_per_mm]
+                               { return guide_point_targets(model, points, k).targets; });
+    }
+    else if (annulus)
+      deform.set_point_targets(annulus->advance(model, phase));
+  };
+  deform.set_elasticity(options.track_stiffness_kpa, options.track_poisson);
+  const TrackedMotion motion_tracked
+      = track_motion(deform, model, exam, pools.mixture, options.track_iterations, timing.phase_ms,
+                     observed_surfaces(config), reference_nodes, motion, prepare, keep_surfaces);
+  summary["base_descent_mm"] = base_descent;
+  summary["tracking_stiffening"] = motion_tracked.stiffening;
+  if (annulus)
+  {
+    std::vector<std::size_t> followed;
+    for (int phase = 0; phase < exam.phases(); ++phase)
+      followed.push_back(annulus->followed(phase));
+    summary["annulus_points"] = followed;
+  }
+  motion.close();
+  results.write_paraview_view("motion.xdmf", "motion_paraview.xdmf");
+  results.write_text("observations.csv", motion_tracked.observations.displacement_csv());
+  results.write_text("volumes.csv", motion_tracked.observations.volume_csv());
+  tracked.volumes = motion_tracked.volumes;
+  return tracked;
+}
+
+/// The phase of the smallest LV cavity.
+int smallest_lv_cavity(const std::vector<Volumes>& volumes)
+{
+  return static_cast<int>(std::ranges::min_element(volumes, {}, &Volumes::lv_cavity)
+                          - volumes.begin());
+}
 } // namespace
 
 void run_fit(const Config& config, const std::optional<std::filesystem::path>& dicom,
@@ -421,8 +626,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   const GenericAnatomy generic = GenericAnatomy::from_config(config);
   if (!generic.biventricular())
     throw InputError("heart fit needs the bi-ventricular anatomy (geometry.kind = \"biv\")");
-  const bool guided = config.string("fit.forces") == "guide-points";
-  if (guided and !reference_folder)
+  if (config.string("fit.forces") == "guide-points" and !reference_folder)
     throw InputError("fit.forces = \"guide-points\" pulls the model to an analyst's contour "
                      "points: give their folder with --reference");
   const std::optional<GuidePoints> reference
@@ -444,61 +648,23 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   if (rank == 0)
     write_pool_labels(exam, pools, results.file("pools"));
   const DeformableFitOptions options = DeformableFitOptions::from_config(config);
-  HeartPlacement placement = place_heart(
-      exam, pools, end_diastole,
-      {generic.lv_endo.semi_axes[0], generic.lv_endo.semi_axes[2], generic.base_z},
-      options.edge_window_mm);
-  const double wall_mm = lv_wall_thickness(exam, pools, end_diastole, options.edge_window_mm);
-  const GenericAnatomy walled
-      = patient_anatomy(config, generic, wall_mm, placement.radius, std::nullopt);
-  nlohmann::json rv_record = {{"fitted", false}};
-  GenericAnatomy anatomy = walled;
-  if (config.boolean("fit.rv_orientation_from_pools"))
-  {
-    const RvOrientationFit rv = fit_rv_orientation(exam, pools, end_diastole, placement.map,
-                                                   *walled.rv_endo, walled.lv_epi, walled.base_z);
-    anatomy = patient_anatomy(config, generic, wall_mm, placement.radius, rv.tangential_mm,
-                              rv.tilt_deg);
-    placement = turned(placement, rv.turn_deg);
-    rv_record = {{"fitted", true},
-                 {"tangential_mm", rv.tangential_mm},
-                 {"turn_deg", rv.turn_deg},
-                 {"tilt_deg", rv.tilt_deg},
-                 {"at_bound", rv.width_at_bound || rv.turn_at_bound || rv.tilt_at_bound},
-                 {"misfit_mm", {{"generic", rv.misfit_generic_mm}, {"fitted", rv.misfit_mm}}}};
-  }
-  else if (config.boolean("fit.rv_width_from_pools"))
-  {
-    const RvWidthFit rv = fit_rv_width(exam, pools, end_diastole, placement.map,
-                                       *walled.rv_endo, walled.lv_epi, walled.base_z);
-    anatomy = patient_anatomy(config, generic, wall_mm, placement.radius, rv.tangential_mm);
-    rv_record = {{"fitted", true},
-                 {"tangential_mm", rv.tangential_mm},
-                 {"at_bound", rv.at_bound},
-                 {"misfit_mm2", {{"generic", rv.misfit_generic_mm2}, {"fitted", rv.misfit_mm2}}}};
-  }
-  spdlog::info("LV wall {:.1f} mm thick in the images", wall_mm);
+  const ShapedAnatomy shaped
+      = shape_to_images(config, generic, exam, pools, options.edge_window_mm);
+  const HeartPlacement& placement = shaped.placement;
 
   spdlog::info("meshing the generic heart (target edge {} mm)", config.real("mesh.size_mm"));
-  HeartModel model = build_heart_model(comm, anatomy, config.real("mesh.size_mm"),
+  HeartModel model = build_heart_model(comm, shaped.anatomy, config.real("mesh.size_mm"),
                                        config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
   model.mesh->topology_mutable().create_connectivity(2, 3);
   const QualityStatistics before = mesh_quality(*model.mesh);
   nlohmann::json affine = {{"iterations", 0}, {"applied", false}};
-  std::array<std::vector<Triangle>, 4> placement_surfaces;
+  SurfaceTriangles placement_surfaces;
   const AffineMap map = config.integer("fit.affine_iterations") > 0
                             ? refine_placement(config, model, placement, exam, affine,
                                                placement_surfaces)
                             : placement.map;
   map_heart_model(model, map, config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
-  const auto all_surfaces = [&model]
-  {
-    std::array<std::vector<Triangle>, 4> surfaces;
-    for (HeartSurface s : heart_surfaces)
-      surfaces[static_cast<int>(s)] = scored_triangles(model, s);
-    return surfaces;
-  };
-  const std::array<std::vector<Triangle>, 4> placed = all_surfaces();
+  const SurfaceTriangles placed = scored_surfaces(model);
   if (placement_surfaces[0].empty())
     placement_surfaces = placed;
 
@@ -512,49 +678,15 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   };
   nlohmann::json deformable
       = {{"iterations", options.iterations}, {"forces", config.string("fit.forces")}};
-  nlohmann::json shifts = nlohmann::json::array();
   std::optional<DeformableFit> deform;
   if (options.iterations > 0)
   {
-    spdlog::info("deformable model: {} iterations towards the edges of phase {}",
-                 options.iterations, end_diastole);
-    const auto x = model.mesh->geometry().x();
-    const std::vector<double> placed_nodes(x.begin(), x.end());
     deform.emplace(model, options);
-    if (guided) // the analyst drew on the slices as they are: no breath-hold corrections
-    {
-      const auto [before, after]
-          = fit_to_guide_points(*deform, model, exam, end_diastole, *reference, options);
-      deformable["guide_point_distance_mm"] = {before, after};
-    }
-    else
-    {
-      std::vector<FitIteration> progress
-          = deform->fit(exam, pools.mixture, end_diastole, options.iterations);
-      // Each slice's breath-hold from the fitted heart, corrected, then the
-      // heart fitted again from its placement: the model bends part of the
-      // way towards a shifted slice, and only a fresh fit drops that part.
-      const int rounds = static_cast<int>(config.integer("fit.shift_rounds"));
-      for (int round = 0; round < rounds; ++round)
-      {
-        shifts = correct_slice_shifts(*deform, exam, pools.mixture, shifts);
-        deform->restart_from(placed_nodes, deform->stiffness_kpa());
-        progress = deform->fit(exam, pools.mixture, end_diastole, options.iterations);
-      }
-      deformable["slice_shifts_mm"] = shifts;
-      deformable["nodes_on_edges"]
-          = {progress.front().nodes_on_edges, progress.back().nodes_on_edges};
-      deformable["edge_distance_mm"]
-          = {progress.front().mean_edge_distance_mm, progress.back().mean_edge_distance_mm};
-    }
-    // The base plane and fibres of the fitted mesh, as it has them when read
-    // from its file for a beat.
-    find_base_plane(model);
-    compute_fibres_by_segment(model, config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
+    deformable.update(fit_end_diastole(config, options, *deform, model, exam, pools, reference));
   }
   const QualityStatistics after = mesh_quality(*model.mesh);
   const Volumes v = measure_volumes(model);
-  const std::array<std::vector<Triangle>, 4> surfaces = all_surfaces();
+  const SurfaceTriangles surfaces = scored_surfaces(model);
   const std::optional<GuidePoints> reference_fitted = on_corrected_slices(reference);
 
   nlohmann::json slices = nlohmann::json::array();
@@ -583,8 +715,8 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
         {"lv_cavity_radius_mm", placement.radius},
         {"lv_cavity_half_length_mm", placement.half_length},
         {"section_area_rms_mm2", placement.area_rms_mm2},
-        {"lv_wall_mm", wall_mm},
-        {"rv_width", rv_record},
+        {"lv_wall_mm", shaped.lv_wall_mm},
+        {"rv_width", shaped.rv},
         {"affine_refinement", affine}}},
       {"beat",
        {{"cycle_ms", timing.cycle_ms},
@@ -632,90 +764,26 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   std::vector<Volumes> volumes = {v};
   if (deform && options.track_iterations > 0)
   {
-    spdlog::info("tracking {} phases, {} iterations each", exam.phases() - 1,
-                 options.track_iterations);
-    dolfinx::io::XDMFFile motion(comm, results.file("motion.xdmf", {"motion.h5"}), "w");
-    write_heart_model(motion, model);
-    // The tracked surfaces of every phase, for end-systole's overlays and
-    // distances once it is known.
-    std::vector<std::array<std::vector<Triangle>, 4>> tracked_surfaces;
-    // The base's mean height on the long axis (towards the base), mm.
-    const std::vector<std::int32_t> base = base_nodes(model);
-    const auto base_height = [&]
-    {
-      const auto x = model.mesh->geometry().x();
-      double sums[2] = {0, double(base.size())};
-      for (std::int32_t n : base)
-        sums[0] += dot(Vec3{x[3 * n], x[3 * n + 1], x[3 * n + 2]}, placement.long_axis);
-      MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm);
-      return sums[0] / sums[1] / units::mm;
-    };
-    std::vector<double> base_descent;
-    const double base_first = base_height();
-    std::optional<AnnulusTracking> annulus;
-    if (config.real("fit.annulus_patch_mm") > 0 and !guided)
-      annulus.emplace(model, exam, AnnulusTrackingOptions::from_config(config));
-    const auto keep_surfaces = [&](int phase)
-    {
-      tracked_surfaces.push_back(all_surfaces());
-      base_descent.push_back(base_first - base_height());
-      if (annulus)
-        spdlog::info("  {} base points followed", annulus->followed(phase));
-    };
-    // A phase's targets: its analyst's points, pulling the surfaces where
-    // they are at every stage, or the base's points followed.
-    const auto prepare = [&](int phase)
-    {
-      if (guided)
-      {
-        const GuidePoints points = read_guide_points(*reference_folder, phase);
-        deform->set_stage_targets(
-            [&model, points, k = options.edge_force_kpa_per_mm]
-            { return guide_point_targets(model, points, k).targets; });
-      }
-      else if (annulus)
-        deform->set_point_targets(annulus->advance(model, phase));
-    };
-    deform->set_elasticity(options.track_stiffness_kpa, options.track_poisson);
-    const TrackedMotion tracked = track_motion(
-        *deform, model, exam, pools.mixture, options.track_iterations, timing.phase_ms,
-        observed_surfaces(config), reference_nodes, motion, prepare,
-        keep_surfaces);
-    summary["base_descent_mm"] = base_descent;
-    summary["tracking_stiffening"] = tracked.stiffening;
-    if (annulus)
-    {
-      std::vector<std::size_t> followed;
-      for (int phase = 0; phase < exam.phases(); ++phase)
-        followed.push_back(annulus->followed(phase));
-      summary["annulus_points"] = followed;
-    }
-    motion.close();
-    results.write_paraview_view("motion.xdmf", "motion_paraview.xdmf");
-    results.write_text("observations.csv", tracked.observations.displacement_csv());
-    results.write_text("volumes.csv", tracked.observations.volume_csv());
+    const TrackedPhases tracked
+        = track_phases(config, options, *deform, model, exam, pools, timing, placement.long_axis,
+                       reference_folder, reference_nodes, results, summary);
     t_ms = timing.phase_ms;
     volumes = tracked.volumes;
-
     // End-systole: the analyst's (the smallest LV contours), or else the
     // smallest tracked LV cavity.
     const std::optional<int> analysts
         = reference_folder ? end_systolic_frame(*reference_folder, exam.phases()) : std::nullopt;
-    const int es = analysts ? *analysts
-                            : static_cast<int>(std::min_element(volumes.begin(), volumes.end(),
-                                                                [](const Volumes& a, const Volumes& b)
-                                                                { return a.lv_cavity < b.lv_cavity; })
-                                               - volumes.begin());
+    const int es = analysts ? *analysts : smallest_lv_cavity(volumes);
     const std::optional<GuidePoints> es_points = on_corrected_slices(
         analysts ? std::optional(read_guide_points(*reference_folder, es)) : std::nullopt);
     summary["end_systole_phase"] = es;
     if (es_points)
     {
-      summary["distance_mm_es"] = surface_distances(*es_points, tracked_surfaces[es]);
+      summary["distance_mm_es"] = surface_distances(*es_points, tracked.surfaces[es]);
       summary["distance_mm_es"]["phase"] = es;
     }
     if (rank == 0)
-      write_overlays(exam, es, "es", tracked_surfaces[es], es_points, results);
+      write_overlays(exam, es, "es", tracked.surfaces[es], es_points, results);
   }
   add_volumes(summary, t_ms, volumes);
   if (rank == 0)
