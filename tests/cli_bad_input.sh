@@ -162,6 +162,43 @@ else
   passed=$((passed + 1))
 fi
 
+# A rerun writing fewer files removes those of the earlier run it does not
+# write again: no observations.csv of another truth beside its truth.json.
+"$heart" observe "${lv[@]}" --set observation.nodes=3 --set observation.every_ms=50 \
+  --out "$work/rerun" >/dev/null 2>&1
+"$heart" observe "${lv[@]}" --set observation.every_ms=50 --set observation.volumes=true \
+  --set observation.displacements=false --out "$work/rerun" >/dev/null 2>&1
+if [[ $? -ne 0 || -e "$work/rerun/observations.csv" || ! -e "$work/rerun/volumes.csv" ]]; then
+  echo "FAIL a rerun left the earlier run's files: $(ls -A "$work/rerun")"
+  failures=$((failures + 1))
+else
+  passed=$((passed + 1))
+fi
+
+# The checkpoint of an unfinished estimation is not overwritten by a new one.
+mkdir -p "$work/unfinished"
+echo '{"iterations": []}' >"$work/unfinished/checkpoint.json"
+"$heart" estimate "${lv[@]}" --observations "$good" --out "$work/unfinished" \
+  >/dev/null 2>"$work/unfinished.stderr"
+if [[ $? -ne 2 ]] || ! grep -q "holds an unfinished estimation: continue it with --resume" \
+  "$work/unfinished.stderr" || [[ $(cat "$work/unfinished/checkpoint.json") != '{"iterations": []}' \
+  || $(ls -A "$work/unfinished" | wc -l) -ne 1 ]]; then
+  echo "FAIL an unfinished estimation's checkpoint: $(cat "$work/unfinished.stderr")"
+  failures=$((failures + 1))
+else
+  passed=$((passed + 1))
+fi
+echo '{"iterations": [' >"$work/unfinished/checkpoint.json"
+"$heart" estimate "${lv[@]}" --observations "$good" --out "$work/unfinished" --resume \
+  >/dev/null 2>"$work/unfinished.stderr"
+if [[ $? -ne 2 ]] || ! grep -q "checkpoint.json' is missing or not a checkpoint" \
+  "$work/unfinished.stderr" || [[ $(ls -A "$work/unfinished" | wc -l) -ne 1 ]]; then
+  echo "FAIL resumed from a truncated checkpoint: $(cat "$work/unfinished.stderr")"
+  failures=$((failures + 1))
+else
+  passed=$((passed + 1))
+fi
+
 # config --check accepts the documented dump and rejects a bad file.
 "$heart" config >"$work/all.toml" && "$heart" config --check "$work/all.toml" >/dev/null \
   && ! "$heart" config --check "$work/unknown.toml" >/dev/null 2>&1 \

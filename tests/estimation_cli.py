@@ -7,6 +7,10 @@ group, every 10 ms.
 - the same estimate serially and on two ranks (to 1e-6);
 - killed with SIGKILL in the middle of an iteration, no estimate.json is left,
   and --resume reaches the uninterrupted answer (to 1e-10);
+- stopped by estimation.max_iterations before it converged: an error, no
+  estimate.json, a new run refused there, and --resume with more iterations
+  allowed reaches the uninterrupted answer (to 1e-10), its checkpoint then
+  gone;
 - normal components (observation.components = "normal", what edges in
   images measure): from every surface node, the groups recovered to 0.01 %;
   of a point inside the wall, an error naming it and no estimate.json;
@@ -174,6 +178,29 @@ def killed_and_resumed(work, clean):
           f"{len(resumed['iterations'])} iterations resumed, {len(clean['iterations'])} not")
 
 
+def stopped_and_continued(work, clean):
+    out = f"{work}/stopped"
+    command = [HEART, "estimate", *CASE, "--observations", f"{work}/clean/observations.csv",
+               "--out", out]
+    stopped = subprocess.run(command + ["--set", "estimation.max_iterations=2"],
+                             capture_output=True, text=True)
+    check(stopped.returncode == 1 and "did not converge in 2 iterations" in stopped.stderr
+          and not os.path.exists(f"{out}/estimate.json"),
+          f"stopped after 2 iterations: exit {stopped.returncode}, {stopped.stderr!r}")
+    afresh = subprocess.run(command, capture_output=True, text=True)
+    check(afresh.returncode == 2 and "holds an unfinished estimation" in afresh.stderr,
+          f"a new run over the unfinished one: exit {afresh.returncode}, {afresh.stderr!r}")
+    subprocess.run(command + ["--resume"], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    with open(f"{out}/estimate.json") as f:
+        continued = json.load(f)
+    for j, (a, b) in enumerate(zip(clean["sigma0_kpa"], continued["sigma0_kpa"])):
+        check(abs(a - b) <= 1e-10 * abs(a), f"group {j + 1}: {a} uninterrupted, {b} continued")
+    check(len(continued["iterations"]) == len(clean["iterations"]),
+          f"{len(continued['iterations'])} iterations continued, {len(clean['iterations'])} not")
+    check(not os.path.exists(f"{out}/checkpoint.json"), "a finished estimation left its checkpoint")
+
+
 def on_two_ranks(work, clean):
     parallel = estimate(work, "clean_estimate_np2", f"{work}/clean", launcher=MPI)
     for j, (a, b) in enumerate(zip(clean["sigma0_kpa"], parallel["sigma0_kpa"])):
@@ -189,6 +216,7 @@ def main(work):
     def noiseless_then_killed():
         clean = noiseless(work)
         killed_and_resumed(work, clean)
+        stopped_and_continued(work, clean)
         smoothed(work)
         return clean
 

@@ -5,7 +5,10 @@
 // holds the iterations so far; --resume continues from its last one. The
 // optimiser keeps no memory between iterations (no trust region, no
 // quasi-Newton update), so a resumed run takes the steps an uninterrupted
-// one takes. estimate.json appears only when the estimation has finished.
+// one takes, also one stopped by estimation.max_iterations and resumed with
+// more. estimate.json appears only when the estimation has finished, and the
+// checkpoint then goes: a checkpoint in EST is an unfinished estimation,
+// which a new run there does not overwrite.
 #include "app/commands.h"
 #include "assimilation/gauss_newton.h"
 #include "assimilation/observed_beat.h"
@@ -31,32 +34,70 @@ json group_truth(const std::filesystem::path& observations, const SegmentParamet
   const auto file = observations.parent_path() / "truth.json";
   if (!std::filesystem::is_regular_file(file))
     return {};
-  json truth;
   try
   {
-    truth = json::parse(std::ifstream(file)).at("segment_sigma0_kpa");
+    const json truth = json::parse(std::ifstream(file)).at("segment_sigma0_kpa");
+    json out = json::array();
+    for (const auto& group : parameters.groups())
+    {
+      const double first = truth.at(group[0] - 1).get<double>();
+      bool uniform = true;
+      for (int s : group)
+        uniform = uniform and truth.at(s - 1).get<double>() == first;
+      out.push_back(uniform ? json(first) : json());
+    }
+    return out;
   }
   catch (const json::exception& e)
   {
     throw InputError(fmt::format("'{}' is not a truth of `heart observe`: {}", file.string(), e.what()));
   }
-  json out = json::array();
-  for (const auto& group : parameters.groups())
-  {
-    const double first = truth.at(group[0] - 1).get<double>();
-    bool uniform = true;
-    for (int s : group)
-      uniform = uniform and truth.at(s - 1).get<double>() == first;
-    out.push_back(uniform ? json(first) : json());
-  }
-  return out;
 }
 
-/// What makes a checkpoint belong to this estimation.
-std::string fingerprint(const Config& config, const Observations& o)
+/// What makes a checkpoint belong to this estimation: the configuration and
+/// the observations. When to stop (estimation.max_iterations, .tolerance)
+/// is left out: a resumed run may go on further than the one it continues.
+std::string fingerprint(Config config, const Observations& o)
 {
+  config.set_text("estimation.max_iterations", "1");
+  config.set_text("estimation.tolerance", "0.5");
   return fmt::format("{:x}", std::hash<std::string>()(config.to_toml(false) + o.displacement_csv()
                                                         + o.volume_csv()));
+}
+
+/// The iterations, forward beats and wall time of an unfinished estimation.
+struct Checkpoint
+{
+  json iterations = json::array();
+  int forward_beats = 0;
+  double wall_time_s = 0;
+};
+
+/// The checkpoint `file` of the estimation `key`. An InputError when it is
+/// missing, malformed, empty or another estimation's.
+Checkpoint read_checkpoint(const std::filesystem::path& file, const std::string& key)
+{
+  Checkpoint c;
+  try
+  {
+    const json checkpoint = json::parse(std::ifstream(file));
+    if (checkpoint.value("fingerprint", "") != key)
+      throw InputError(fmt::format("--resume: '{}' is the checkpoint of another estimation (other "
+                                   "configuration or observations)",
+                                   file.string()));
+    c = {checkpoint.at("iterations"), checkpoint.at("forward_beats").get<int>(),
+         checkpoint.at("wall_time_s").get<double>()};
+    if (c.iterations.empty())
+      throw InputError(fmt::format("--resume: '{}' holds no iteration", file.string()));
+    c.iterations.back().at("sigma0_kpa").get<std::vector<double>>();
+    c.iterations.back().at("iteration").get<int>();
+  }
+  catch (const json::exception& e)
+  {
+    throw InputError(fmt::format("--resume: '{}' is missing or not a checkpoint: {}", file.string(),
+                                 e.what()));
+  }
+  return c;
 }
 
 json iteration_json(const GaussNewtonIteration& it, int number)
@@ -94,33 +135,25 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
   const SmoothnessPrior prior(parameters.groups(), config.real("estimation.smoothing"), y,
                               config.real("active.sigma0_kpa"));
 
+  const auto checkpoint_file = out / "checkpoint.json";
+  if (!resume and std::filesystem::exists(checkpoint_file))
+    throw InputError(fmt::format("'{}' holds an unfinished estimation: continue it with --resume, "
+                                 "or remove it to start afresh",
+                                 checkpoint_file.string()));
   ResultDirectory results(comm, out);
   const std::string key = fingerprint(config, observations);
-  json history = json::array();
-  int forward_beats = 0;
-  double earlier_time = 0;
+  Checkpoint earlier;
   if (resume)
   {
-    const auto file = out / "checkpoint.json";
-    json checkpoint;
-    try
-    {
-      checkpoint = json::parse(std::ifstream(file));
-    }
-    catch (const json::exception&)
-    {
-      throw InputError(fmt::format("--resume: '{}' is missing or not a checkpoint", file.string()));
-    }
-    if (checkpoint.value("fingerprint", "") != key)
-      throw InputError(fmt::format("--resume: '{}' is the checkpoint of another estimation (other "
-                                   "configuration or observations)",
-                                   file.string()));
-    history = checkpoint.at("iterations");
-    forward_beats = checkpoint.at("forward_beats");
-    earlier_time = checkpoint.at("wall_time_s");
-    theta0 = history.back().at("sigma0_kpa").get<std::vector<double>>();
-    spdlog::info("resuming after iteration {}", history.back().at("iteration").get<int>());
+    earlier = read_checkpoint(checkpoint_file, key);
+    spdlog::info("resuming after iteration {}",
+                 earlier.iterations.back().at("iteration").get<int>());
   }
+  json history = earlier.iterations;
+  int forward_beats = earlier.forward_beats;
+  const double earlier_time = earlier.wall_time_s;
+  if (resume)
+    theta0 = history.back().at("sigma0_kpa").get<std::vector<double>>();
   const int done = history.empty() ? 0 : history.back().at("iteration").get<int>();
   const int max_iterations = int(config.integer("estimation.max_iterations"));
   if (done >= max_iterations)
@@ -259,8 +292,10 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
     throw ComputationError(fmt::format("the estimation did not converge in {} iterations ({}); "
                                        "the iterations so far are in {}",
                                        max_iterations, result.reason,
-                                       (out / "checkpoint.json").string()));
+                                       checkpoint_file.string()));
   estimate["wall_time_s_all_runs"] = earlier_time + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   results.commit(estimate, start, "estimate.json");
+  // Its iterations are in estimate.json: what is left is no unfinished run.
+  results.remove_now("checkpoint.json");
 }
 } // namespace heart

@@ -3,6 +3,7 @@
 #include "io/paraview_view.h"
 #include "io/provenance.h"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <fstream>
@@ -92,16 +93,49 @@ void ResultDirectory::write_now(const std::string& name, const std::string& text
   fs::rename(temporary, _path / name);
 }
 
+void ResultDirectory::remove_now(const std::string& name) const
+{
+  if (_rank == 0)
+    fs::remove(_path / name);
+}
+
 void ResultDirectory::commit(nlohmann::json summary, std::chrono::steady_clock::time_point start,
                              const std::string& summary_name)
 {
   summary["wall_time_s"]
       = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary["provenance"] = provenance_json();
+  std::vector<std::string> files = _names;
+  std::ranges::sort(files);
+  files.erase(std::unique(files.begin(), files.end()), files.end());
+  summary["files"] = files;
   write_text(summary_name, summary.dump(2) + "\n");
   MPI_Barrier(_comm);
   if (_rank == 0)
   {
+    // The earlier result goes first, its summary before its files: no
+    // moment shows a summary beside files of another run.
+    const fs::path earlier = _path / summary_name;
+    std::vector<std::string> earlier_files;
+    if (fs::is_regular_file(earlier))
+    {
+      try
+      {
+        earlier_files = nlohmann::json::parse(std::ifstream(earlier))
+                            .value("files", std::vector<std::string>{});
+      }
+      catch (const nlohmann::json::exception&)
+      {
+        // An earlier summary that lists nothing leaves its files in place.
+      }
+      fs::remove(earlier);
+    }
+    for (const std::string& name : earlier_files)
+      if (const fs::path file(name); file.is_relative()
+                                     and std::ranges::none_of(file, [](const fs::path& part)
+                                                              { return part == ".."; })
+                                     and !std::ranges::binary_search(files, name))
+        fs::remove_all(_path / file);
     // The summary marks a complete result: it goes in last.
     std::stable_partition(_names.begin(), _names.end(),
                           [&](const std::string& n) { return n != summary_name; });

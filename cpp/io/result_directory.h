@@ -2,7 +2,9 @@
 // The output directory of a run. Files are written into a hidden staging
 // folder inside it and moved into place only by commit(), after the run has
 // succeeded: a run that fails leaves no file that looks like a result, and the
-// files of an earlier run stay untouched until the new ones replace them.
+// files of an earlier run stay untouched until the new ones replace them. The
+// summary lists the files of its run, so that a later run's commit removes
+// those of the earlier one that it does not write again.
 #include <chrono>
 #include <filesystem>
 #include <mpi.h>
@@ -35,9 +37,10 @@ public:
   void write_paraview_view(const std::string& xdmf, const std::string& view,
                            const std::string& facet_view = "");
 
-  /// Collective. Adds `wall_time_s` (since `start`) and the `provenance`
-  /// (version, commit, libraries) to the summary, writes
-  /// it as `summary_name` and moves every staged file into place, the
+  /// Collective. Adds `wall_time_s` (since `start`), the `provenance`
+  /// (version, commit, libraries) and the `files` written to the summary,
+  /// removes the earlier summary `summary_name` and the files it listed that
+  /// this run did not write, and moves every staged file into place, the
   /// summary last: its presence marks a complete result.
   void commit(nlohmann::json summary, std::chrono::steady_clock::time_point start,
               const std::string& summary_name = "summary.json");
@@ -45,6 +48,9 @@ public:
   /// Writes `text` to `name` directly in the directory (not staged), by a
   /// temporary file and a rename, so that it is always whole (rank 0).
   void write_now(const std::string& name, const std::string& text) const;
+
+  /// Removes `name` from the directory, if there (rank 0).
+  void remove_now(const std::string& name) const;
 
 private:
   MPI_Comm _comm;
