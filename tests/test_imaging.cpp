@@ -240,11 +240,14 @@ TEST(PatchTracking, RecoversAKnownInPlaneMotion)
   const Vec3 x = g.point(34 / 1.4, 40 / 1.2) + 2.0 * g.normal;
   const auto forwards = match_patch(slice, 0, 1, x, 16, 5, 0.9);
   ASSERT_TRUE(forwards);
-  EXPECT_LT(norm(forwards->displacement - D), 0.12) << norm(forwards->displacement - D);
-  EXPECT_NEAR(dot(forwards->displacement, g.normal), 0, 1e-12);
+  EXPECT_LT(norm(*forwards - D), 0.12) << norm(*forwards - D);
+  EXPECT_NEAR(dot(*forwards, g.normal), 0, 1e-12);
   const auto backwards = match_patch(slice, 1, 0, x + D, 16, 5, 0.9);
   ASSERT_TRUE(backwards);
-  EXPECT_LT(norm(backwards->displacement + D), 0.12);
+  EXPECT_LT(norm(*backwards + D), 0.12);
+  // A motion beyond the search (1.6 and 1.4 pixels, searched within one) is
+  // no match, however low the correlation asked: the best lies outside.
+  EXPECT_FALSE(match_patch(slice, 0, 1, x, 16, 1.0, -1));
   // Nothing to match in a uniform image, nor beyond it.
   EXPECT_FALSE(match_patch(slice, 0, 2, x, 16, 5, 0.9));
   EXPECT_FALSE(match_patch(slice, 0, 1, g.point(2, 2), 16, 5, 0.9));

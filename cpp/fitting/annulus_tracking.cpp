@@ -63,7 +63,7 @@ AnnulusTracking::AnnulusTracking(const HeartModel& model, const CineExamination&
         return std::nullopt;
       const auto match = match_patch(slice, from, to, *before, options.patch_mm,
                                      options.search_mm, options.min_correlation);
-      return match ? std::optional<Vec3>(*before + match->displacement) : std::nullopt;
+      return match ? std::optional<Vec3>(*before + *match) : std::nullopt;
     };
     // forwards[m]: phase m reached from phase 0; backwards[m]: reached from
     // phase 0 of the next cycle (index `phases`, phase 0's image).

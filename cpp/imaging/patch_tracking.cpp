@@ -1,6 +1,7 @@
 #include "imaging/patch_tracking.h"
 #include "imaging/bilinear.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace heart
@@ -51,8 +52,8 @@ double vertex(double a, double b, double c)
 }
 } // namespace
 
-std::optional<PatchMatch> match_patch(const CineSlice& slice, int from, int to, const Vec3& x,
-                                      double patch_mm, double search_mm, double min_correlation)
+std::optional<Vec3> match_patch(const CineSlice& slice, int from, int to, const Vec3& x,
+                                double patch_mm, double search_mm, double min_correlation)
 {
   const SliceGeometry& g = slice.geometry;
   const double pixel = std::min(g.spacing[0], g.spacing[1]);
@@ -86,8 +87,14 @@ std::optional<PatchMatch> match_patch(const CineSlice& slice, int from, int to, 
   const double c = at(best_a, best_b);
   if (c < min_correlation)
     return std::nullopt;
-  const double di = best_a + vertex(at(best_a - 1, best_b), c, at(best_a + 1, best_b));
-  const double dj = best_b + vertex(at(best_a, best_b - 1), c, at(best_a, best_b + 1));
-  return PatchMatch{(di * g.spacing[0]) * g.row + (dj * g.spacing[1]) * g.column, c};
+  // On the search's edge, a better shift in the ring beyond: the best match
+  // lies outside the search, and the parabola's vertex would too.
+  const double left = at(best_a - 1, best_b), right = at(best_a + 1, best_b),
+               below = at(best_a, best_b - 1), above = at(best_a, best_b + 1);
+  if (std::max({left, right, below, above}) > c)
+    return std::nullopt;
+  const double di = best_a + vertex(left, c, right);
+  const double dj = best_b + vertex(below, c, above);
+  return (di * g.spacing[0]) * g.row + (dj * g.spacing[1]) * g.column;
 }
 } // namespace heart

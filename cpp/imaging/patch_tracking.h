@@ -8,20 +8,15 @@
 
 namespace heart
 {
-struct PatchMatch
-{
-  Vec3 displacement;  ///< in the slice's plane (mm)
-  double correlation; ///< normalised cross-correlation of the best match, in [-1, 1]
-};
-
 /// Where the square patch of side `patch_mm` centred on the projection of x
-/// on `slice` at phase `from` lies at phase `to`: the displacement within
-/// `search_mm` along each in-plane axis that maximises the normalised
-/// cross-correlation of the two phases' intensities (bilinear), to a
-/// fraction of a pixel (a parabola through the best whole-pixel shift and
-/// its neighbours, per axis). nullopt when the patch or its search leaves
-/// the image, the patch is uniform, or the best correlation is below
-/// `min_correlation`.
-std::optional<PatchMatch> match_patch(const CineSlice& slice, int from, int to, const Vec3& x,
-                                      double patch_mm, double search_mm, double min_correlation);
+/// on `slice` at phase `from` lies at phase `to`: the displacement (mm, in
+/// the slice's plane) within `search_mm` along each in-plane axis that
+/// maximises the normalised cross-correlation of the two phases'
+/// intensities (bilinear), to a fraction of a pixel (a parabola through the
+/// best whole-pixel shift and its neighbours, per axis). nullopt when the
+/// patch or its search leaves the image, the patch is uniform, the best
+/// correlation is below `min_correlation`, or it still rises beyond the
+/// search's edge.
+std::optional<Vec3> match_patch(const CineSlice& slice, int from, int to, const Vec3& x,
+                                double patch_mm, double search_mm, double min_correlation);
 } // namespace heart
