@@ -334,7 +334,8 @@ forms = [R_mooney_rivlin, J_mooney_rivlin, R_guccione, J_guccione,
          Rdyn_dv_prev, Rdyn_dsigma, point_volumes, lv_pressure_load, rv_pressure_load]
 expressions = [(P_mooney_rivlin, points), (P_guccione, points), (P_holzapfel_ogden, points)]
 # The energy and the law's expressions read the displacement alone: the
-# mixed formulations take them from the displacement forms of their degree.
+# mixed formulations take the law's from the displacement forms of their
+# degree, and have no energy form.
 if not MIXED:
     energy_mooney_rivlin = mechanical_energy(mooney_rivlin())
     energy_guccione = mechanical_energy(guccione())

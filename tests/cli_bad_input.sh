@@ -106,6 +106,14 @@ expect_error activation_time_not_a_number 2 "'abc' in column 'z_mm' is not a num
   "${coarse[@]}" --set activation.kind=times_file --set activation.times_file="$work/times.csv"
 expect_error input_without_its_columns 2 "no column 't_s'" simulate "${coarse[@]}" \
   --set activation.kind=input_file --set activation.input_file="$work/input.csv"
+expect_error period_not_whole_steps 2 "time.period_ms = 800 ms is not a whole number of steps of time.dt_ms = 3 ms" \
+  simulate "${coarse[@]}" --set time.dt_ms=3
+# A mesh whose segment labels are not AHA's 1-17 and the RV's 18.
+"$heart" mesh "${coarse[@]}" --out "$work/labels" >/dev/null 2>&1
+/usr/bin/python3 -c "import h5py, sys
+with h5py.File(sys.argv[1], 'r+') as f: f['MeshTags/segment/Values'][0] = 19" "$work/labels/mesh.h5"
+expect_error segment_label_19 2 "a cell's 'segment' is 19, not one of 1 to 18" inflate \
+  --mesh "$work/labels/mesh.xdmf"
 expect_error beat_newton_fails 1 "did not converge" simulate "${coarse[@]}" \
   --set solver.max_iterations=1 --set time.max_halvings=0
 # The estimation: observations and groups.
@@ -122,6 +130,9 @@ expect_error observations_malformed 2 "'x' in column 'z_mm' is not a number" est
   --observations "$work/bad_number.csv"
 expect_error observations_without_columns 2 "no column 't_ms'" estimate "${lv[@]}" \
   --observations "$work/input.csv"
+{ head -1 "$good" | sed 's/$/,t_ms/'; sed -n 2p "$good" | sed 's/$/,0/'; } >"$work/twice.csv"
+expect_error observations_with_a_column_twice 2 "has the column 't_ms' twice" estimate "${lv[@]}" \
+  --observations "$work/twice.csv"
 expect_error observed_point_outside 2 "outside the heart" estimate "${lv[@]}" \
   --observations "$work/outside.csv"
 expect_error observation_time_outside_the_beat 2 "1234 ms is not a time step" estimate "${lv[@]}" \
@@ -203,6 +214,14 @@ fi
 "$heart" config >"$work/all.toml" && "$heart" config --check "$work/all.toml" >/dev/null \
   && ! "$heart" config --check "$work/unknown.toml" >/dev/null 2>&1 \
   && passed=$((passed + 1)) || { echo "FAIL config --check"; failures=$((failures + 1)); }
+# --check reads its own file: a --config beside it is refused, not ignored.
+"$heart" config --config "$work/unknown.toml" --check "$work/all.toml" >/dev/null 2>"$work/both.stderr"
+if [[ $? -ne 2 ]] || ! grep -q "excludes" "$work/both.stderr"; then
+  echo "FAIL config --config with --check: $(cat "$work/both.stderr")"
+  failures=$((failures + 1))
+else
+  passed=$((passed + 1))
+fi
 
 echo "$passed passed, $failures failed"
 [[ $failures -eq 0 ]]

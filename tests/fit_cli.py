@@ -60,6 +60,23 @@ def expect_error(work, name, message_part, *args, code=2):
     check(not os.path.exists(f"{out}/summary.json"), f"{name}: left a summary.json")
 
 
+def write_nifti_cine(path, frame_s):
+    """A NIfTI-1 cine of 3 phases of one 8 x 8 slice of 1.5 mm pixels, 8 mm
+    thick, the phases `frame_s` apart (units mm and s)."""
+    header = bytearray(348)
+    struct.pack_into("<i", header, 0, 348)
+    struct.pack_into("<8h", header, 40, 4, 8, 8, 1, 3, 1, 1, 1)
+    struct.pack_into("<2h", header, 70, 16, 32)  # float32
+    struct.pack_into("<8f", header, 76, 1, 1.5, 1.5, 8, frame_s, 1, 1, 1)
+    struct.pack_into("<f", header, 108, 352)  # vox_offset
+    header[123] = 2 | 8  # mm, s
+    struct.pack_into("<2h", header, 252, 0, 1)  # sform
+    struct.pack_into("<12f", header, 280, 1.5, 0, 0, 0, 0, 1.5, 0, 0, 0, 0, 8, 0)
+    header[344:348] = b"n+1\0"
+    with open(path, "wb") as f:
+        f.write(header + bytes(4) + struct.pack("<192f", *range(192)))
+
+
 def bad_inputs(work, dicom):
     expect_error(work, "missing", "does not exist", "--dicom", f"{work}/nowhere")
     expect_error(work, "no_examination", "--dicom DIR or --nifti FILE")
@@ -74,6 +91,10 @@ def bad_inputs(work, dicom):
     with open(f"{work}/corrupt/broken.dcm", "wb") as f:
         f.write(b"\0" * 128 + b"DICM" + os.urandom(300))
     expect_error(work, "corrupt", "broken.dcm", "--dicom", f"{work}/corrupt")
+    # A 4D NIfTI whose phases are no time apart is no cine.
+    write_nifti_cine(f"{work}/timeless.nii", frame_s=0.0)
+    expect_error(work, "nifti_timeless", "timeless.nii': its phases are 1 s apart", "--nifti",
+                 f"{work}/timeless.nii")
     expect_error(work, "guide_points_unnamed", "give their folder with --reference", "--dicom",
                  f"{work}/empty", "--set", 'fit.forces="guide-points"')
     if dicom:
@@ -160,10 +181,10 @@ def fit(work, name, dicom, contours, *settings, launcher=()):
 
 
 def stiffened_tracking(work, dicom, contours):
-    """A tracking far softer than the default (0.3 kPa) folds the wall at
-    most phases: each is fitted again from the one before, stiffer, and the
-    tracking goes on."""
-    summary = fit(work, "soft_tracking", dicom, contours, "--set", "fit.track_stiffness_kpa=0.3")
+    """A tracking far softer than the default (0.4 kPa) folds the wall at
+    many phases (10 of 24): each is fitted again from the one before,
+    stiffer, and the tracking goes on."""
+    summary = fit(work, "soft_tracking", dicom, contours, "--set", "fit.track_stiffness_kpa=0.4")
     if summary is None:
         return
     stiffening = summary["tracking_stiffening"]

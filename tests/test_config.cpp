@@ -67,6 +67,18 @@ TEST(Config, DocumentedDumpIsAValidFileWithTheSameValues)
   EXPECT_DOUBLE_EQ(reread.real("mesh.size_mm"), 2.25);
 }
 
+TEST(Config, StringsWithQuotesAndBackslashesSurviveTheDump)
+{
+  // A path as a user may have it (a TOML literal string), written into a
+  // patient.toml and read back.
+  const std::string path = R"(C:\scans\"patient 1"\times.csv)";
+  const Config original = Config::load(
+      write_file("literal.toml", fmt::format("[activation]\ntimes_file = '{}'\n", path)), {});
+  ASSERT_EQ(original.string("activation.times_file"), path);
+  const Config reread = Config::load(write_file("quoted.toml", original.to_toml(false)), {});
+  EXPECT_EQ(reread.string("activation.times_file"), path);
+}
+
 TEST(Config, UnknownKeysAreErrorsNamingTheKey)
 {
   EXPECT_NE(input_error([] { Config::load(std::nullopt, {"geometry.endo_shrot_mm=3"}); })

@@ -79,8 +79,8 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
       "config", "print every configuration key with its unit, default and "
                 "meaning (as a valid TOML file), or check a file");
   config_options.add_to(*config, false);
-  config->add_option("--check", check_file,
-                     "validate this configuration file and exit");
+  config->add_option("--check", check_file, "validate this configuration file and exit")
+      ->excludes(config->get_option("--config"));
   CLI::App* mesh = app.add_subcommand(
       "mesh", "generic bi-ventricular (or LV) mesh with AHA segments and fibres");
   mesh_options.add_to(*mesh, true);

@@ -22,6 +22,7 @@
 #include "imaging/rv_orientation.h"
 #include "imaging/rv_width.h"
 #include "io/heart_model_file.h"
+#include "io/on_rank_zero.h"
 #include "io/result_directory.h"
 #include "io/units.h"
 #include "synthesis/cine_volume.h"
@@ -488,7 +489,8 @@ ShapedAnatomy shape_to_images(const Config& config, const GenericAnatomy& generi
 /// from its file for a beat. Returns what summary.json keeps.
 nlohmann::json fit_end_diastole(const Config& config, const DeformableFitOptions& options,
                                 DeformableFit& deform, HeartModel& model, CineExamination& exam,
-                                const BloodPools& pools, const std::optional<GuidePoints>& reference)
+                                const BloodPools& pools,
+                                const std::optional<GuidePoints>& guide_points)
 {
   spdlog::info("deformable model: {} iterations towards the edges of phase {}", options.iterations,
                end_diastole);
@@ -496,7 +498,7 @@ nlohmann::json fit_end_diastole(const Config& config, const DeformableFitOptions
   if (config.string("fit.forces") == "guide-points")
   {
     const auto [before, after]
-        = fit_to_guide_points(deform, model, exam, end_diastole, *reference, options);
+        = fit_to_guide_points(deform, model, exam, end_diastole, *guide_points, options);
     record["guide_point_distance_mm"] = {before, after};
   }
   else
@@ -629,12 +631,10 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   if (config.string("fit.forces") == "guide-points" and !reference_folder)
     throw InputError("fit.forces = \"guide-points\" pulls the model to an analyst's contour "
                      "points: give their folder with --reference");
-  const std::optional<GuidePoints> reference
+  const std::optional<GuidePoints> guide_points
       = reference_folder ? std::optional(read_guide_points(*reference_folder, end_diastole))
                          : std::nullopt;
   ResultDirectory results(comm, out);
-  int rank;
-  MPI_Comm_rank(comm, &rank);
 
   CineExamination exam = dicom ? read_cine_dicom(*dicom) : read_cine_nifti(nifti);
   const CineTiming timing = cine_timing(exam, config.real("time.dt_ms"));
@@ -645,8 +645,8 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
                  "time steps of {:.4g} ms",
                  timing.off_grid_ms, timing.dt_ms);
   const BloodPools pools = segment_blood_pools(exam);
-  if (rank == 0)
-    write_pool_labels(exam, pools, results.file("pools"));
+  const std::filesystem::path pool_labels = results.file("pools");
+  on_rank_zero(comm, [&] { write_pool_labels(exam, pools, pool_labels); });
   const DeformableFitOptions options = DeformableFitOptions::from_config(config);
   const ShapedAnatomy shaped
       = shape_to_images(config, generic, exam, pools, options.edge_window_mm);
@@ -664,9 +664,9 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
                                                placement_surfaces)
                             : placement.map;
   map_heart_model(model, map, config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
-  const SurfaceTriangles placed = scored_surfaces(model);
+  const SurfaceTriangles refined = scored_surfaces(model);
   if (placement_surfaces[0].empty())
-    placement_surfaces = placed;
+    placement_surfaces = refined;
 
   // The analyst's points are scored where the slices' breath-hold
   // corrections move them, as the fitted heart is.
@@ -682,12 +682,12 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   if (options.iterations > 0)
   {
     deform.emplace(model, options);
-    deformable.update(fit_end_diastole(config, options, *deform, model, exam, pools, reference));
+    deformable.update(fit_end_diastole(config, options, *deform, model, exam, pools, guide_points));
   }
   const QualityStatistics after = mesh_quality(*model.mesh);
   const Volumes v = measure_volumes(model);
   const SurfaceTriangles surfaces = scored_surfaces(model);
-  const std::optional<GuidePoints> reference_fitted = on_corrected_slices(reference);
+  const std::optional<GuidePoints> guide_points_fitted = on_corrected_slices(guide_points);
 
   nlohmann::json slices = nlohmann::json::array();
   for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
@@ -731,11 +731,11 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   spdlog::info("fitted heart: LV cavity {:.1f} ml, RV cavity {:.1f} ml, myocardium {:.1f} ml; "
                "quality mean {:.3f} min {:.3f}",
                v.lv_cavity / ml, v.rv_cavity / ml, v.myocardium / ml, after.mean, after.min);
-  if (reference)
+  if (guide_points)
   {
-    const nlohmann::json distances = surface_distances(*reference_fitted, surfaces),
-                         placement_distances = surface_distances(*reference, placement_surfaces),
-                         affine_distances = surface_distances(*reference, placed);
+    const nlohmann::json distances = surface_distances(*guide_points_fitted, surfaces),
+                         placement_distances = surface_distances(*guide_points, placement_surfaces),
+                         affine_distances = surface_distances(*guide_points, refined);
     for (HeartSurface s : heart_surfaces)
       if (const nlohmann::json& d = distances[name(s)]; d.contains("mean"))
         spdlog::info("{}: {:.2f} mm mean, {:.2f} median, {:.2f} p95 from {} reference points "
@@ -782,12 +782,13 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
       summary["distance_mm_es"] = surface_distances(*es_points, tracked.surfaces[es]);
       summary["distance_mm_es"]["phase"] = es;
     }
-    if (rank == 0)
-      write_overlays(exam, es, "es", tracked.surfaces[es], es_points, results);
+    on_rank_zero(comm, [&]
+                 { write_overlays(exam, es, "es", tracked.surfaces[es], es_points, results); });
   }
   add_volumes(summary, t_ms, volumes);
-  if (rank == 0)
-    write_overlays(exam, end_diastole, "ed", surfaces, reference_fitted, results);
+  on_rank_zero(comm,
+               [&]
+               { write_overlays(exam, end_diastole, "ed", surfaces, guide_points_fitted, results); });
   results.commit(summary, start);
 }
 } // namespace heart

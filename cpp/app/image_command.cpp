@@ -2,6 +2,7 @@
 #include "imaging/dicom_writer.h"
 #include "imaging/nifti_writer.h"
 #include "io/mesh_motion_file.h"
+#include "io/on_rank_zero.h"
 #include "io/result_directory.h"
 #include "synthesis/synthetic_mri.h"
 
@@ -134,21 +135,26 @@ void run_image(const Config& config, const std::filesystem::path& motion_file,
 
   const nlohmann::json lv_json = cavity_json(lv), rv_json = cavity_json(rv);
   const int es = lv_json["es_frame"].get<int>();
-  int rank;
-  MPI_Comm_rank(comm, &rank);
   const std::filesystem::path cine = results.file("cine"), tagged = results.file("tagged"),
                               nifti = results.file("nifti"), reference = results.file("reference");
-  if (rank == 0)
-  {
-    write_dicom(mri.cine, cine, "cine");
-    write_dicom(mri.tagged, tagged, "tagged");
-    write_nifti(mri.cine, nifti, "cine");
-    write_nifti(mri.tagged, nifti, "tagged");
-    std::filesystem::create_directories(reference);
-    for (int f : {0, es})
-      std::ofstream(reference / fmt::format("GPFile_{:03d}.txt", f))
-          << contour_points(shapes[f], mri.cine, plan, f);
-  }
+  on_rank_zero(comm,
+               [&]
+               {
+                 write_dicom(mri.cine, cine, "cine");
+                 write_dicom(mri.tagged, tagged, "tagged");
+                 write_nifti(mri.cine, nifti, "cine");
+                 write_nifti(mri.tagged, nifti, "tagged");
+                 std::filesystem::create_directories(reference);
+                 for (int f : {0, es})
+                 {
+                   const auto file = reference / fmt::format("GPFile_{:03d}.txt", f);
+                   std::ofstream points(file);
+                   points << contour_points(shapes[f], mri.cine, plan, f);
+                   points.close();
+                   if (!points)
+                     throw std::runtime_error("cannot write " + file.string());
+                 }
+               });
   const SliceGeometry& g = plan.short_axis.front();
   nlohmann::json truth = {
       {"motion", motion_file.string()},

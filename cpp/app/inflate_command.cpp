@@ -38,10 +38,8 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
   NewtonSolver newton(problem, settings);
   const auto& dofmap = *problem.solution_space()->dofmap();
   const std::int64_t dofs = dofmap.index_map->size_global() * dofmap.index_map_bs();
-  spdlog::info("inflating: {} law, {}, {} dofs, base {}", parameters.law,
-               problem.mixed() ? std::string("Taylor-Hood P2/P1")
-                               : fmt::format("P{}", parameters.degree),
-               dofs, config.string("boundary.base"));
+  spdlog::info("inflating: {} law, {} of degree {}, {} dofs, base {}", parameters.law,
+               parameters.formulation, parameters.degree, dofs, config.string("boundary.base"));
 
   // Output: displacement frames on P1 (XDMF needs the mesh's own degree).
   fem::Function<double> u_out(p1_vector_space(model.mesh));

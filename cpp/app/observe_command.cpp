@@ -1,5 +1,6 @@
 // `heart observe`: a truth beat seen as the estimation will see it, with
-// seeded noise: observations.csv (and volumes.csv), truth.json.
+// seeded noise: observations.csv (observation.displacements), volumes.csv
+// (observation.volumes), truth.json.
 #include "app/commands.h"
 #include "io/units.h"
 #include "assimilation/observed_beat.h"

@@ -96,6 +96,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
                   const std::filesystem::path& out, MPI_Comm comm)
 {
   const auto start = std::chrono::steady_clock::now();
+  const int steps_per_beat = heart::steps_per_beat(config);
   const HeartModel model = load_heart(config, mesh_file, comm);
   ResultDirectory results(comm, out);
   HeartBeat beat(model, config);
@@ -105,9 +106,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
   const nlohmann::json preload_ml
       = {{"lv", state.cavity[0].volume / ml}, {"rv", state.cavity[1].volume / ml}};
 
-  const double dt = config.real("time.dt_ms") * units::ms,
-               period = config.real("time.period_ms") * units::ms;
-  const int steps_per_beat = int(std::lround(period / dt));
+  const double dt = config.real("time.dt_ms") * units::ms;
   const int beats = config.integer("time.beats"), every = config.integer("output.every");
   const int halvings = config.integer("time.max_halvings");
 

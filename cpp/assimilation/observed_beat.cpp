@@ -33,7 +33,7 @@ ObservedBeat::ObservedBeat(const HeartModel& model, const Config& config,
   if (!config.lists("estimation.groups").empty())
     _parameters.emplace(config, _beat.segment_of_dofs());
   const double dt_ms = config.real("time.dt_ms");
-  _steps = int(std::lround(config.real("time.period_ms") / dt_ms)) * int(config.integer("time.beats"));
+  _steps = steps_per_beat(config) * int(config.integer("time.beats"));
 
   // The distinct observed points, and the row each belongs to.
   std::map<std::array<double, 3>, std::size_t> point_index;

@@ -399,16 +399,15 @@ LongAxisPool long_axis_lv_pool(const CineSlice& slice, const BloodPools& pools, 
   if (!lv)
     return pool;
   pool.pixels = lv->pixels;
-  pool.lowest = std::numeric_limits<double>::max();
-  pool.highest = std::numeric_limits<double>::lowest();
+  double lowest = std::numeric_limits<double>::max(), highest = std::numeric_limits<double>::lowest();
   for (int k : lv->pixels)
   {
     const Vec3 x = g.point(k % g.size[0], k / g.size[0]);
     const double h = dot(x - pools.centre, pools.axis);
-    if (h < pool.lowest)
-      pool.lowest = h, pool.lowest_point = x;
-    if (h > pool.highest)
-      pool.highest = h, pool.highest_point = x;
+    if (h < lowest)
+      lowest = h, pool.lowest_point = x;
+    if (h > highest)
+      highest = h, pool.highest_point = x;
   }
   return pool;
 }

@@ -49,14 +49,13 @@ std::vector<Vec3> pool_edge(const SliceGeometry& g, const std::vector<std::uint8
 Vec3 pool_centroid(const SliceGeometry& g, const std::vector<std::uint8_t>& labels, PoolLabel label);
 
 /// The extent of the LV blood pool along the centre line on a long-axis
-/// slice: the heights (mm along `pools.axis`) of its lowest and highest
-/// pixels, and its pixels, those of its bright region on the centre line,
-/// atria and all (the placement takes its lowest point, the apex, which may
-/// lie beyond the stack). Empty when the slice does not cross the LV.
+/// slice: its lowest and highest pixels along `pools.axis`, and its pixels,
+/// those of its bright region on the centre line, atria and all (the
+/// placement takes its lowest point, the apex, which may lie beyond the
+/// stack). Empty when the slice does not cross the LV.
 struct LongAxisPool
 {
-  double lowest = 0, highest = 0;
-  Vec3 lowest_point{}, highest_point{}; ///< pixel centres at those heights
+  Vec3 lowest_point{}, highest_point{}; ///< pixel centres
   std::vector<int> pixels;
 };
 LongAxisPool long_axis_lv_pool(const CineSlice& slice, const BloodPools& pools, int phase);

@@ -32,7 +32,7 @@ struct CineExamination
   std::vector<CineSlice> short_axis;
   /// Slices whose plane contains (about) the short-axis normal.
   std::vector<CineSlice> long_axis;
-  /// Unit normal of the short-axis stack (as the scanner's slice order gives it).
+  /// Unit normal of the short-axis stack: its slices' row x column.
   Vec3 short_axis_normal;
 
   int phases() const { return short_axis.front().phases(); }

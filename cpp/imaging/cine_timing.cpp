@@ -1,6 +1,9 @@
 #include "imaging/cine_timing.h"
 
+#include "io/errors.h"
+
 #include <cmath>
+#include <fmt/format.h>
 
 namespace heart
 {
@@ -25,6 +28,10 @@ CineTiming cine_timing(const CineExamination& exam, double max_dt_ms)
   const std::vector<double> t = phase_times_ms(exam);
   CineTiming timing;
   timing.frame_ms = t.back() / double(t.size() - 1);
+  if (!(timing.frame_ms > 0 and std::isfinite(timing.frame_ms)))
+    throw InputError(fmt::format("the cine's phases are {} ms apart on average: their trigger "
+                                 "times do not rise",
+                                 timing.frame_ms));
   timing.steps_per_frame = static_cast<int>(std::ceil(timing.frame_ms / max_dt_ms * (1 - 1e-12)));
   timing.dt_ms = timing.frame_ms / timing.steps_per_frame;
 

@@ -43,7 +43,7 @@ CineSlice render_slice(const GenericAnatomy& anatomy, const PhantomOptions& o,
                        std::mt19937& random)
 {
   const AffineMap to_generic = o.map.inverse();
-  std::normal_distribution<double> noise(0, o.noise);
+  std::normal_distribution<double> standard; // times o.noise, which may be 0
   CineSlice slice;
   slice.source = description;
   slice.description = description;
@@ -55,7 +55,7 @@ CineSlice render_slice(const GenericAnatomy& anatomy, const PhantomOptions& o,
     for (int j = 0; j < o.pixels; ++j)
       for (int i = 0; i < o.pixels; ++i)
         frame[i + j * o.pixels] = static_cast<float>(
-            intensity(a, to_generic(geometry.point(i, j))) + noise(random));
+            intensity(a, to_generic(geometry.point(i, j))) + o.noise * standard(random));
     slice.frames.push_back(std::move(frame));
     slice.trigger_ms.push_back(1000.0 * phase / o.phases);
   }

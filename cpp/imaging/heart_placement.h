@@ -3,8 +3,10 @@
 // patient's images (paper section 4.2), from the end-diastolic blood pools
 // of the short-axis stack:
 // - the long axis is the stack's normal, through the LV pools' centroid;
-// - the apex is the lowest point of the LV pool on the long-axis slices, the
-//   base half a slice spacing above the most basal short-axis LV pool;
+// - the apex and the base are the medians of the LV pool's lowest and
+//   highest points on the long-axis slices (each moved to the steepest change
+//   of intensity beyond it), the base held between the most basal short-axis
+//   LV pool and one slice spacing above it;
 // - the radius is that of the ellipsoid whose sections best fit the pools'
 //   areas, A(h) = pi r^2 (1 - ((h - h0) / c)^2);
 // - the generic +x (towards the RV) turns to the RV pools' side.

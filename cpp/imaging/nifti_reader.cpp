@@ -45,6 +45,12 @@ std::vector<CineSlice> read_slices(const std::filesystem::path& file)
   const int slices = static_cast<int>(size[2]), phases = static_cast<int>(size[3]);
   if (phases < 2)
     throw InputError(fmt::format("NIfTI file '{}' has one phase only: not a cine", file.string()));
+  // A cine's phases are some tens of ms apart; a time step of none (0, or
+  // 1 s where a writer left the units unknown) is no cine's.
+  if (!(spacing[3] > 0 and spacing[3] < 0.5))
+    throw InputError(fmt::format("NIfTI file '{}': its phases are {} s apart (pixdim[4], read as 1 "
+                                 "where it is 0); a cine's are some tens of ms",
+                                 file.string(), spacing[3]));
 
   std::vector<CineSlice> out;
   const Vec3 row = {direction(0, 0), direction(1, 0), direction(2, 0)};

@@ -28,9 +28,11 @@ public:
                                  double level, bool rising) const;
 
   /// The offset (mm along `direction`) within `window_mm` of `around_mm`
-  /// where the smoothed intensity rises (or falls) the fastest: a blurred
-  /// edge's own place, which a level between two classes of unequal spread
-  /// misses towards the narrower one.
+  /// of the peak of the smoothed intensity's rise (or fall) that the point at
+  /// `around_mm` lies on, climbed from there (not the window's steepest,
+  /// which beside a thin wall is the other edge's): a blurred edge's own
+  /// place, which a level between two classes of unequal spread misses
+  /// towards the narrower one. `around_mm` where it neither rises nor falls.
   double steepest(const Vec3& x, const Vec3& direction, double around_mm, double window_mm,
                   bool rising) const;
 

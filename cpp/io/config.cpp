@@ -44,6 +44,21 @@ std::string list_text(const std::vector<double>& x)
   return fmt::format("[{}]", fmt::join(items, ", "));
 }
 
+/// A TOML basic string: quoted, with what a path may hold (quotes,
+/// backslashes, control characters) escaped.
+std::string toml_string(const std::string& x)
+{
+  std::string quoted = "\"";
+  for (const char c : x)
+    if (c == '"' or c == '\\')
+      quoted += {'\\', c};
+    else if (static_cast<unsigned char>(c) < 0x20 or c == 0x7f)
+      quoted += fmt::format("\\u{:04x}", static_cast<unsigned char>(c));
+    else
+      quoted += c;
+  return quoted + "\"";
+}
+
 std::string text(const ConfigValue& v)
 {
   return std::visit(
@@ -53,7 +68,7 @@ std::string text(const ConfigValue& v)
         if constexpr (std::is_same_v<X, bool>)
           return x ? "true" : "false";
         else if constexpr (std::is_same_v<X, std::string>)
-          return fmt::format("\"{}\"", x);
+          return toml_string(x);
         else if constexpr (std::is_same_v<X, double>)
           return real_text(x);
         else if constexpr (std::is_same_v<X, std::vector<double>>)
@@ -80,8 +95,7 @@ std::string range(const ConfigKey& key)
                      key.max ? "]" : ")");
 }
 
-/// Converts a parsed TOML node to the key's type (an integer is accepted
-/// where a number is expected).
+/// The numbers of a TOML array of numbers; nullopt for anything else.
 std::optional<std::vector<double>> numbers_of(const toml::node& node)
 {
   const toml::array* a = node.as_array();
@@ -93,6 +107,8 @@ std::optional<std::vector<double>> numbers_of(const toml::node& node)
   return x;
 }
 
+/// Converts a parsed TOML node to the key's type (an integer is accepted
+/// where a number is expected).
 ConfigValue from_toml(const ConfigKey& key, const toml::node& node)
 {
   switch (key.fallback.index())

@@ -41,7 +41,9 @@ CsvTable CsvTable::read(const std::filesystem::path& file, const std::vector<std
                                    file.string(), name, line));
   CsvTable table;
   for (const std::string& name : header)
-    table._columns[name];
+    if (!table._columns.try_emplace(name).second)
+      throw InputError(fmt::format("{}: '{}' has the column '{}' twice (its header is '{}')", what,
+                                   file.string(), name, line));
   for (int number = 2; std::getline(in, line); ++number)
   {
     if (line.find_first_not_of(" \t\r") == std::string::npos)

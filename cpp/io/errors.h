@@ -1,6 +1,7 @@
 #pragma once
 // The two kinds of failure the command line reports without a crash. Both are
-// raised on every rank alike (they come from global data or global norms).
+// raised on every rank alike (they come from global data or global norms, or
+// are made every rank's: io/on_rank_zero).
 #include <stdexcept>
 
 namespace heart

@@ -1,4 +1,5 @@
 #include "io/heart_model_file.h"
+#include "geometry/aha_segments.h"
 #include "geometry/boundary_tags.h"
 #include "geometry/fibres.h"
 #include "io/errors.h"
@@ -28,11 +29,16 @@ void write_heart_model(io::XDMFFile& file, const HeartModel& model)
 namespace
 {
 /// Cell tags over every local cell, in cell order (as the rest of the code
-/// expects), from tags read for some of them.
+/// expects), from tags read for some of them, each in [lowest, highest].
 std::shared_ptr<mesh::MeshTags<std::int32_t>>
 all_cells(const std::shared_ptr<mesh::Mesh>& mesh, const mesh::MeshTags<std::int32_t>& read,
-          const std::string& name, const std::string& file)
+          const std::string& name, const std::string& file, std::int32_t lowest,
+          std::int32_t highest)
 {
+  for (std::int32_t v : read.values())
+    if (v < lowest or v > highest)
+      throw InputError(fmt::format("mesh file '{}': a cell's '{}' is {}, not one of {} to {}", file,
+                                   name, v, lowest, highest));
   const auto map = mesh->topology().index_map(3);
   const std::int32_t n = map->size_local() + map->num_ghosts();
   std::vector<std::int32_t> values(n, -1), cells(n);
@@ -66,9 +72,13 @@ HeartModel read_heart_model(MPI_Comm comm, const std::filesystem::path& path, do
     model.boundary = std::make_shared<mesh::MeshTags<std::int32_t>>(
         xdmf.read_meshtags(model.mesh, "boundary"));
     model.boundary->name = "boundary";
-    model.segment = all_cells(model.mesh, xdmf.read_meshtags(model.mesh, "segment"), "segment", file);
-    model.layer = all_cells(model.mesh, xdmf.read_meshtags(model.mesh, "layer"), "layer", file);
-    model.level = all_cells(model.mesh, xdmf.read_meshtags(model.mesh, "level"), "level", file);
+    model.segment = all_cells(model.mesh, xdmf.read_meshtags(model.mesh, "segment"), "segment",
+                              file, 1, rv_free_wall_segment);
+    model.layer
+        = all_cells(model.mesh, xdmf.read_meshtags(model.mesh, "layer"), "layer", file, endo_layer,
+                    epi_layer);
+    model.level
+        = all_cells(model.mesh, xdmf.read_meshtags(model.mesh, "level"), "level", file, basal, apex);
   }
   catch (const InputError&)
   {

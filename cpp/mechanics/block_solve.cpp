@@ -30,14 +30,20 @@ void solve_block(KSP ksp, const std::vector<la::Vector<double>>& B,
     }
     return;
   }
-  if (KSPSetUp(ksp) != 0)
-    throw ComputationError(fmt::format("{}: the factorisation failed in PETSc", what));
+  // Each failure is every rank's: a rank that threw alone would leave the
+  // others waiting in the next collective.
   MPI_Comm comm = B.front().map()->comm();
+  const auto on_any_rank = [comm](bool here)
+  {
+    int any = here;
+    MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPI_INT, MPI_MAX, comm);
+    return any != 0;
+  };
+  if (on_any_rank(KSPSetUp(ksp) != 0))
+    throw ComputationError(fmt::format("{}: the factorisation failed in PETSc", what));
   PCFailedReason why;
   PCGetFailedReasonRank(pc, &why);
-  int failed = why != PC_NOERROR;
-  MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, comm);
-  if (failed)
+  if (on_any_rank(why != PC_NOERROR))
     throw ComputationError(fmt::format("{}: the factorisation failed ({})", what,
                                        why != PC_NOERROR ? PCFailedReasons[why] : "on another rank"));
   Mat F;
@@ -55,8 +61,8 @@ void solve_block(KSP ksp, const std::vector<la::Vector<double>>& B,
   for (PetscInt j = 0; j < columns; ++j)
     std::copy_n(B[j].array().begin(), n, values + j * n);
   MatDenseRestoreArrayWrite(b, &values);
-  const PetscErrorCode error = MatMatSolve(F, b, x);
-  if (error == 0)
+  const bool failed = on_any_rank(MatMatSolve(F, b, x) != 0);
+  if (!failed)
   {
     const PetscScalar* solution;
     MatDenseGetArrayRead(x, &solution);
@@ -69,7 +75,7 @@ void solve_block(KSP ksp, const std::vector<la::Vector<double>>& B,
   }
   MatDestroy(&b);
   MatDestroy(&x);
-  if (error != 0)
+  if (failed)
     throw ComputationError(fmt::format("{}: the linear solver failed in PETSc", what));
 }
 } // namespace heart

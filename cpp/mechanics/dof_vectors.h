@@ -13,10 +13,15 @@ inline dolfinx::la::petsc::Vector wrap(dolfinx::la::Vector<double>& v)
   return dolfinx::la::petsc::Vector(dolfinx::la::petsc::create_vector_wrap(v), false);
 }
 
-/// Sets the dofs of `to` (ghosts included) to `from`.
+/// Sets the dofs of `to` (ghosts included) to `from`, of as many; an empty
+/// `from` (a field a state does not carry) leaves them as they are.
 inline void copy(const std::vector<double>& from, dolfinx::fem::Function<double>& to)
 {
-  std::copy(from.begin(), from.end(), to.x()->mutable_array().begin());
+  const auto dofs = to.x()->mutable_array();
+  if (!from.empty() and from.size() != dofs.size())
+    throw std::logic_error("copy: " + std::to_string(from.size()) + " values for "
+                           + std::to_string(dofs.size()) + " dofs");
+  std::copy(from.begin(), from.end(), dofs.begin());
 }
 
 } // namespace heart

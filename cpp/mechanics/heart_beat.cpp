@@ -115,7 +115,7 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
   std::vector<double> s0, k0;
   for (int segment : segment_of_dofs())
   {
-    s0.push_back(segment > 0 ? sigma_segments.at(segment - 1) : 0.0);
+    s0.push_back(sigma_segments.at(segment - 1));
     k0.push_back(config.real("active.k0_ratio") * s0.back());
   }
   set_contractility(s0, k0);
@@ -338,27 +338,30 @@ void HeartBeat::factorise(double t, double dt)
     assemble_cavity_vectors(L, g);
   }
   Stopwatch watch(_timings.linear_solve);
-  keep_factorisation(_K->mat(), g, t, dt);
-  solve_block(_ksp->ksp(), L, _x, fmt::format("time {:.4f} s: the pressure load's response", t));
+  keep_factorisation(_K->mat(), g, t, dt, L, _x,
+                     fmt::format("time {:.4f} s: the pressure load's response", t));
 }
 
 void HeartBeat::keep_factorisation(Mat K, const std::vector<la::Vector<double>>& g, double t,
-                                   double dt)
+                                   double dt, const std::vector<la::Vector<double>>& B,
+                                   std::vector<la::Vector<double>>& X, const std::string& what)
 {
   ++_timings.factorisations;
+  _factorised.reset();
   if (!_K_factorised)
   {
     Mat A;
-    MatConvert(K, MATAIJ, MAT_INITIAL_MATRIX, &A);
+    PetscCallAbort(PETSC_COMM_WORLD, MatConvert(K, MATAIJ, MAT_INITIAL_MATRIX, &A));
     if (_near_null_space)
       MatSetNearNullSpace(A, _near_null_space);
     _K_factorised = std::make_unique<la::petsc::Matrix>(A, false);
   }
   else
-    MatCopy(K, _K_factorised->mat(), SAME_NONZERO_PATTERN);
+    PetscCallAbort(PETSC_COMM_WORLD, MatCopy(K, _K_factorised->mat(), SAME_NONZERO_PATTERN));
   _ksp->set_operator(_K_factorised->mat());
   for (int c = 0; c < 2; ++c)
     std::ranges::copy(g[c].array(), _g[c].mutable_array().begin());
+  solve_block(_ksp->ksp(), B, X, what);
   _factorised = {t, dt};
 }
 
@@ -436,7 +439,7 @@ BeatState HeartBeat::advance(const BeatState& s, double h)
           balanced = balanced and std::abs(G[c]) <= 1e-10 * s.cavity[c].volume;
         }
     }
-    if (!std::isfinite(r) and backtracks < 8 and it > 0)
+    if (!std::isfinite(r) and backtracks < 8 and it > 0 and it < _newton.max_iterations)
     {
       // Inverted elements: go back half of the last Newton update, and
       // rebuild the Jacobian there.

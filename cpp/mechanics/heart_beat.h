@@ -76,8 +76,9 @@ struct PreviousStep
 };
 
 /// Everything the rest of the beat depends on, at time t. The derivative of
-/// a state in a parameter (its tangent) has the same shape: every field
-/// differentiated, t, phases and iterations unused.
+/// a state in a parameter (its tangent) has the same shape but for the
+/// active stress, which it leaves empty: every other field differentiated,
+/// t, phases and iterations unused.
 struct BeatState
 {
   double t = 0;
@@ -135,7 +136,8 @@ struct BeatTimings
 };
 
 /// How a parameter moves the contractility: d sigma_0 / d theta and
-/// d k_0 / d theta per cell (dofs of the law's DG0 space, ghosts included).
+/// d k_0 / d theta per material point (dofs of the law's quadrature space,
+/// ghosts included).
 struct ContractilityDirection
 {
   std::vector<double> sigma0, k0;
@@ -181,7 +183,8 @@ public:
   /// those of `state` (for output).
   void show(const BeatState& state);
 
-  /// Elastic plus kinetic energy of a state (J). Collective.
+  /// Elastic plus kinetic energy of a state (J), in the displacement
+  /// formulation (the mixed ones have no energy form). Collective.
   double mechanical_energy(const BeatState& state) const;
 
   const MechanicsProblem& problem() const { return *_problem; }
@@ -217,10 +220,12 @@ private:
   void factorise(double t, double dt);
   /// Makes K and g_c the Jacobian Newton keeps: its values copied into the
   /// matrix the solver factorises, so that K can be assembled again (the
-  /// tangent's exact K is refined against the kept one). x_c is the
-  /// caller's.
+  /// tangent's exact K is refined against the kept one), factorised by the
+  /// solve of `B` into `X` (`what` names it in an error). Kept for the step
+  /// to t, of effective step dt, once that solve has succeeded.
   void keep_factorisation(Mat K, const std::vector<dolfinx::la::Vector<double>>& g, double t,
-                          double dt);
+                          double dt, const std::vector<dolfinx::la::Vector<double>>& B,
+                          std::vector<dolfinx::la::Vector<double>>& X, const std::string& what);
   /// dR/dp_c into L[c] and dV_c/du into g[c] at the current u, for the
   /// cavities present, zero at the Dirichlet dofs.
   void assemble_cavity_vectors(std::vector<dolfinx::la::Vector<double>>& L,

@@ -87,6 +87,9 @@ std::vector<BeatState> HeartBeat::tangent(const BeatState& s, const BeatState& n
                                           const std::vector<ContractilityDirection>& directions,
                                           double h)
 {
+  if (directions.size() != ds.size())
+    throw std::logic_error(fmt::format("the tangent: {} parameters' states but {} directions",
+                                       ds.size(), directions.size()));
   const StepRule rule = _scheme.rule(h, s.previous.dt);
   const double dt = rule.effective_dt();
   const StepInputs in = step_inputs(s, rule);
@@ -187,8 +190,7 @@ std::vector<la::Vector<double>> HeartBeat::solve_exact(const std::vector<la::Vec
       and _factorised->dt == dt and refine(B, X))
     return X;
   // A fresh factorisation of K, which Newton keeps with its g_c and x_c.
-  keep_factorisation(_K->mat(), g, t, dt);
-  solve_block(_ksp->ksp(), B, X, fmt::format("time {:.4f} s: the tangent", t));
+  keep_factorisation(_K->mat(), g, t, dt, B, X, fmt::format("time {:.4f} s: the tangent", t));
   for (int c = 0; c < 2; ++c)
     std::ranges::copy(X[c].array(), _x[c].mutable_array().begin());
   return X;
@@ -217,7 +219,7 @@ bool HeartBeat::refine(const std::vector<la::Vector<double>>& B, std::vector<la:
     for (std::size_t j = 0; j < X.size(); ++j)
     {
       auto x = wrap(X[j]), r = wrap(R[j]);
-      MatMult(_K->mat(), x.vec(), r.vec());
+      PetscCallAbort(PETSC_COMM_WORLD, MatMult(_K->mat(), x.vec(), r.vec()));
       R[j].scatter_fwd();
       std::ranges::transform(B[j].array(), R[j].array(), R[j].mutable_array().begin(), std::minus<>());
     }

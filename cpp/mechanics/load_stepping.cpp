@@ -42,6 +42,7 @@ void ramp_loads(MechanicsProblem& problem, NewtonSolver& newton, const Loads& lo
     }
     // Back to the last converged state, with half the increment.
     std::copy(start.begin(), start.end(), solution->mutable_array().begin());
+    problem.displacement_changed();
     if (ds / 2 < min_step_fraction * nominal)
       throw ComputationError(fmt::format(
           "Newton did not converge at load factor {:.4g} (LV {:.4g} kPa, RV {:.4g} kPa, "

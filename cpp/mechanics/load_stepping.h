@@ -25,7 +25,7 @@ struct ConvergedStep
 /// Applies `loads` scaled by s to the problem.
 void apply_loads(MechanicsProblem& problem, const Loads& loads, double s);
 
-/// Ramps from s = 0 to 1 in `steps` equal increments (fewer on halving),
+/// Ramps from s = 0 to 1 in `steps` equal increments (more where one is halved),
 /// calling `on_step` after each converged one.
 void ramp_loads(MechanicsProblem& problem, NewtonSolver& newton, const Loads& loads, int steps,
                 double min_step_fraction, const std::function<void(const ConvergedStep&)>& on_step);

@@ -146,7 +146,7 @@ MechanicsParameters MechanicsParameters::from_config(const Config& c)
 
 MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParameters& p,
                                    const ActiveLaw* dynamic)
-    : _model(model), _degree(p.degree), _law(p.law), _variant(variant(p.formulation, p.degree))
+    : _model(model), _law(p.law), _variant(variant(p.formulation, p.degree))
 {
   const bool with_pressure = mixed_degree.count(p.formulation) > 0;
   if (with_pressure and p.degree != mixed_degree.at(p.formulation))
@@ -304,11 +304,6 @@ void MechanicsProblem::set(const std::string& name, double value)
   it->second->value = {value};
 }
 
-double MechanicsProblem::get(const std::string& name) const
-{
-  return _constants.at(name)->value.at(0);
-}
-
 void MechanicsProblem::set_bcs(std::vector<std::shared_ptr<const fem::DirichletBC<double>>> bcs)
 {
   _bcs = std::move(bcs);
@@ -372,7 +367,7 @@ base_condition(const MechanicsProblem& problem, const std::string& kind)
   const HeartModel& model = problem.model();
   const std::vector<std::int32_t> base = model.boundary->find(tags::base);
   // One condition per held component of the displacement, which is the
-  // solution or, for Taylor-Hood, its first part.
+  // solution or, for a mixed formulation, its first part.
   const auto W = problem.solution_space();
   const auto held = [&](int k)
   {

@@ -59,7 +59,6 @@ public:
   const HeartModel& model() const { return _model; }
   /// The displacement's space.
   std::shared_ptr<const dolfinx::fem::FunctionSpace> space() const { return _V; }
-  int degree() const { return _degree; }
   bool mixed() const { return _W != _V; }
 
   /// The unknowns Newton solves for: the displacement, or for a mixed
@@ -92,12 +91,8 @@ public:
   /// Active fibre tension per material point (Pa).
   std::shared_ptr<dolfinx::fem::Function<double>> active_tension;
 
-  /// Where the stress is integrated, and the fibres there.
-  const MaterialPoints& points() const { return *_points; }
-
   /// Sets a constant of the forms (e.g. "lv_pressure", Pa).
   void set(const std::string& name, double value);
-  double get(const std::string& name) const;
 
   void set_bcs(std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<double>>> bcs);
   const std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<double>>>& bcs() const
@@ -130,7 +125,6 @@ public:
 
 private:
   const HeartModel& _model;
-  int _degree;
   std::string _law, _variant;
   std::shared_ptr<const dolfinx::fem::FunctionSpace> _V, _W;
   /// Mixed: the displacement's and the pressure's entries of `solution`,

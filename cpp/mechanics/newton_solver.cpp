@@ -233,8 +233,9 @@ NewtonSolver::NewtonSolver(MechanicsProblem& problem, const NewtonSettings& sett
     : _problem(problem), _settings(settings), _A(problem.jacobian_matrix()),
       _ksp(problem.space()->mesh()->comm())
 {
-  // Configured on the KSP itself, not in PETSc's global options database, so
-  // that solvers of different kinds do not see each other's settings.
+  // Configured on the KSP itself, so that solvers of different kinds do not
+  // see each other's settings; only the block preconditioner's inner
+  // solvers go through the options database, under this solver's prefix.
   KSP ksp = _ksp.ksp();
   if (settings.linear == "mumps")
     use_direct_solver(ksp, "mechanics_");

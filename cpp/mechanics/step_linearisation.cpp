@@ -77,10 +77,10 @@ void StepLinearisation::residual_derivative(const std::vector<double>& u_prev_do
   const std::vector<double> sigma_dot = through_inputs(fibre_stress_output, law_dot);
   std::ranges::copy(sigma_dot, _fibre_stress_dot.mutable_array().begin());
   auto u = wrap(_u_prev_dot), v = wrap(_v_prev_dot), sigma = wrap(_fibre_stress_dot), r = wrap(b);
-  MatMult(_R_u_prev_viscous.mat(), u.vec(), r.vec());
-  MatMultAdd(_R_u_prev_motion.mat(), u.vec(), r.vec(), r.vec());
-  MatMultAdd(_R_v_prev.mat(), v.vec(), r.vec(), r.vec());
-  MatMultAdd(_R_sigma.mat(), sigma.vec(), r.vec(), r.vec());
+  PetscCallAbort(PETSC_COMM_WORLD, MatMult(_R_u_prev_viscous.mat(), u.vec(), r.vec()));
+  PetscCallAbort(PETSC_COMM_WORLD, MatMultAdd(_R_u_prev_motion.mat(), u.vec(), r.vec(), r.vec()));
+  PetscCallAbort(PETSC_COMM_WORLD, MatMultAdd(_R_v_prev.mat(), v.vec(), r.vec(), r.vec()));
+  PetscCallAbort(PETSC_COMM_WORLD, MatMultAdd(_R_sigma.mat(), sigma.vec(), r.vec(), r.vec()));
   b.scatter_fwd();
   fem::set_bc<double>(b.mutable_array(), _problem.bcs(), 0.0);
 }
@@ -90,7 +90,7 @@ ActiveState StepLinearisation::state_derivative(la::Vector<double>& u_dot,
 {
   // e_1D' = W^-1 dR/dsigma^T u' (forms/mechanics.py).
   auto u = wrap(u_dot), e = wrap(_fibre_strain_dot);
-  MatMultTranspose(_R_sigma.mat(), u.vec(), e.vec());
+  PetscCallAbort(PETSC_COMM_WORLD, MatMultTranspose(_R_sigma.mat(), u.vec(), e.vec()));
   _fibre_strain_dot.scatter_fwd();
   const auto strain_dot = _fibre_strain_dot.array();
   std::vector<double> d[state_variables];

@@ -1,5 +1,9 @@
 #include "mechanics/time_scheme.h"
 
+#include "io/errors.h"
+
+#include <cmath>
+#include <fmt/format.h>
 #include <stdexcept>
 
 namespace heart
@@ -72,5 +76,16 @@ StepRule TimeScheme::rule(double h, double h_before) const
   }
   r.beta1 = _rho * r.beta0;
   return r;
+}
+
+int steps_per_beat(const Config& config)
+{
+  const double period = config.real("time.period_ms"), dt = config.real("time.dt_ms");
+  const double steps = std::round(period / dt);
+  if (steps < 1 or std::abs(period / dt - steps) > 1e-9 * steps)
+    throw InputError(fmt::format("time.period_ms = {} ms is not a whole number of steps of "
+                                 "time.dt_ms = {} ms",
+                                 period, dt));
+  return static_cast<int>(steps);
 }
 } // namespace heart

@@ -83,4 +83,9 @@ private:
   std::string _name;
   double _rho;
 };
+
+/// The steps of one beat, time.period_ms / time.dt_ms. An InputError when
+/// the beat is not a whole number of steps: the activation and prescribed
+/// pressures repeat every period, and the steps would drift from them.
+int steps_per_beat(const Config& config);
 } // namespace heart

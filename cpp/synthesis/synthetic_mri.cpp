@@ -43,9 +43,16 @@ SlicePlan plan_slices(const HeartFrame& frame, const SyntheticMriOptions& o)
   };
   std::seed_seq seeds{o.seed, 2u};
   std::mt19937 random(seeds);
-  std::normal_distribution<double> breath(0, o.breath_hold_mm);
+  // Spreads times a standard normal: no breath-holds is no distribution of
+  // zero spread, which the standard does not allow.
+  std::normal_distribution<double> standard;
   const auto shift = [&](const SliceGeometry& g)
-  { return o.breath_hold_mm > 0 ? breath(random) * g.row + breath(random) * g.column : Vec3{0, 0, 0}; };
+  {
+    if (!(o.breath_hold_mm > 0))
+      return Vec3{0, 0, 0};
+    const double column = standard(random), row = standard(random); // in this order
+    return (o.breath_hold_mm * row) * g.row + (o.breath_hold_mm * column) * g.column;
+  };
   SlicePlan plan;
   for (int k = 0; k < o.short_axis_slices; ++k)
   {
@@ -82,7 +89,7 @@ CineSlice image_slice(const std::vector<HeartShape>& frames, const std::vector<d
   SliceGeometry g = nominal;
   g.origin = nominal.origin - shift;
   std::mt19937 random(seeds);
-  std::normal_distribution<double> noise(0, o.noise);
+  std::normal_distribution<double> standard; // times o.noise, which may be 0
   CineSlice slice;
   slice.source = description;
   slice.description = description;
@@ -107,7 +114,11 @@ CineSlice image_slice(const std::vector<HeartShape>& frames, const std::vector<d
                            + TaggedContrast::myocardium * c.myocardium_field[p]
                            + TaggedContrast::background * rest * modulation(g.point(i, j))
                      : CineContrast::signal(c.blood[p], c.myocardium[p]);
-        frame[p] = static_cast<float>(std::hypot(signal + noise(random), noise(random)));
+        // Rician: the magnitude of the signal with noise in both channels,
+        // the imaginary one drawn first.
+        const double imaginary = o.noise * standard(random);
+        const double real = signal + o.noise * standard(random);
+        frame[p] = static_cast<float>(std::hypot(real, imaginary));
       }
     slice.frames.push_back(std::move(frame));
   }
