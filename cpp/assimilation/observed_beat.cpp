@@ -105,28 +105,6 @@ const SegmentParameters& ObservedBeat::parameters() const
   return *_parameters;
 }
 
-void ObservedBeat::step(BeatState& s, std::vector<BeatState>& ds, double dt, int halvings,
-                        bool with_tangents)
-{
-  BeatState next;
-  try
-  {
-    next = _beat.advance(s, dt);
-  }
-  catch (const ComputationError& e)
-  {
-    if (halvings == 0)
-      throw;
-    spdlog::warn("{}; halving the time step to {:.3g} ms", e.what(), dt / 2 / units::ms);
-    step(s, ds, dt / 2, halvings - 1, with_tangents);
-    step(s, ds, dt / 2, halvings - 1, with_tangents);
-    return;
-  }
-  if (with_tangents)
-    ds = _beat.tangent(s, next, ds, _parameters->directions(), dt);
-  s = std::move(next);
-}
-
 ObservedBeat::Prediction ObservedBeat::predict(const std::vector<double>& theta,
                                                bool with_tangents, const StepObserver& observer)
 {
@@ -143,7 +121,14 @@ ObservedBeat::Prediction ObservedBeat::predict(const std::vector<double>& theta,
   std::vector<BeatState> ds(n_parameters, zero_tangent(s));
   for (int n = 1; n <= _steps; ++n)
   {
-    step(s, ds, _dt, _halvings, with_tangents);
+    // The tangent of every step taken, halves included, before the next.
+    s = _beat.advance_adaptively(
+        s, _dt, _halvings,
+        [&](const BeatState& before, const BeatState& after, double h)
+        {
+          if (with_tangents)
+            ds = _beat.tangent(before, after, ds, _parameters->directions(), h);
+        });
     if (observer)
       observer(s, ds);
     // H of the state and of each tangent (the derivative of a change from a

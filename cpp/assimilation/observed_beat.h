@@ -52,9 +52,6 @@ public:
   const HeartBeat& beat() const { return _beat; }
 
 private:
-  /// Advances `s` and its tangents `ds` by dt, in halves where Newton fails.
-  void step(BeatState& s, std::vector<BeatState>& ds, double dt, int halvings, bool with_tangents);
-
   HeartBeat _beat;
   std::optional<SegmentParameters> _parameters;
   BeatState _preloaded;

@@ -534,11 +534,13 @@ void HeartBeat::schur_solution(const la::Vector<double>& y, const std::vector<la
   }
 }
 
-BeatState HeartBeat::advance_adaptively(const BeatState& s, double dt, int halvings)
+BeatState HeartBeat::advance_adaptively(const BeatState& s, double dt, int halvings,
+                                        const AfterStep& after_step)
 {
+  std::optional<BeatState> next;
   try
   {
-    return advance(s, dt);
+    next = advance(s, dt);
   }
   catch (const ComputationError& e)
   {
@@ -546,8 +548,14 @@ BeatState HeartBeat::advance_adaptively(const BeatState& s, double dt, int halvi
       throw;
     spdlog::warn("{}; halving the time step to {:.3g} ms", e.what(), dt / 2 / units::ms);
   }
-  const BeatState half = advance_adaptively(s, dt / 2, halvings - 1);
-  BeatState end = advance_adaptively(half, dt / 2, halvings - 1);
+  if (next)
+  {
+    if (after_step)
+      after_step(s, *next, dt);
+    return std::move(*next);
+  }
+  const BeatState half = advance_adaptively(s, dt / 2, halvings - 1, after_step);
+  BeatState end = advance_adaptively(half, dt / 2, halvings - 1, after_step);
   end.newton_iterations += half.newton_iterations;
   return end;
 }

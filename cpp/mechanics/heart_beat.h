@@ -37,6 +37,7 @@
 #include "mechanics/time_scheme.h"
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -157,9 +158,14 @@ public:
   /// The state dt after `state`; a ComputationError if Newton fails.
   BeatState advance(const BeatState& state, double dt);
 
+  /// What follows each step that advance_adaptively takes, from `before` to
+  /// `after` over h, before the next (a tangent of that step).
+  using AfterStep = std::function<void(const BeatState& before, const BeatState& after, double h)>;
+
   /// advance over dt, in halves (recursively, at most `halvings` deep) where
-  /// Newton fails.
-  BeatState advance_adaptively(const BeatState& state, double dt, int halvings);
+  /// Newton fails, `after_step` after each step taken.
+  BeatState advance_adaptively(const BeatState& state, double dt, int halvings,
+                               const AfterStep& after_step = {});
 
   /// The tangent of advance (direct differentiation, paper eq. 11-12): for
   /// `after` = advance(before, dt) and the derivatives `d_before[j]` of
