@@ -43,18 +43,15 @@ SegmentParameters::SegmentParameters(const Config& config, std::vector<int> segm
     }
     _groups.push_back(group);
   }
-  const std::vector<double> sigma_segments = configured_segment_sigma0(config);
+  const Contractility configured = configured_contractility(config, segment_of_dofs);
+  _sigma0 = configured.sigma0;
+  _k0 = configured.k0;
   const std::size_t n = segment_of_dofs.size();
   _group_of_dof.resize(n);
-  _sigma0.resize(n);
-  _k0.resize(n);
   _directions.assign(_groups.size(), {std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)});
   for (std::size_t i = 0; i < n; ++i)
   {
-    const int s = segment_of_dofs[i];
-    _sigma0[i] = s > 0 ? sigma_segments.at(s - 1) : 0.0;
-    _k0[i] = _k0_ratio * _sigma0[i];
-    const int j = _group_of_dof[i] = s > 0 ? group_of_segment.at(s) : -1;
+    const int j = _group_of_dof[i] = group_of_segment.at(segment_of_dofs[i]);
     if (j < 0)
       continue;
     _directions[j].sigma0[i] = kpa;

@@ -43,6 +43,19 @@ std::vector<double> configured_segment_sigma0(const Config& config)
   return s;
 }
 
+Contractility configured_contractility(const Config& config, const std::vector<int>& segment_of_dofs)
+{
+  const std::vector<double> sigma_segments = configured_segment_sigma0(config);
+  const double ratio = config.real("active.k0_ratio");
+  Contractility c;
+  for (int segment : segment_of_dofs)
+  {
+    c.sigma0.push_back(sigma_segments.at(segment - 1));
+    c.k0.push_back(ratio * c.sigma0.back());
+  }
+  return c;
+}
+
 ActiveLawParameters ActiveLawParameters::from_config(const Config& c)
 {
   const double Es = c.real("active.series_modulus_kpa") * units::kpa;

@@ -39,6 +39,14 @@ struct ActiveState
 /// or the uniform active.sigma0_kpa).
 std::vector<double> configured_segment_sigma0(const Config& config);
 
+/// sigma_0 and k_0 (Pa) per dof of the law's space as configured: the
+/// sigma_0 of each dof's segment (1-18), and k_0 = active.k0_ratio sigma_0.
+struct Contractility
+{
+  std::vector<double> sigma0, k0;
+};
+Contractility configured_contractility(const Config& config, const std::vector<int>& segment_of_dofs);
+
 /// The law's outputs and the inputs of its partial derivatives (ActiveLaw::partials).
 constexpr int law_outputs = 4, law_partial_inputs = 7;
 

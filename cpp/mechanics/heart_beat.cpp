@@ -111,14 +111,8 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
   _law = std::make_unique<ActiveLaw>(model, _parameters.degree,
                                      ActiveLawParameters::from_config(config));
   // sigma_0 and k_0 per material point, from the segment values.
-  const std::vector<double> sigma_segments = configured_segment_sigma0(config);
-  std::vector<double> s0, k0;
-  for (int segment : segment_of_dofs())
-  {
-    s0.push_back(sigma_segments.at(segment - 1));
-    k0.push_back(config.real("active.k0_ratio") * s0.back());
-  }
-  set_contractility(s0, k0);
+  const Contractility configured = configured_contractility(config, segment_of_dofs());
+  set_contractility(configured.sigma0, configured.k0);
 
   _problem = std::make_unique<MechanicsProblem>(model, _parameters, _law.get());
   _problem->set_bcs(base_condition(*_problem, config.string("boundary.base")));
