@@ -6,7 +6,8 @@ group, every 10 ms.
 - 15 % noise: every group within 3 reported standard deviations of the truth;
 - the same estimate serially and on two ranks (to 1e-6);
 - killed with SIGKILL in the middle of an iteration, no estimate.json is left,
-  and --resume reaches the uninterrupted answer (to 1e-10);
+  and --resume reaches the uninterrupted answer (to 1e-10), the killed run's
+  staging folder gone;
 - stopped by estimation.max_iterations before it converged: an error, no
   estimate.json, a new run refused there, and --resume with more iterations
   allowed reaches the uninterrupted answer (to 1e-10), its checkpoint then
@@ -172,6 +173,9 @@ def killed_and_resumed(work, clean):
                    stderr=subprocess.DEVNULL)
     with open(f"{out}/estimate.json") as f:
         resumed = json.load(f)
+    # The killed run's staging folder went with the resumed one.
+    left = [name for name in os.listdir(out) if name.startswith(".incomplete")]
+    check(not left, f"the killed run's staging folders left: {left}")
     for j, (a, b) in enumerate(zip(clean["sigma0_kpa"], resumed["sigma0_kpa"])):
         check(abs(a - b) <= 1e-10 * abs(a), f"group {j + 1}: {a} uninterrupted, {b} resumed")
     check(len(resumed["iterations"]) == len(clean["iterations"]),

@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <spdlog/spdlog.h>
 
 namespace heart
@@ -50,7 +51,8 @@ json group_truth(const std::filesystem::path& observations, const SegmentParamet
   }
   catch (const json::exception& e)
   {
-    throw InputError(fmt::format("'{}' is not a truth of `heart observe`: {}", file.string(), e.what()));
+    throw InputError(
+        fmt::format("'{}' is not a truth of `heart observe`: {}", file.string(), e.what()));
   }
 }
 
@@ -109,6 +111,25 @@ json iteration_json(const GaussNewtonIteration& it, int number)
           {"wall_time_s", it.wall_time_s}};
 }
 
+/// iterations.csv: one row per iteration of `history` (iteration_json's).
+std::string iterations_csv(const json& history, std::size_t parameters)
+{
+  std::ostringstream csv;
+  csv << "iteration,cost,gradient_norm,wall_time_s";
+  for (std::size_t j = 0; j < parameters; ++j)
+    csv << ",sigma0_" << j + 1 << "_kpa";
+  csv << "\n";
+  for (const json& it : history)
+  {
+    csv << it["iteration"].get<int>() << "," << it["cost"].get<double>() << ","
+        << it["gradient_norm"].get<double>() << "," << it["wall_time_s"].get<double>();
+    for (double t : it["sigma0_kpa"].get<std::vector<double>>())
+      csv << "," << t;
+    csv << "\n";
+  }
+  return csv.str();
+}
+
 /// A number for JSON: null when not finite.
 json finite(double x) { return std::isfinite(x) ? json(x) : json(); }
 } // namespace
@@ -121,6 +142,11 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
   const auto start = std::chrono::steady_clock::now();
   if (!observations_file and !volumes_file)
     throw InputError("give the observations: --observations FILE.csv and/or --volumes FILE.csv");
+  const auto checkpoint_file = out / "checkpoint.json";
+  if (!resume and std::filesystem::exists(checkpoint_file))
+    throw InputError(fmt::format("'{}' holds an unfinished estimation: continue it with --resume, "
+                                 "or remove it to start afresh",
+                                 checkpoint_file.string()));
   const Observations observations = Observations::read(observations_file, volumes_file);
   const HeartModel model = load_heart(config, mesh_file, comm);
   ObservedBeat beat(model, config, observations);
@@ -135,11 +161,6 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
   const SmoothnessPrior prior(parameters.groups(), config.real("estimation.smoothing"), y,
                               config.real("active.sigma0_kpa"));
 
-  const auto checkpoint_file = out / "checkpoint.json";
-  if (!resume and std::filesystem::exists(checkpoint_file))
-    throw InputError(fmt::format("'{}' holds an unfinished estimation: continue it with --resume, "
-                                 "or remove it to start afresh",
-                                 checkpoint_file.string()));
   ResultDirectory results(comm, out);
   const std::string key = fingerprint(config, observations);
   Checkpoint earlier;
@@ -274,26 +295,15 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
                              : json(100 * (result.theta[j] - truth[j].get<double>())
                                     / truth[j].get<double>()));
   }
-  std::ostringstream csv;
-  csv << "iteration,cost,gradient_norm,wall_time_s";
-  for (std::size_t j = 0; j < parameters.size(); ++j)
-    csv << ",sigma0_" << j + 1 << "_kpa";
-  csv << "\n";
-  for (const json& it : history)
-  {
-    csv << it["iteration"].get<int>() << "," << it["cost"].get<double>() << ","
-        << it["gradient_norm"].get<double>() << "," << it["wall_time_s"].get<double>();
-    for (double t : it["sigma0_kpa"].get<std::vector<double>>())
-      csv << "," << t;
-    csv << "\n";
-  }
-  results.write_text("iterations.csv", csv.str());
+  results.write_text("iterations.csv", iterations_csv(history, parameters.size()));
   if (!result.converged)
     throw ComputationError(fmt::format("the estimation did not converge in {} iterations ({}); "
                                        "the iterations so far are in {}",
                                        max_iterations, result.reason,
                                        checkpoint_file.string()));
-  estimate["wall_time_s_all_runs"] = earlier_time + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  estimate["wall_time_s_all_runs"]
+      = earlier_time
+        + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   results.commit(estimate, start, "estimate.json");
   // Its iterations are in estimate.json: what is left is no unfinished run.
   results.remove_now("checkpoint.json");

@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <cerrno>
+#include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <unistd.h>
 
@@ -13,19 +16,56 @@ namespace heart
 {
 namespace fs = std::filesystem;
 
+namespace
+{
+/// This machine's name, as staging folders carry it.
+std::string host_name()
+{
+  char name[256] = {};
+  gethostname(name, sizeof(name) - 1);
+  return name;
+}
+
+/// Removes the staging folders in `path` of runs on this machine whose
+/// process is gone (killed, or ended by MPI_Abort, before they could).
+void remove_abandoned_staging(const fs::path& path)
+{
+  const std::string prefix = fmt::format(".incomplete-{}-", host_name());
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(path, ec))
+  {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0)
+      continue;
+    char* end = nullptr;
+    const long pid = std::strtol(name.c_str() + prefix.size(), &end, 10);
+    if (*end == '\0' and pid > 0 and kill(pid_t(pid), 0) == -1 and errno == ESRCH)
+      fs::remove_all(entry.path(), ec);
+  }
+}
+} // namespace
+
 ResultDirectory::ResultDirectory(MPI_Comm comm, const fs::path& path)
     : _comm(comm), _path(path)
 {
   MPI_Comm_rank(comm, &_rank);
-  // One staging name for all ranks, unique to this run.
+  // One staging name for all ranks, unique to this run (a folder of results
+  // may be shared between machines).
   long id = _rank == 0 ? long(getpid()) : 0;
   MPI_Bcast(&id, 1, MPI_LONG, 0, comm);
-  _staging = _path / fmt::format(".incomplete-{}", id);
+  std::string host = _rank == 0 ? host_name() : "";
+  int length = static_cast<int>(host.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
+  host.resize(length);
+  MPI_Bcast(host.data(), length, MPI_CHAR, 0, comm);
+  _staging = _path / fmt::format(".incomplete-{}-{}", host, id);
   int ok = 1;
   std::string reason;
   if (_rank == 0)
   {
     std::error_code ec;
+    if (fs::is_directory(_path))
+      remove_abandoned_staging(_path);
     fs::create_directories(_staging, ec);
     if (ec)
     {

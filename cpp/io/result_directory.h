@@ -4,7 +4,8 @@
 // succeeded: a run that fails leaves no file that looks like a result, and the
 // files of an earlier run stay untouched until the new ones replace them. The
 // summary lists the files of its run, so that a later run's commit removes
-// those of the earlier one that it does not write again.
+// those of the earlier one that it does not write again. The staging folder
+// of a run killed before it could remove it goes with the next run there.
 #include <chrono>
 #include <filesystem>
 #include <mpi.h>
