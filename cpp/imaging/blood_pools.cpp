@@ -1,6 +1,7 @@
 #include "imaging/blood_pools.h"
 #include "imaging/itk_images.h"
 #include "imaging/median.h"
+#include "imaging/slice_edges.h"
 #include "io/errors.h"
 
 #include <itkBinaryBallStructuringElement.h>
@@ -9,7 +10,6 @@
 #include <itkExpectationMaximizationMixtureModelEstimator.h>
 #include <itkGaussianMixtureModelComponent.h>
 #include <itkListSample.h>
-#include <itkSmoothingRecursiveGaussianImageFilter.h>
 
 #include <algorithm>
 #include <cmath>
@@ -54,16 +54,6 @@ std::vector<float> temporal_sd(const CineSlice& s)
   return sd;
 }
 
-std::vector<float> smoothed(const std::array<int, 2>& size, const std::vector<float>& pixels,
-                            double sigma_px)
-{
-  auto filter = itk::SmoothingRecursiveGaussianImageFilter<FloatImage, FloatImage>::New();
-  filter->SetInput(make<FloatImage>(size, pixels));
-  filter->SetSigma(sigma_px);
-  filter->Update();
-  return itk_images::pixels<float>(*filter->GetOutput());
-}
-
 double in_plane_distance(const Vec3& a, const Vec3& b, const Vec3& axis)
 {
   const Vec3 d = a - b;
@@ -89,7 +79,7 @@ Vec3 motion_centre(const CineExamination& exam, const std::vector<std::vector<fl
   for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
   {
     const SliceGeometry& g = exam.short_axis[k].geometry;
-    const auto sd = smoothed(g.size, motion[k], 8 / g.spacing[0]);
+    const auto sd = smoothed(g, motion[k], 8);
     const auto q = std::distance(sd.begin(), std::max_element(sd.begin(), sd.end()));
     strongest.push_back(g.point(q % g.size[0], q / g.size[0]));
   }

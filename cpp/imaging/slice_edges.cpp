@@ -12,18 +12,24 @@ namespace heart
 {
 using namespace itk_images;
 
+std::vector<float> smoothed(const SliceGeometry& g, const std::vector<float>& image,
+                            double sigma_mm)
+{
+  auto filter = itk::SmoothingRecursiveGaussianImageFilter<FloatImage, FloatImage>::New();
+  auto input = make<FloatImage>(g.size, image);
+  FloatImage::SpacingType spacing;
+  spacing[0] = g.spacing[0], spacing[1] = g.spacing[1];
+  input->SetSpacing(spacing);
+  filter->SetInput(input);
+  filter->SetSigma(sigma_mm);
+  filter->Update();
+  return pixels<float>(*filter->GetOutput());
+}
+
 SliceEdges::SliceEdges(const CineSlice& slice, int phase, double sigma_mm)
     : _geometry(slice.geometry)
 {
-  auto filter = itk::SmoothingRecursiveGaussianImageFilter<FloatImage, FloatImage>::New();
-  auto image = make<FloatImage>(_geometry.size, slice.frames[phase]);
-  FloatImage::SpacingType spacing;
-  spacing[0] = _geometry.spacing[0], spacing[1] = _geometry.spacing[1];
-  image->SetSpacing(spacing);
-  filter->SetInput(image);
-  filter->SetSigma(sigma_mm);
-  filter->Update();
-  _smoothed = pixels<float>(*filter->GetOutput());
+  _smoothed = smoothed(_geometry, slice.frames[phase], sigma_mm);
 }
 
 std::optional<double> SliceEdges::intensity(const Vec3& x) const

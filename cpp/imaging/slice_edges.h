@@ -5,9 +5,15 @@
 // between two classes of the intensity mixture).
 #include "imaging/cine_examination.h"
 #include <optional>
+#include <vector>
 
 namespace heart
 {
+/// An image of a slice of geometry `g` smoothed by a Gaussian of `sigma_mm`
+/// (mm along each of its axes, whatever the pixels' sides).
+std::vector<float> smoothed(const SliceGeometry& g, const std::vector<float>& image,
+                            double sigma_mm);
+
 class SliceEdges
 {
 public:
