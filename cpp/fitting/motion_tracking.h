@@ -32,7 +32,9 @@ struct TrackedMotion
 /// fitted one or the unloaded one). `prepare`, if given, is called before
 /// each later phase's fit with the mesh at the phase before, to give
 /// `deform` that phase's point targets (the base's points followed on the
-/// long-axis slices, an analyst's points); they are cleared on return.
+/// long-axis slices, an analyst's points); they are cleared on return, and
+/// `deform` is left at rest in the last phase (a fit after this one starts
+/// with restart_from).
 /// `at_phase`, if given, is called with the mesh at each phase. Collective.
 TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineExamination& exam,
                            const IntensityMixture& classes, int iterations,

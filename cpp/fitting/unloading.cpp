@@ -17,14 +17,18 @@ using namespace dolfinx;
 
 namespace
 {
-/// The largest length of the owned nodes' 3-vectors in r (m). Collective.
+/// The largest length of the owned nodes' 3-vectors in r (m), infinite if
+/// one is not finite. Collective.
 double largest(const la::Vector<double>& r)
 {
   const auto a = r.array();
   const std::int32_t owned = r.map()->size_local();
   double most = 0;
   for (std::int32_t d = 0; d < owned; ++d)
-    most = std::max(most, std::hypot(a[3 * d], a[3 * d + 1], a[3 * d + 2]));
+  {
+    const double length = std::hypot(a[3 * d], a[3 * d + 1], a[3 * d + 2]);
+    most = std::isfinite(length) ? std::max(most, length) : INFINITY;
+  }
   MPI_Allreduce(MPI_IN_PLACE, &most, 1, MPI_DOUBLE, MPI_MAX, r.map()->comm());
   return most;
 }
@@ -68,6 +72,10 @@ Unloading unload(HeartModel& model, const Config& config)
       for (int i = 0; i < 3; ++i)
         residual[3 * d + i] = x[3 * node[d] + i] + u_values[3 * d + i] - imaged[3 * node[d] + i];
     const double misfit = largest(r);
+    if (!std::isfinite(misfit))
+      throw ComputationError(fmt::format("unloading, iteration {}: the preload's displacement is "
+                                         "not finite",
+                                         k + 1));
     report.misfit_mm.push_back(misfit / units::mm);
     if (misfit <= tolerance)
       break;
@@ -83,7 +91,9 @@ Unloading unload(HeartModel& model, const Config& config)
     {
       la::Vector<double> change(r);
       std::ranges::transform(r.array(), r_last.array(), change.mutable_array().begin(), std::minus<>());
-      omega = -omega * la::inner_product(r_last, change) / la::inner_product(change, change);
+      // (No change, no secant: the relaxation stays.)
+      if (const double squared = la::inner_product(change, change); squared > 0)
+        omega = -omega * la::inner_product(r_last, change) / squared;
     }
     report.relaxation.push_back(omega);
     spdlog::info("unloading {}: the preloaded heart {:.3f} mm from the imaged one at most; "
