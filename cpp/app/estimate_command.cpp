@@ -67,12 +67,15 @@ std::string fingerprint(Config config, const Observations& o)
                                                         + o.volume_csv()));
 }
 
-/// The iterations, forward beats and wall time of an unfinished estimation.
+/// The iterations, forward beats and wall time of an unfinished estimation,
+/// and the number and point of its last iteration.
 struct Checkpoint
 {
   json iterations = json::array();
   int forward_beats = 0;
   double wall_time_s = 0;
+  int last_iteration = 0;
+  std::vector<double> last_theta;
 };
 
 /// The checkpoint `file` of the estimation `key`. An InputError when it is
@@ -87,12 +90,12 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, const std::string&
       throw InputError(fmt::format("--resume: '{}' is the checkpoint of another estimation (other "
                                    "configuration or observations)",
                                    file.string()));
-    c = {checkpoint.at("iterations"), checkpoint.at("forward_beats").get<int>(),
-         checkpoint.at("wall_time_s").get<double>()};
-    if (c.iterations.empty())
+    const json& iterations = checkpoint.at("iterations");
+    if (!iterations.is_array() or iterations.empty())
       throw InputError(fmt::format("--resume: '{}' holds no iteration", file.string()));
-    c.iterations.back().at("sigma0_kpa").get<std::vector<double>>();
-    c.iterations.back().at("iteration").get<int>();
+    c = {iterations, checkpoint.at("forward_beats").get<int>(),
+         checkpoint.at("wall_time_s").get<double>(), iterations.back().at("iteration").get<int>(),
+         iterations.back().at("sigma0_kpa").get<std::vector<double>>()};
   }
   catch (const json::exception& e)
   {
@@ -167,15 +170,13 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
   if (resume)
   {
     earlier = read_checkpoint(checkpoint_file, key);
-    spdlog::info("resuming after iteration {}",
-                 earlier.iterations.back().at("iteration").get<int>());
+    theta0 = earlier.last_theta;
+    spdlog::info("resuming after iteration {}", earlier.last_iteration);
   }
   json history = earlier.iterations;
   int forward_beats = earlier.forward_beats;
   const double earlier_time = earlier.wall_time_s;
-  if (resume)
-    theta0 = history.back().at("sigma0_kpa").get<std::vector<double>>();
-  const int done = history.empty() ? 0 : history.back().at("iteration").get<int>();
+  const int done = earlier.last_iteration;
   const int max_iterations = int(config.integer("estimation.max_iterations"));
   if (done >= max_iterations)
     throw InputError(fmt::format("--resume: the checkpoint has {} iterations, "
@@ -306,6 +307,6 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
         + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   results.commit(estimate, start, "estimate.json");
   // Its iterations are in estimate.json: what is left is no unfinished run.
-  results.remove_now("checkpoint.json");
+  results.remove_now(checkpoint_file.filename());
 }
 } // namespace heart

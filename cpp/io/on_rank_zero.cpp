@@ -1,14 +1,21 @@
 #include "io/on_rank_zero.h"
 #include "io/errors.h"
 
-#include <string>
-
 namespace heart
 {
 namespace
 {
 enum Outcome : int { done = 0, input_error = 1, computation_error = 2, other_error = 3 };
 } // namespace
+
+std::string from_rank_zero(MPI_Comm comm, std::string text)
+{
+  int length = static_cast<int>(text.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
+  text.resize(length);
+  MPI_Bcast(text.data(), length, MPI_CHAR, 0, comm);
+  return text;
+}
 
 void on_rank_zero(MPI_Comm comm, const std::function<void()>& work)
 {
@@ -38,10 +45,7 @@ void on_rank_zero(MPI_Comm comm, const std::function<void()>& work)
   MPI_Bcast(&outcome, 1, MPI_INT, 0, comm);
   if (outcome == done)
     return;
-  int length = static_cast<int>(message.size());
-  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
-  message.resize(length);
-  MPI_Bcast(message.data(), length, MPI_CHAR, 0, comm);
+  message = from_rank_zero(comm, message);
   if (outcome == input_error)
     throw InputError(message);
   if (outcome == computation_error)

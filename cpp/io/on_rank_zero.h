@@ -4,6 +4,7 @@
 // the next collective.
 #include <functional>
 #include <mpi.h>
+#include <string>
 
 namespace heart
 {
@@ -11,4 +12,7 @@ namespace heart
 /// InputError or a ComputationError as such, any other exception as a
 /// std::runtime_error, with rank 0's message. Collective.
 void on_rank_zero(MPI_Comm comm, const std::function<void()>& work);
+
+/// Rank 0's `text` on every rank. Collective.
+std::string from_rank_zero(MPI_Comm comm, std::string text);
 } // namespace heart

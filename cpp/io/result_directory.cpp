@@ -1,5 +1,6 @@
 #include "io/result_directory.h"
 #include "io/config.h"
+#include "io/on_rank_zero.h"
 #include "io/paraview_view.h"
 #include "io/provenance.h"
 
@@ -51,33 +52,20 @@ ResultDirectory::ResultDirectory(MPI_Comm comm, const fs::path& path)
   MPI_Comm_rank(comm, &_rank);
   // One staging name for all ranks, unique to this run (a folder of results
   // may be shared between machines).
-  long id = _rank == 0 ? long(getpid()) : 0;
-  MPI_Bcast(&id, 1, MPI_LONG, 0, comm);
-  std::string host = _rank == 0 ? host_name() : "";
-  int length = static_cast<int>(host.size());
-  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
-  host.resize(length);
-  MPI_Bcast(host.data(), length, MPI_CHAR, 0, comm);
-  _staging = _path / fmt::format(".incomplete-{}-{}", host, id);
-  int ok = 1;
-  std::string reason;
-  if (_rank == 0)
-  {
-    std::error_code ec;
-    if (fs::is_directory(_path))
-      remove_abandoned_staging(_path);
-    fs::create_directories(_staging, ec);
-    if (ec)
-    {
-      ok = 0;
-      reason = ec.message();
-    }
-  }
-  MPI_Bcast(&ok, 1, MPI_INT, 0, comm);
-  if (!ok)
-    throw InputError(fmt::format("cannot create output directory '{}': {}",
-                                 _path.string(),
-                                 _rank == 0 ? reason : "see rank 0"));
+  const std::string staging
+      = _rank == 0 ? fmt::format(".incomplete-{}-{}", host_name(), getpid()) : "";
+  _staging = _path / from_rank_zero(comm, staging);
+  on_rank_zero(comm,
+               [&]
+               {
+                 if (fs::is_directory(_path))
+                   remove_abandoned_staging(_path);
+                 std::error_code ec;
+                 fs::create_directories(_staging, ec);
+                 if (ec)
+                   throw InputError(fmt::format("cannot create output directory '{}': {}",
+                                                _path.string(), ec.message()));
+               });
 }
 
 ResultDirectory::~ResultDirectory()
