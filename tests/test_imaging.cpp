@@ -7,6 +7,7 @@
 #include "imaging/cine_examination.h"
 #include "imaging/cine_timing.h"
 #include "imaging/guide_points.h"
+#include "imaging/lv_cavity_image.h"
 #include "imaging/patch_tracking.h"
 #include "imaging/slice_edges.h"
 
@@ -182,6 +183,36 @@ TEST(SliceEdges, ThinWallsOuterEdgeIsItsOwnNotTheInnerOnesTail)
   ASSERT_TRUE(crossing);
   EXPECT_NEAR(23 + *crossing, 24.5, 0.25);
   EXPECT_NEAR(23 + edges.steepest(x, outwards, *crossing, 2, false), 24.5 - 0.084, 0.125);
+}
+
+TEST(LvCavityImage, ThePapillaryMusclesEdgeGivesWayToTheWalls)
+{
+  // Along a row (1 mm pixels): the LV wall (80) up to column 5, blood (300)
+  // over 6-8, a papillary muscle (80) over 9-13, then the cavity's blood.
+  // The pool (its convex hull) holds the muscle. From a node in the muscle,
+  // searching into the cavity (+x) for the wall's rise to blood, the image
+  // gives the muscle's far side (13.5 mm) first; with the muscle painted as
+  // blood, the wall's (5.5 mm, the middle of the blurred step), and the wall
+  // keeps its intensity.
+  const CineSlice slice = slice_of_columns(
+      [](int i) { return i <= 5 ? 80 : i <= 8 ? 300 : i <= 13 ? 80 : 300; });
+  const SliceGeometry& g = slice.geometry;
+  std::vector<std::uint8_t> labels(slice.frames[0].size(), no_pool);
+  for (std::size_t k = 0; k < labels.size(); ++k)
+    if (k % g.size[0] >= 6)
+      labels[k] = lv_pool;
+  IntensityMixture classes{};
+  classes.mean = {30, 80, 300}, classes.blood_threshold = 190;
+  const std::vector<float> cavity = lv_cavity_image(g, slice.frames[0], labels, classes);
+  for (std::size_t k = 0; k < labels.size(); ++k)
+    EXPECT_EQ(cavity[k], k % g.size[0] <= 5 ? 80.0f : 300.0f) << "pixel " << k;
+
+  const Vec3 node = {11.5, 8, 0}, into_cavity = {1, 0, 0};
+  const auto muscle = SliceEdges(slice, 0, 0.5).crossing(node, into_cavity, 8, 190, true);
+  const auto wall = SliceEdges(g, cavity, 0.5).crossing(node, into_cavity, 8, 190, true);
+  ASSERT_TRUE(muscle && wall);
+  EXPECT_NEAR(node[0] + *muscle, 13.5, 0.125);
+  EXPECT_NEAR(node[0] + *wall, 5.5, 0.125);
 }
 
 TEST(GuidePoints, MoveWithTheSliceTheyWereDrawnOn)

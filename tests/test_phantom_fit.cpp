@@ -82,6 +82,35 @@ PlacedPhantom placed_phantom(const GenericAnatomy& truth, const GenericAnatomy& 
       Config().real("fit.edge_window_mm"));
   return p;
 }
+/// `p`'s examination and pools with one more short-axis slice, as a slice
+/// beyond the LV's base shows the RV's outflow tract: a copy of the most
+/// basal one moved onto the placed heart's base plane, 1e-6 generic mm
+/// below it, where every pixel is the RV's pool and none the LV's.
+std::pair<CineExamination, BloodPools> with_outflow_slice(const PlacedPhantom& p, double base_z)
+{
+  CineExamination exam = p.exam;
+  BloodPools pools = p.pools;
+  const AffineMap to_generic = p.placement.map.inverse();
+  const auto basal = std::max_element(
+      exam.short_axis.begin(), exam.short_axis.end(), [&](const CineSlice& a, const CineSlice& b)
+      { return to_generic(a.geometry.origin)[2] < to_generic(b.geometry.origin)[2]; });
+  CineSlice outflow = *basal;
+  SliceGeometry& g = outflow.geometry;
+  const double height = to_generic(g.origin)[2], per_mm = to_generic.linear(g.normal)[2];
+  g.origin = g.origin + ((base_z - 1e-6 - height) / per_mm) * g.normal;
+  const SlicePools& basal_pools = pools.short_axis[basal - exam.short_axis.begin()];
+  SlicePools outflow_pools{basal_pools.labels, basal_pools.lv_area_mm2, basal_pools.rv_area_mm2};
+  for (std::size_t phase = 0; phase < outflow_pools.labels.size(); ++phase)
+  {
+    std::fill(outflow_pools.labels[phase].begin(), outflow_pools.labels[phase].end(), rv_pool);
+    outflow_pools.lv_area_mm2[phase] = 0;
+    outflow_pools.rv_area_mm2[phase] = g.size[0] * g.size[1] * g.spacing[0] * g.spacing[1];
+  }
+  exam.short_axis.push_back(outflow);
+  pools.short_axis.push_back(outflow_pools);
+  return {exam, pools};
+}
+
 /// The placement made 8 % too narrow and moved 2 mm towards the RV: what a
 /// deformable model must correct.
 AffineMap perturbed(const HeartPlacement& placement)
@@ -118,7 +147,7 @@ TEST(PhantomFit, PlacementAndDeformableModelRecoverTheLvOfAKnownMap)
   const double before = lv_endocardium_error(off, anatomy, to_generic);
   EXPECT_GT(before, 1.5);
   DeformableFit deform(off, DeformableFitOptions::from_config(config));
-  deform.fit(exam, pools.mixture, 0, config.integer("fit.iterations"));
+  deform.fit(exam, pools, 0, config.integer("fit.iterations"));
   const double fitted = lv_endocardium_error(off, anatomy, to_generic);
   std::cout << "LV endocardium to the truth: " << placed << " mm placed, " << before
             << " mm off, " << fitted << " mm fitted from there\n";
@@ -187,15 +216,25 @@ TEST(PhantomFit, RvWidthOfTheGenericHeartMatchesTheRvPools)
   narrow.set_text("geometry.rv_epi_tangential_mm", "30");
   const GenericAnatomy truth = GenericAnatomy::from_config(narrow);
   const GenericAnatomy generic = GenericAnatomy::from_config(Config());
-  const auto [phantom, exam, pools, placement] = placed_phantom(truth, generic);
+  const PlacedPhantom placed = placed_phantom(truth, generic);
+  const auto& [phantom, exam, pools, placement] = placed;
   const RvWidthFit fit = fit_rv_width(exam, pools, 0, placement.map, *generic.rv_endo,
-                                      generic.lv_epi, generic.base_z);
+                                      generic.lv_epi);
   std::cout << "RV width " << fit.tangential_mm << " mm (truth 26), misfit "
             << fit.misfit_generic_mm2 << " mm^2 with the generic width, " << fit.misfit_mm2
             << " mm^2 fitted\n";
   EXPECT_NEAR(fit.tangential_mm, 26.0, 0.5 * phantom.pixel_mm / scale);
   EXPECT_LT(fit.misfit_mm2, fit.misfit_generic_mm2);
   EXPECT_FALSE(fit.at_bound);
+
+  // A slice beyond the LV's base (no LV pool) on the base plane, all RV pool,
+  // is not the model's to cover: it is not compared, and the fit and its
+  // misfit stay as they are.
+  const auto [outflow_exam, outflow_pools] = with_outflow_slice(placed, generic.base_z);
+  const RvWidthFit outflow = fit_rv_width(outflow_exam, outflow_pools, 0, placement.map,
+                                          *generic.rv_endo, generic.lv_epi);
+  EXPECT_EQ(outflow.tangential_mm, fit.tangential_mm);
+  EXPECT_EQ(outflow.misfit_mm2, fit.misfit_mm2);
 
   // An RV wider than the widths tried (up to 51 mm) is reported as such.
   Config wide;
@@ -204,7 +243,7 @@ TEST(PhantomFit, RvWidthOfTheGenericHeartMatchesTheRvPools)
   const auto [wide_phantom, wide_exam, wide_pools, wide_placement]
       = placed_phantom(GenericAnatomy::from_config(wide), generic);
   const RvWidthFit at_bound = fit_rv_width(wide_exam, wide_pools, 0, wide_placement.map,
-                                           *generic.rv_endo, generic.lv_epi, generic.base_z);
+                                           *generic.rv_endo, generic.lv_epi);
   EXPECT_TRUE(at_bound.at_bound) << "width " << at_bound.tangential_mm << " mm";
 }
 
@@ -223,11 +262,10 @@ TEST(PhantomFit, RvOrientationOfTheGenericHeartMatchesTheRvPools)
     narrow.set_text("geometry.rv_endo_tangential_mm", "26");
     narrow.set_text("geometry.rv_epi_tangential_mm", "30");
     narrow.set_text("geometry.rv_tilt_deg", std::to_string(tilt));
-    const auto [phantom, exam, pools, placement]
-        = placed_phantom(GenericAnatomy::from_config(narrow), generic);
+    const PlacedPhantom placed = placed_phantom(GenericAnatomy::from_config(narrow), generic);
+    const auto& [phantom, exam, pools, placement] = placed;
     const RvOrientationFit fit = fit_rv_orientation(exam, pools, 0, placement.map,
-                                                    *generic.rv_endo, generic.lv_epi,
-                                                    generic.base_z);
+                                                    *generic.rv_endo, generic.lv_epi);
     std::cout << "RV tilted by " << fit.tilt_deg << " degrees (truth " << tilt
               << "), the heart turned by " << fit.turn_deg << ", " << fit.tangential_mm
               << " mm wide (truth 26); the pools' edge " << fit.misfit_mm << " mm from it\n";
@@ -237,6 +275,15 @@ TEST(PhantomFit, RvOrientationOfTheGenericHeartMatchesTheRvPools)
     EXPECT_FALSE(fit.width_at_bound || fit.turn_at_bound || fit.tilt_at_bound);
     if (tilt == 0)
       EXPECT_NEAR(fit.turn_deg, 0.0, 1.0);
+
+    // A slice beyond the LV's base (see the width's test) leaves the fit as it is.
+    const auto [outflow_exam, outflow_pools] = with_outflow_slice(placed, generic.base_z);
+    const RvOrientationFit outflow = fit_rv_orientation(outflow_exam, outflow_pools, 0,
+                                                        placement.map, *generic.rv_endo,
+                                                        generic.lv_epi);
+    EXPECT_EQ(outflow.tangential_mm, fit.tangential_mm);
+    EXPECT_EQ(outflow.turn_deg, fit.turn_deg);
+    EXPECT_EQ(outflow.tilt_deg, fit.tilt_deg);
   }
 }
 

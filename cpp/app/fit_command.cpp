@@ -83,7 +83,7 @@ nlohmann::json distance_json(const std::vector<Vec3>& points, const std::vector<
 /// added to the corrections so far (`total`: per slice, `found` and `shift`,
 /// empty at first).
 nlohmann::json correct_slice_shifts(const DeformableFit& deform, CineExamination& exam,
-                                    const IntensityMixture& classes, nlohmann::json total)
+                                    const BloodPools& pools, nlohmann::json total)
 {
   std::vector<CineSlice*> slices;
   for (auto* group : {&exam.short_axis, &exam.long_axis})
@@ -92,7 +92,7 @@ nlohmann::json correct_slice_shifts(const DeformableFit& deform, CineExamination
   if (total.empty())
     for (const CineSlice* s : slices)
       total.push_back({{"slice", s->description}, {"found", false}, {"shift", {0.0, 0.0, 0.0}}});
-  const std::vector<std::optional<Vec3>> shifts = deform.slice_shifts(exam, classes, end_diastole);
+  const std::vector<std::optional<Vec3>> shifts = deform.slice_shifts(exam, pools, end_diastole);
   // The translation T of the whole heart that explains the shifts best,
   // sum |P_k (t_k - T)|^2 least (P_k the projection on slice k's plane):
   // (sum P_k) T = sum t_k.
@@ -452,7 +452,7 @@ ShapedAnatomy shape_to_images(const Config& config, const GenericAnatomy& generi
   if (config.boolean("fit.rv_orientation_from_pools"))
   {
     const RvOrientationFit rv = fit_rv_orientation(exam, pools, end_diastole, placement.map,
-                                                   *walled.rv_endo, walled.lv_epi, walled.base_z);
+                                                   *walled.rv_endo, walled.lv_epi);
     return {patient_anatomy(config, generic, wall_mm, placement.radius, rv.tangential_mm,
                             rv.tilt_deg),
             turned(placement, rv.turn_deg),
@@ -467,7 +467,7 @@ ShapedAnatomy shape_to_images(const Config& config, const GenericAnatomy& generi
   if (config.boolean("fit.rv_width_from_pools"))
   {
     const RvWidthFit rv = fit_rv_width(exam, pools, end_diastole, placement.map,
-                                       *walled.rv_endo, walled.lv_epi, walled.base_z);
+                                       *walled.rv_endo, walled.lv_epi);
     return {patient_anatomy(config, generic, wall_mm, placement.radius, rv.tangential_mm),
             placement,
             wall_mm,
@@ -506,13 +506,13 @@ nlohmann::json fit_end_diastole(const Config& config, const DeformableFitOptions
     const auto x = model.mesh->geometry().x();
     const std::vector<double> placed_nodes(x.begin(), x.end());
     std::vector<FitIteration> progress
-        = deform.fit(exam, pools.mixture, end_diastole, options.iterations);
+        = deform.fit(exam, pools, end_diastole, options.iterations);
     nlohmann::json shifts = nlohmann::json::array();
     for (int round = 0; round < config.integer("fit.shift_rounds"); ++round)
     {
-      shifts = correct_slice_shifts(deform, exam, pools.mixture, shifts);
+      shifts = correct_slice_shifts(deform, exam, pools, shifts);
       deform.restart_from(placed_nodes, deform.stiffness_kpa());
-      progress = deform.fit(exam, pools.mixture, end_diastole, options.iterations);
+      progress = deform.fit(exam, pools, end_diastole, options.iterations);
     }
     record["slice_shifts_mm"] = shifts;
     record["nodes_on_edges"] = {progress.front().nodes_on_edges, progress.back().nodes_on_edges};
@@ -592,7 +592,7 @@ TrackedPhases track_phases(const Config& config, const DeformableFitOptions& opt
   };
   deform.set_elasticity(options.track_stiffness_kpa, options.track_poisson);
   const TrackedMotion motion_tracked
-      = track_motion(deform, model, exam, pools.mixture, options.track_iterations, timing.phase_ms,
+      = track_motion(deform, model, exam, pools, options.track_iterations, timing.phase_ms,
                      observed_surfaces(config), reference_nodes, motion, prepare, keep_surfaces);
   summary["base_descent_mm"] = base_descent;
   summary["tracking_stiffening"] = motion_tracked.stiffening;

@@ -2,6 +2,7 @@
 #include "fitting/pull_spreading.h"
 #include "geometry/boundary_tags.h"
 #include "geometry/surface_normals.h"
+#include "imaging/lv_cavity_image.h"
 #include "imaging/slice_edges.h"
 #include "io/errors.h"
 #include "io/units.h"
@@ -39,8 +40,11 @@ namespace
 /// search a slice for edges: to pull them, and to find the slice's shift.
 constexpr double pulls_in_plane = 0.5, shifts_in_plane = 0.9;
 /// The fewest edges' worth along a slice's least determined direction for a
-/// shift of that slice (DeformableFit::slice_shifts).
-constexpr double fewest_edges = 10;
+/// shift of that slice (DeformableFit::slice_shifts). On the shared
+/// examination the apical short-axis slice's small LV gives 7-12 from round
+/// to round and every other slice 20 or more: a bound between them, not at
+/// the apical slice's, keeps its shift from coming and going with round-off.
+constexpr double fewest_edges = 15;
 
 std::shared_ptr<const fem::Constant<double>> constant(double value)
 {
@@ -138,7 +142,7 @@ void DeformableFit::displacement_since(std::span<const double> positions,
       values[3 * d + i] = x[3 * _node_of_dof[d] + i] - positions[3 * _node_of_dof[d] + i];
 }
 
-void DeformableFit::for_each_edge(const std::vector<SliceEdges>& edges,
+void DeformableFit::for_each_edge(const PhaseEdges& edges,
                                   const IntensityMixture& classes, double least_in_plane,
                                   const EdgeVisitor& visit) const
 {
@@ -158,9 +162,11 @@ void DeformableFit::for_each_edge(const std::vector<SliceEdges>& edges,
       if (norm(area_normal) == 0)
         continue;
       const Vec3 n = normalised(area_normal);
-      for (std::size_t k = 0; k < edges.size(); ++k)
+      for (std::size_t k = 0; k < edges.slices.size(); ++k)
       {
-        const SliceEdges& e = edges[k];
+        const SliceEdges& e = t == tags::lv_endocardium - 1 && k < edges.lv_cavity.size()
+                                  ? edges.lv_cavity[k]
+                                  : edges.slices[k];
         const SliceGeometry& g = e.geometry();
         if (std::abs(g.pixel(x)[2]) > _options.slice_reach_mm)
           continue;
@@ -222,7 +228,7 @@ std::vector<std::optional<Vec3>> DeformableFit::spread_into_gaps(const std::vect
   return at_dofs;
 }
 
-FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges,
+FitIteration DeformableFit::image_forces(const PhaseEdges& edges,
                                          const IntensityMixture& classes)
 {
   auto force = _force->x()->mutable_array();
@@ -265,27 +271,36 @@ FitIteration DeformableFit::image_forces(const std::vector<SliceEdges>& edges,
   return {static_cast<int>(found[0]), found[0] > 0 ? found[1] / found[0] : 0.0};
 }
 
-std::vector<SliceEdges> DeformableFit::slice_edges(const CineExamination& exam, int phase) const
+DeformableFit::PhaseEdges DeformableFit::slice_edges(const CineExamination& exam,
+                                                     const BloodPools& pools, int phase) const
 {
-  std::vector<SliceEdges> edges;
+  PhaseEdges edges;
   for (const auto* slices : {&exam.short_axis, &exam.long_axis})
     for (const CineSlice& s : *slices)
-      edges.emplace_back(s, phase, _options.smoothing_mm);
+      edges.slices.emplace_back(s, phase, _options.smoothing_mm);
+  for (std::size_t k = 0; k < pools.short_axis.size(); ++k)
+  {
+    const SliceGeometry& g = exam.short_axis[k].geometry;
+    edges.lv_cavity.emplace_back(g,
+                                 lv_cavity_image(g, exam.short_axis[k].frames[phase],
+                                                 pools.short_axis[k].labels[phase], pools.mixture),
+                                 _options.smoothing_mm);
+  }
   return edges;
 }
 
 std::vector<std::optional<Vec3>> DeformableFit::slice_shifts(const CineExamination& exam,
-                                                             const IntensityMixture& classes,
+                                                             const BloodPools& pools,
                                                              int phase) const
 {
-  const std::vector<SliceEdges> edges = slice_edges(exam, phase);
+  const PhaseEdges edges = slice_edges(exam, pools, phase);
   // Per slice, the normal equations of the translation t in its plane that
   // best explains the edge offsets: sum d d^T t = sum edge d.
-  std::vector<double> sums(12 * edges.size(), 0.0);
+  std::vector<double> sums(12 * edges.slices.size(), 0.0);
   // Only where the surface crosses the slice nearly square: where it slopes
   // through the slice's thickness (an apical cap, the base's rim), its edge
   // moves with the slope's partial volume as much as with a shift.
-  for_each_edge(edges, classes, shifts_in_plane,
+  for_each_edge(edges, pools.mixture, shifts_in_plane,
                 [&](std::int32_t, int, std::size_t k, const Vec3& direction, double edge)
                 {
                   double* m = &sums[12 * k];
@@ -299,10 +314,10 @@ std::vector<std::optional<Vec3>> DeformableFit::slice_shifts(const CineExaminati
   MPI_Allreduce(MPI_IN_PLACE, sums.data(), static_cast<int>(sums.size()), MPI_DOUBLE, MPI_SUM,
                 _model.mesh->comm());
   std::vector<std::optional<Vec3>> shifts;
-  for (std::size_t k = 0; k < edges.size(); ++k)
+  for (std::size_t k = 0; k < edges.slices.size(); ++k)
   {
     // In the plane's own basis: a 2 x 2 system; no edge, no shift.
-    const SliceGeometry& g = edges[k].geometry();
+    const SliceGeometry& g = edges.slices[k].geometry();
     const double* m = &sums[12 * k];
     const auto quadratic = [m](const Vec3& a, const Vec3& b)
     {
@@ -340,11 +355,10 @@ void DeformableFit::move_mesh()
 }
 
 std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam,
-                                             const IntensityMixture& classes, int phase,
+                                             const BloodPools& pools, int phase,
                                              int iterations)
 {
-  const std::vector<SliceEdges> edges
-      = _options.image_edges ? slice_edges(exam, phase) : std::vector<SliceEdges>{};
+  const PhaseEdges edges = _options.image_edges ? slice_edges(exam, pools, phase) : PhaseEdges{};
 
   // The forms are integrated on the rest shape.
   auto x = _model.mesh->geometry().x();
@@ -369,7 +383,7 @@ std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam,
     }
     if (_stage_source && it % _options.iterations_per_stage == 0)
       _stage_targets = _stage_source(); // the mesh is where the stage starts
-    progress.push_back(image_forces(edges, classes));
+    progress.push_back(image_forces(edges, pools.mixture));
     auto h = _history->x()->mutable_array();
     const auto un = u.array();
     for (std::size_t i = 0; i < h.size(); ++i)

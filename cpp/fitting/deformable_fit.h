@@ -61,9 +61,12 @@ public:
   /// end, so that the elasticity resists each stage's change of shape, not
   /// the distance already travelled (from the placement, or from the phase
   /// before). An element turned inside out (against the first rest shape)
-  /// is a ComputationError. Collective.
-  std::vector<FitIteration> fit(const CineExamination& exam, const IntensityMixture& classes,
-                                int phase, int iterations);
+  /// is a ComputationError. `pools`' intensity classes tell the edges;
+  /// the LV endocardium's on the short-axis slices are those of
+  /// lv_cavity_image, where the pools are given (none in `pools.short_axis`:
+  /// the slices' own). Collective.
+  std::vector<FitIteration> fit(const CineExamination& exam, const BloodPools& pools, int phase,
+                                int iterations);
 
   /// The points the nodes are pulled to in the next fits (replacing the
   /// last ones).
@@ -102,25 +105,32 @@ public:
   /// long-axis slices. A slice whose images were taken in another
   /// breath-hold is displaced by it. Only the edges where the surface
   /// crosses the slice nearly square count; a slice without enough of them
-  /// across both its directions has none (nullopt). Collective.
+  /// across both its directions has none (nullopt). The edges are fit()'s.
+  /// Collective.
   std::vector<std::optional<Vec3>> slice_shifts(const CineExamination& exam,
-                                                const IntensityMixture& classes, int phase) const;
+                                                const BloodPools& pools, int phase) const;
 
 private:
-  /// The edges of every slice's image of `phase`, smoothed by
-  /// fit.smoothing_mm: the short-axis slices, then the long-axis ones.
-  std::vector<SliceEdges> slice_edges(const CineExamination& exam, int phase) const;
+  /// The edges of one phase's images, smoothed by fit.smoothing_mm.
+  struct PhaseEdges
+  {
+    std::vector<SliceEdges> slices; ///< the short-axis slices, then the long-axis ones
+    /// The LV endocardium's, per short-axis slice (lv_cavity_image); empty
+    /// without pools.
+    std::vector<SliceEdges> lv_cavity;
+  };
+  PhaseEdges slice_edges(const CineExamination& exam, const BloodPools& pools, int phase) const;
   /// Calls visit(dof, surface, slice, direction, edge) for every node of a
   /// surface (its tag) and slice within reach, whose unit normal's part in
   /// the plane is at least `least_in_plane` long, where an edge is found
   /// `edge` mm along the in-plane `direction` from the node at reference + u.
   using EdgeVisitor = std::function<void(std::int32_t dof, int surface, std::size_t slice,
                                          const Vec3& direction, double edge)>;
-  void for_each_edge(const std::vector<SliceEdges>& edges, const IntensityMixture& classes,
+  void for_each_edge(const PhaseEdges& edges, const IntensityMixture& classes,
                      double least_in_plane, const EdgeVisitor& visit) const;
   /// The image forces at the nodes reference + u; returns the iteration's
   /// figures.
-  FitIteration image_forces(const std::vector<SliceEdges>& edges, const IntensityMixture& classes);
+  FitIteration image_forces(const PhaseEdges& edges, const IntensityMixture& classes);
   /// For the nodes of the LV endocardium without a pull of their own, the
   /// spread pull of those around them, from the sums `pull` (Pa) of
   /// `pulls` edges per node; nullopt elsewhere. Only the LV's: spread, the

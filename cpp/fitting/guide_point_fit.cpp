@@ -70,8 +70,8 @@ std::array<double, 2> fit_to_guide_points(DeformableFit& deform, const HeartMode
                      stage++ * options.iterations_per_stage, pulls.points, pulls.mean_distance_mm);
         return pulls.targets;
       });
-  // The classes are the images' edges', which a guide-point fit has none of.
-  deform.fit(exam, IntensityMixture{}, phase, options.iterations);
+  // The pools are the images' edges', which a guide-point fit has none of.
+  deform.fit(exam, BloodPools{}, phase, options.iterations);
   deform.set_stage_targets({});
   return {before, guide_point_targets(model, points, k).mean_distance_mm};
 }

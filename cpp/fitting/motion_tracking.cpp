@@ -36,7 +36,7 @@ constexpr int stiffenings = 3;
 /// ComputationError if even the stiffest fit turns elements inside out.
 /// Collective.
 double fit_phase(DeformableFit& deform, const HeartModel& model, const CineExamination& exam,
-                 const IntensityMixture& classes, int phase, int iterations)
+                 const BloodPools& pools, int phase, int iterations)
 {
   const auto x = model.mesh->geometry().x();
   const std::vector<double> before(x.begin(), x.end());
@@ -46,7 +46,7 @@ double fit_phase(DeformableFit& deform, const HeartModel& model, const CineExami
   {
     try
     {
-      deform.fit(exam, classes, phase, iterations);
+      deform.fit(exam, pools, phase, iterations);
       break;
     }
     catch (const ComputationError& e)
@@ -86,7 +86,7 @@ std::vector<double> gather_on_root(const std::vector<double>& mine, MPI_Comm com
 } // namespace
 
 TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineExamination& exam,
-                           const IntensityMixture& classes, int iterations,
+                           const BloodPools& pools, int iterations,
                            const std::vector<double>& phase_ms,
                            const std::vector<HeartSurface>& observed,
                            std::span<const double> reference, dolfinx::io::XDMFFile& motion,
@@ -108,7 +108,7 @@ TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineE
     {
       if (prepare)
         prepare(phase);
-      tracked.stiffening.back() = fit_phase(deform, model, exam, classes, phase, iterations);
+      tracked.stiffening.back() = fit_phase(deform, model, exam, pools, phase, iterations);
     }
     const Volumes& v = tracked.volumes.emplace_back(measure_volumes(model));
     // The displacement from the first phase, at every node.

@@ -37,7 +37,7 @@ struct TrackedMotion
 /// with restart_from).
 /// `at_phase`, if given, is called with the mesh at each phase. Collective.
 TrackedMotion track_motion(DeformableFit& deform, HeartModel& model, const CineExamination& exam,
-                           const IntensityMixture& classes, int iterations,
+                           const BloodPools& pools, int iterations,
                            const std::vector<double>& phase_ms,
                            const std::vector<HeartSurface>& observed,
                            std::span<const double> reference, dolfinx::io::XDMFFile& motion,

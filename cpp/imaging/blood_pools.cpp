@@ -508,6 +508,11 @@ std::vector<Vec3> pool_edge(const SliceGeometry& g, const std::vector<std::uint8
   return edge;
 }
 
+bool cuts_lv_cavity(const BloodPools& pools, std::size_t k, int phase)
+{
+  return pools.short_axis[k].lv_area_mm2[phase] > 0;
+}
+
 Vec3 pool_centroid(const SliceGeometry& g, const std::vector<std::uint8_t>& labels, PoolLabel label)
 {
   double si = 0, sj = 0, n = 0;

@@ -40,6 +40,14 @@ struct BloodPools
 
 BloodPools segment_blood_pools(const CineExamination& exam);
 
+/// Whether short-axis slice `k` shows an LV pool at `phase`: the slices that
+/// cut the LV cavity. The placement keeps the heart's base between the last
+/// of them and the next (imaging/heart_placement), so these are the slices
+/// the model's cavities reach, decided by the pools, not by the side of a
+/// slice's plane on which round-off leaves the base (a slice beyond the
+/// LV's base shows the RV's outflow tract, which the model does not have).
+bool cuts_lv_cavity(const BloodPools& pools, std::size_t k, int phase);
+
 /// The edge of the pixels with `label` in one image of a slice: midway
 /// between each of them and each 4-neighbour outside them (patient mm).
 std::vector<Vec3> pool_edge(const SliceGeometry& g, const std::vector<std::uint8_t>& labels,

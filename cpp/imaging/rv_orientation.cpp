@@ -59,18 +59,18 @@ std::vector<Vec3> turned_back(const std::vector<Vec3>& points, double turn_deg)
   return turned;
 }
 
-/// The RV pools of one phase on the short-axis slices, below the base, as
+/// The RV pools of one phase on the short-axis slices that cut the LV cavity, as
 /// the fit compares them with the model: the pools' edge, midway between a
 /// pool's pixel and each 4-neighbour outside it (generic mm).
 std::vector<Vec3> rv_pool_edge(const CineExamination& exam, const BloodPools& pools, int phase,
-                 const AffineMap& placement, double base_z)
+                 const AffineMap& placement)
 {
   std::vector<Vec3> edge;
   const AffineMap to_generic = placement.inverse();
   for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
-    for (const Vec3& p : pool_edge(exam.short_axis[k].geometry, pools.short_axis[k].labels[phase], rv_pool))
-      if (const Vec3 x = to_generic(p); x[2] < base_z)
-        edge.push_back(x);
+    if (cuts_lv_cavity(pools, k, phase))
+      for (const Vec3& p : pool_edge(exam.short_axis[k].geometry, pools.short_axis[k].labels[phase], rv_pool))
+        edge.push_back(to_generic(p));
   return edge;
 }
 
@@ -87,13 +87,12 @@ double misfit(const std::vector<Vec3>& edge, const Ellipsoid& shape, const Ellip
 
 RvOrientationFit fit_rv_orientation(const CineExamination& exam, const BloodPools& pools,
                                     int phase, const AffineMap& placement,
-                                    const Ellipsoid& rv_endo, const Ellipsoid& lv_epi,
-                                    double base_z)
+                                    const Ellipsoid& rv_endo, const Ellipsoid& lv_epi)
 {
-  const std::vector<Vec3> edge = rv_pool_edge(exam, pools, phase, placement, base_z);
+  const std::vector<Vec3> edge = rv_pool_edge(exam, pools, phase, placement);
   if (edge.empty())
-    throw ComputationError("the RV's orientation: no RV pool below the placed heart's base at "
-                           "end-diastole (check pools/, or set fit.rv_orientation_from_pools = "
+    throw ComputationError("the RV's orientation: no RV pool on the short-axis slices that cut "
+                           "the LV cavity at end-diastole (check pools/, or set fit.rv_orientation_from_pools = "
                            "false)");
   const double b0 = rv_endo.semi_axes[1], lowest = 0.5 * b0, highest = 1.5 * b0;
   const auto misfit_of = [&](const std::vector<Vec3>& points, double tilt, double width)

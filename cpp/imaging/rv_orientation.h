@@ -20,7 +20,7 @@ struct RvOrientationFit
   /// towards +y) by this angle.
   double turn_deg;
   double tilt_deg; ///< the RV ellipsoids' tilt (Ellipsoid::tilt_deg)
-  /// The mean distance (mm) from the edge of the RV pools (below the base) to
+  /// The mean distance (mm) from the edge of the RV pools (cuts_lv_cavity) to
   /// the model's RV cavity, with the generic shape and the fitted one.
   double misfit_generic_mm, misfit_mm;
   bool width_at_bound; ///< the least misfit reaches half or one and a half times the generic width
@@ -33,14 +33,13 @@ constexpr double largest_rv_turn_deg = 30, largest_rv_tilt_deg = 45;
 /// The RV endocardium's semi-axis along its own y (within half and one and a
 /// half times `rv_endo`'s), the heart's turn and the RV's tilt (to the
 /// degree, up to largest_rv_turn_deg and largest_rv_tilt_deg either way)
-/// that least misfit the RV pools of `phase` on the short-axis slices: the
-/// mean distance from the pools' edge (below z = base_z, generic mm, placed
-/// by `placement`) to the boundary of the RV cavity (inside `rv_endo` so
-/// reshaped, outside `lv_epi`; to first order in each surface's distance).
-/// A grid search, then a finer one about its best. A ComputationError when
-/// no RV pool lies below the base.
+/// that least misfit the RV pools of `phase` on the short-axis slices that
+/// cut the LV cavity (cuts_lv_cavity): the mean distance from the pools'
+/// edge (generic mm, placed by `placement`) to the boundary of the RV cavity
+/// (inside `rv_endo` so reshaped, outside `lv_epi`; to first order in each
+/// surface's distance). A grid search, then a finer one about its best. A
+/// ComputationError when those slices show no RV pool.
 RvOrientationFit fit_rv_orientation(const CineExamination& exam, const BloodPools& pools,
                                     int phase, const AffineMap& placement,
-                                    const Ellipsoid& rv_endo, const Ellipsoid& lv_epi,
-                                    double base_z);
+                                    const Ellipsoid& rv_endo, const Ellipsoid& lv_epi);
 } // namespace heart

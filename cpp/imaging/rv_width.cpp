@@ -8,11 +8,11 @@ namespace heart
 {
 RvWidthFit fit_rv_width(const CineExamination& exam, const BloodPools& pools, int phase,
                         const AffineMap& placement, const Ellipsoid& rv_endo,
-                        const Ellipsoid& lv_epi, double base_z)
+                        const Ellipsoid& lv_epi)
 {
-  // A pixel at generic x, at (x', y', z') in rv_endo's own axes, is in the
-  // cavity of width b when it is below the base, outside the LV epicardium
-  // and (y' / b)^2 < q, q = 1 - the other two terms of rv_endo: for b above
+  // A pixel at generic x, at (x', y', z') in rv_endo's own axes, on a slice
+  // that cuts the LV cavity, is in the cavity of width b when it is outside
+  // the LV epicardium and (y' / b)^2 < q, q = 1 - the other two terms of rv_endo: for b above
   // |y'| / sqrt(q).
   struct Entry
   {
@@ -25,6 +25,8 @@ RvWidthFit fit_rv_width(const CineExamination& exam, const BloodPools& pools, in
   const auto& [a, b0, c] = rv_endo.semi_axes;
   for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
   {
+    if (!cuts_lv_cavity(pools, k, phase))
+      continue;
     const SliceGeometry& g = exam.short_axis[k].geometry;
     const auto& labels = pools.short_axis[k].labels[phase];
     const double area = g.spacing[0] * g.spacing[1];
@@ -35,7 +37,7 @@ RvWidthFit fit_rv_width(const CineExamination& exam, const BloodPools& pools, in
         const bool pool = labels[i + j * g.size[0]] == rv_pool;
         const Vec3 body = rv_endo.body(x);
         const double q = 1 - std::pow(body[0] / a, 2) - std::pow(body[2] / c, 2);
-        if (q > 0 && x[2] < base_z && lv_epi.rho(x) > 1)
+        if (q > 0 && lv_epi.rho(x) > 1)
           entries.push_back({std::abs(body[1]) / std::sqrt(q), area, pool});
         else if (pool)
           never_inside += area;

@@ -26,10 +26,10 @@ struct RvWidthFit
 /// The RV endocardium's semi-axis along its y, within half and one and a half
 /// times `rv_endo`'s, that minimises the area of disagreement between the RV
 /// pools of `phase` and the sections of the RV cavity (inside `rv_endo`,
-/// outside `lv_epi`, below z = base_z; generic mm) placed by `placement`,
-/// at the pixels' centres. Exact: each pixel enters the cavity at a width of
+/// outside `lv_epi`; generic mm) placed by `placement`, at the pixels'
+/// centres, on the short-axis slices that cut the LV cavity (cuts_lv_cavity). Exact: each pixel enters the cavity at a width of
 /// its own, so one sweep over those widths finds the least misfit.
 RvWidthFit fit_rv_width(const CineExamination& exam, const BloodPools& pools, int phase,
                         const AffineMap& placement, const Ellipsoid& rv_endo,
-                        const Ellipsoid& lv_epi, double base_z);
+                        const Ellipsoid& lv_epi);
 } // namespace heart

@@ -27,9 +27,13 @@ std::vector<float> smoothed(const SliceGeometry& g, const std::vector<float>& im
 }
 
 SliceEdges::SliceEdges(const CineSlice& slice, int phase, double sigma_mm)
-    : _geometry(slice.geometry)
+    : SliceEdges(slice.geometry, slice.frames[phase], sigma_mm)
 {
-  _smoothed = smoothed(_geometry, slice.frames[phase], sigma_mm);
+}
+
+SliceEdges::SliceEdges(const SliceGeometry& g, const std::vector<float>& image, double sigma_mm)
+    : _geometry(g), _smoothed(smoothed(g, image, sigma_mm))
+{
 }
 
 std::optional<double> SliceEdges::intensity(const Vec3& x) const

@@ -19,6 +19,8 @@ class SliceEdges
 public:
   /// The phase's image smoothed by a Gaussian of `sigma_mm`.
   SliceEdges(const CineSlice& slice, int phase, double sigma_mm);
+  /// `image`, on a slice of geometry `g`, smoothed by a Gaussian of `sigma_mm`.
+  SliceEdges(const SliceGeometry& g, const std::vector<float>& image, double sigma_mm);
 
   const SliceGeometry& geometry() const { return _geometry; }
 
