@@ -2,10 +2,10 @@
 contours, and its bad inputs.
 
 - the fitted heart: mesh quality mean >= 0.65 and min >= 0.1 (the issue's
-  bound for a fitted mesh), its LV endocardium within 1.5 mm (mean, the
-  issue's target) of the analyst's end-diastolic contour points and within
-  2 mm of the end-systolic ones, every surface closer to them than after the
-  placement alone, an overlay per slice at end-diastole and end-systole, a
+  bound for a fitted mesh), its LV endocardium within 1.5 mm and its LV
+  epicardium within 2.5 mm (means, the issue's targets) of the analyst's
+  end-diastolic contour points and of the end-systolic ones, every surface
+  closer to them than after the placement alone, an overlay per slice at end-diastole and end-systole, a
   label image of the pools per slice;
 - the tracking: the base's descent from end-diastole within 3 mm RMS of the
   analyst's mitral valve points' over the 25 phases; 25 phases, observations
