@@ -288,12 +288,19 @@ std::shared_ptr<fem::Form<double>>
 MechanicsProblem::bind(const ufcx_form& form,
                        const std::vector<std::shared_ptr<const fem::FunctionSpace>>& spaces) const
 {
-  const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
-                                                                               _constants.end());
-  const std::map<fem::IntegralType, const mesh::MeshTags<int>*> subdomains
-      = {{fem::IntegralType::exterior_facet, _model.boundary.get()}};
   return std::make_shared<fem::Form<double>>(
-      fem::create_form<double>(form, spaces, _coefficients, c, subdomains));
+      fem::create_form<double>(form, spaces, _coefficients, form_constants(), form_subdomains()));
+}
+
+std::map<std::string, std::shared_ptr<const fem::Constant<double>>>
+MechanicsProblem::form_constants() const
+{
+  return {_constants.begin(), _constants.end()};
+}
+
+std::map<fem::IntegralType, const mesh::MeshTags<int>*> MechanicsProblem::form_subdomains() const
+{
+  return {{fem::IntegralType::exterior_facet, _model.boundary.get()}};
 }
 
 void MechanicsProblem::set(const std::string& name, double value)
@@ -325,11 +332,10 @@ void MechanicsProblem::jacobian(FormMatrix& A) const
 std::shared_ptr<fem::Function<double>> MechanicsProblem::first_piola_stress() const
 {
   const GeneratedForms g = generated(_variant, _law);
-  const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
-                                                                               _constants.end());
   auto P = std::make_shared<fem::Function<double>>(dg0_space(_model.mesh, 9));
-  _points->cell_means(
-      _points->evaluate(fem::create_expression<double>(*g.P, _coefficients, c, _model.mesh)), *P);
+  _points->cell_means(_points->evaluate(fem::create_expression<double>(
+                          *g.P, _coefficients, form_constants(), _model.mesh)),
+                      *P);
   return P;
 }
 
@@ -342,12 +348,8 @@ double MechanicsProblem::mechanical_energy(std::shared_ptr<const fem::Function<d
   const std::map<std::string, std::shared_ptr<const fem::Function<double>>> w
       = {{"u", displacement}, {"v_state", velocity}, {"f0", _fibres.f0}, {"s0", _fibres.s0},
          {"n0", _fibres.n0}};
-  const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
-                                                                               _constants.end());
-  const std::map<fem::IntegralType, const mesh::MeshTags<int>*> subdomains
-      = {{fem::IntegralType::exterior_facet, _model.boundary.get()}};
-  const fem::Form<double> energy
-      = fem::create_form<double>(*g.energy, {}, w, c, subdomains, _model.mesh);
+  const fem::Form<double> energy = fem::create_form<double>(
+      *g.energy, {}, w, form_constants(), form_subdomains(), _model.mesh);
   double E = fem::assemble_scalar(energy);
   MPI_Allreduce(MPI_IN_PLACE, &E, 1, MPI_DOUBLE, MPI_SUM, _model.mesh->comm());
   return E;

@@ -136,6 +136,10 @@ private:
   std::map<std::string, std::shared_ptr<const dolfinx::fem::Function<double>>> _coefficients;
   std::shared_ptr<dolfinx::fem::Form<double>> _R, _J;
   std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<double>>> _bcs;
+
+  /// The forms' constants and the boundary's tags, as create_form takes them.
+  std::map<std::string, std::shared_ptr<const dolfinx::fem::Constant<double>>> form_constants() const;
+  std::map<dolfinx::fem::IntegralType, const dolfinx::mesh::MeshTags<int>*> form_subdomains() const;
 };
 
 /// The displacement space of the mechanics forms of this degree (1 or 2).
