@@ -27,8 +27,10 @@ PERTURBATIONS = [
     ["mesh.size_mm=3.72"],
 ]
 SURFACES = ["lv_endocardium", "lv_epicardium", "rv_endocardium", "rv_epicardium"]
-TARGET_MM = {"lv_endocardium": 1.5, "lv_epicardium": 2.5, "rv_endocardium": 2.5,
-             "rv_epicardium": 2.5}
+# The targets, by figure: mean mm per surface, the mesh's quality.
+ASKED = {f"{surface} {phase}": 1.5 if surface == "lv_endocardium" else 2.5
+         for surface in SURFACES for phase in ("ED", "ES")}
+ASKED.update({"quality mean": 0.65, "quality min": 0.1})
 
 
 def fit(build, data, sets, out):
@@ -75,9 +77,7 @@ def main():
     lines += ["", "| figure | range over the runs | asked |", "|---|---|---|"]
     for n in names:
         values = [row[n] for _, row, _ in runs]
-        surface = n.rsplit(" ", 1)[0]
-        asked = TARGET_MM.get(surface, {"quality mean": 0.65, "quality min": 0.1}.get(n, ""))
-        lines.append(f"| {n} | {min(values):.3f}-{max(values):.3f} | {asked} |")
+        lines.append(f"| {n} | {min(values):.3f}-{max(values):.3f} | {ASKED.get(n, '')} |")
     write_table(output, lines)
 
 

@@ -99,7 +99,7 @@ std::pair<CineExamination, BloodPools> with_outflow_slice(const PlacedPhantom& p
   const double height = to_generic(g.origin)[2], per_mm = to_generic.linear(g.normal)[2];
   g.origin = g.origin + ((base_z - 1e-6 - height) / per_mm) * g.normal;
   const SlicePools& basal_pools = pools.short_axis[basal - exam.short_axis.begin()];
-  SlicePools outflow_pools{basal_pools.labels, basal_pools.lv_area_mm2, basal_pools.rv_area_mm2};
+  SlicePools outflow_pools = basal_pools;
   for (std::size_t phase = 0; phase < outflow_pools.labels.size(); ++phase)
   {
     std::fill(outflow_pools.labels[phase].begin(), outflow_pools.labels[phase].end(), rv_pool);
