@@ -440,7 +440,7 @@ TEST(LvInflation, PressureVolumeCurveIsMonotoneSmoothAndStartsAtTheAnalyticVolum
   const GenericAnatomy g = GenericAnatomy::from_config(Config::load(std::nullopt, {"geometry.kind=lv"}));
   MechanicsProblem problem(m, MechanicsParameters::from_config(Config()));
   problem.set_bcs(base_condition(problem, "sliding"));
-  NewtonSolver newton(problem, NewtonSettings{});
+  NewtonSolver newton(problem, NewtonSettings::from_config(Config()));
   std::vector<double> volume = {measure_volumes(m, problem.u).lv_cavity};
   EXPECT_NEAR(volume[0] / (g.lv_cavity_volume() * 1e-9), 1, 0.02);
   ramp_loads(problem, newton, {2 * kpa, 0, 0}, 8, 1.0 / 64,
@@ -469,7 +469,7 @@ double apex_displacement(double size_mm, int degree, double tension = 0, double 
   p.degree = degree;
   MechanicsProblem problem(m, p);
   problem.set_bcs(base_condition(problem, "sliding"));
-  NewtonSolver newton(problem, NewtonSettings{});
+  NewtonSolver newton(problem, NewtonSettings::from_config(Config()));
   ramp_loads(problem, newton, {2 * kpa, 0, tension}, 4, 1.0 / 64, [](const ConvergedStep&) {});
   return value_at_node(*problem.u, lowest_point(m, tags::lv_endocardium))[2] * 1e3;
 }
@@ -526,7 +526,7 @@ double inflated_lv_cavity(const HeartModel& m, const MechanicsParameters& parame
 {
   MechanicsProblem problem(m, parameters);
   problem.set_bcs(base_condition(problem, "fixed"));
-  NewtonSettings settings;
+  NewtonSettings settings = NewtonSettings::from_config(Config());
   settings.linear = linear;
   NewtonSolver newton(problem, settings);
   ramp_loads(problem, newton, {2 * kpa, 0, 5 * kpa}, 4, 1.0 / 64, [](const ConvergedStep&) {});
@@ -583,7 +583,7 @@ TEST(LvInflation, MixedFormulationsInflateANearlyIncompressibleGuccioneWallWitho
     parameters.constants["kappa"] = 1e4 * parameters.constants.at("guccione_C");
     MechanicsProblem problem(m, parameters);
     problem.set_bcs(base_condition(problem, "sliding"));
-    NewtonSolver newton(problem, NewtonSettings{});
+    NewtonSolver newton(problem, NewtonSettings::from_config(Config()));
     const double v0 = measure_volumes(m, problem.u).myocardium;
     ramp_loads(problem, newton, {2 * kpa, 0, 0}, 10, 1.0, [](const ConvergedStep&) {});
     return measure_volumes(m, problem.u).myocardium / v0 - 1;
@@ -932,7 +932,7 @@ TEST(LvInflation, RobinBaseSpringsBalanceTheNetPressureForce)
   MechanicsProblem problem(m, MechanicsParameters::from_config(config));
   problem.set_bcs(base_condition(problem, "robin"));
   ASSERT_TRUE(problem.bcs().empty());
-  NewtonSolver newton(problem, NewtonSettings{});
+  NewtonSolver newton(problem, NewtonSettings::from_config(Config()));
   ramp_loads(problem, newton, {pressure, 0, 0}, 4, 1.0 / 64, [](const ConvergedStep&) {});
   const auto [springs, pressure_force]
       = net_base_and_pressure_forces(problem, pressure, k_in_plane, k_normal);

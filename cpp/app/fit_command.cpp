@@ -5,6 +5,7 @@
 #include "fitting/motion_tracking.h"
 #include "fitting/unloading.h"
 #include "geometry/cavity_volumes.h"
+#include "geometry/ejection_fraction.h"
 #include "geometry/fibres.h"
 #include "geometry/generic_anatomy.h"
 #include "geometry/mapped_heart.h"
@@ -30,6 +31,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <spdlog/spdlog.h>
 
 namespace heart
@@ -250,28 +252,22 @@ void add_volumes(nlohmann::json& summary, const std::vector<double>& t_ms,
                  const std::vector<Volumes>& volumes)
 {
   nlohmann::json per_phase = {{"t_ms", t_ms}};
+  std::map<std::string, std::vector<double>> ml;
   for (const auto& [key, member] : {std::pair{"lv_cavity", &Volumes::lv_cavity},
                                     std::pair{"rv_cavity", &Volumes::rv_cavity},
                                     std::pair{"myocardium", &Volumes::myocardium}})
   {
-    std::vector<double> ml_values;
     for (const Volumes& phase : volumes)
-      ml_values.push_back(phase.*member / units::ml);
-    per_phase[key] = ml_values;
+      ml[key].push_back(phase.*member / units::ml);
+    per_phase[key] = ml[key];
   }
   summary["volumes_ml"] = per_phase;
   if (volumes.size() < 2)
     return;
-  const auto ef = [&](double Volumes::*member)
-  {
-    double most = 0, least = 1e300;
-    for (const Volumes& phase : volumes)
-      most = std::max(most, phase.*member), least = std::min(least, phase.*member);
-    return 100 * (most - least) / most;
-  };
-  summary["ef_percent"] = {{"lv", ef(&Volumes::lv_cavity)}, {"rv", ef(&Volumes::rv_cavity)}};
-  spdlog::info("from the tracked volumes: LV EF {:.1f} %, RV EF {:.1f} %", ef(&Volumes::lv_cavity),
-               ef(&Volumes::rv_cavity));
+  const double lv = EjectionFraction::of(ml["lv_cavity"]).percent(),
+               rv = EjectionFraction::of(ml["rv_cavity"]).percent();
+  summary["ef_percent"] = {{"lv", lv}, {"rv", rv}};
+  spdlog::info("from the tracked volumes: LV EF {:.1f} %, RV EF {:.1f} %", lv, rv);
 }
 
 /// The blood pools of every phase as label images (NIfTI, one per slice):

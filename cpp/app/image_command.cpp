@@ -1,4 +1,5 @@
 #include "app/commands.h"
+#include "geometry/ejection_fraction.h"
 #include "imaging/dicom_writer.h"
 #include "imaging/nifti_writer.h"
 #include "io/mesh_motion_file.h"
@@ -6,7 +7,6 @@
 #include "io/result_directory.h"
 #include "synthesis/synthetic_mri.h"
 
-#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <spdlog/spdlog.h>
@@ -97,13 +97,12 @@ nlohmann::json shifts_json(const CineExamination& exam, const SlicePlan& plan)
 
 nlohmann::json cavity_json(const std::vector<double>& ml)
 {
-  const auto most = std::max_element(ml.begin(), ml.end()),
-             least = std::min_element(ml.begin(), ml.end());
-  return {{"edv_ml", *most},
-          {"esv_ml", *least},
-          {"ef_percent", 100 * (*most - *least) / *most},
-          {"ed_frame", most - ml.begin()},
-          {"es_frame", least - ml.begin()}};
+  const EjectionFraction ef = EjectionFraction::of(ml);
+  return {{"edv_ml", ef.edv},
+          {"esv_ml", ef.esv},
+          {"ef_percent", ef.percent()},
+          {"ed_frame", ef.ed_index},
+          {"es_frame", ef.es_index}};
 }
 } // namespace
 

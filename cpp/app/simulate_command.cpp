@@ -1,6 +1,7 @@
 #include "app/commands.h"
 #include "io/units.h"
 #include "geometry/boundary_tags.h"
+#include "geometry/ejection_fraction.h"
 #include "geometry/landmarks.h"
 #include "io/heart_model_file.h"
 #include "io/result_directory.h"
@@ -23,13 +24,13 @@ using units::kpa, units::ml;
 nlohmann::json ventricle_summary(const std::vector<std::array<CavityState, 2>>& beat, int c,
                                  double dt, bool has_artery)
 {
-  double edv = 0, esv = 1e300, peak = -1e300, ar_min = 1e300, ar_max = -1e300;
+  double peak = -1e300, ar_min = 1e300, ar_max = -1e300;
+  std::vector<double> volume;
   std::map<Phase, double> duration;
   for (const auto& cavities : beat)
   {
     const CavityState& v = cavities[c];
-    edv = std::max(edv, v.volume);
-    esv = std::min(esv, v.volume);
+    volume.push_back(v.volume);
     peak = std::max(peak, v.pressure);
     ar_min = std::min(ar_min, v.arterial_pressure);
     ar_max = std::max(ar_max, v.arterial_pressure);
@@ -39,10 +40,11 @@ nlohmann::json ventricle_summary(const std::vector<std::array<CavityState, 2>>& 
   for (Phase p : {Phase::isovolumetric_contraction, Phase::ejection,
                   Phase::isovolumetric_relaxation, Phase::filling})
     phases[phase_name(p)] = duration[p] / units::ms;
-  nlohmann::json summary = {{"edv_ml", edv / ml},
-                            {"esv_ml", esv / ml},
-                            {"sv_ml", (edv - esv) / ml},
-                            {"ef_percent", 100 * (edv - esv) / edv},
+  const EjectionFraction ef = EjectionFraction::of(volume);
+  nlohmann::json summary = {{"edv_ml", ef.edv / ml},
+                            {"esv_ml", ef.esv / ml},
+                            {"sv_ml", (ef.edv - ef.esv) / ml},
+                            {"ef_percent", ef.percent()},
                             {"peak_pressure_kpa", peak / kpa},
                             {"phase_ms", phases}};
   if (has_artery)

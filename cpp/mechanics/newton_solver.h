@@ -44,9 +44,10 @@ void solve_checked(KSP ksp, Vec b, Vec x, const std::string& what);
 
 struct NewtonSettings
 {
-  std::string linear = "mumps";
-  double rtol = 1e-10, atol = 1e-9;
-  int max_iterations = 25;
+  // No defaults here: they are the configuration's (`solver.*`).
+  std::string linear;
+  double rtol, atol;
+  int max_iterations;
 
   static NewtonSettings from_config(const Config& config);
 };
