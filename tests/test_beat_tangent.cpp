@@ -149,6 +149,16 @@ void expect_second_order(ObservedBeat& beat, const Figures& base, std::size_t j,
           << "group " << j + 1 << ", quantity " << q << ", h " << hs[k];
   }
 }
+/// The beat passes through every phase, so that the tangent is checked
+/// through the valves' switching and both isovolumetric phases.
+void expect_all_four_phases(const Figures& beat)
+{
+  for (Phase p : {Phase::isovolumetric_contraction, Phase::ejection,
+                  Phase::isovolumetric_relaxation, Phase::filling})
+    EXPECT_NE(std::find(beat.phases.begin(), beat.phases.end(), int(p)), beat.phases.end())
+        << phase_name(p);
+}
+
 /// max |a - b| / max |b|.
 double relative_difference(const std::vector<double>& a, const std::vector<double>& b)
 {
@@ -174,10 +184,7 @@ TEST_P(BeatTangentOfGroup, MatchesCentralDifferencesOfWholeBeatsFallingAsHSquare
   const HeartModel model = coarse_lv(config);
   ObservedBeat beat(model, config, observed_points());
   const Figures base = run(beat, theta, true);
-  for (Phase p : {Phase::isovolumetric_contraction, Phase::ejection,
-                  Phase::isovolumetric_relaxation, Phase::filling})
-    ASSERT_NE(std::find(base.phases.begin(), base.phases.end(), int(p)), base.phases.end())
-        << phase_name(p);
+  expect_all_four_phases(base);
   expect_second_order(beat, base, GetParam());
 }
 
@@ -241,10 +248,7 @@ TEST(BeatTangent, OfTheTwoStepRuleMatchesCentralDifferencesFallingAsHSquared)
   const HeartModel model = coarse_lv(config);
   ObservedBeat beat(model, config, observed_points());
   const Figures base = run(beat, theta, true);
-  for (Phase p : {Phase::isovolumetric_contraction, Phase::ejection,
-                  Phase::isovolumetric_relaxation, Phase::filling})
-    ASSERT_NE(std::find(base.phases.begin(), base.phases.end(), int(p)), base.phases.end())
-        << phase_name(p);
+  expect_all_four_phases(base);
   expect_second_order(beat, base, 0);
 }
 

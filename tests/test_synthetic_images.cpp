@@ -172,6 +172,34 @@ CineExamination oblique_examination(int phases)
   exam.short_axis_normal = normal;
   return exam;
 }
+
+/// Origins and spacings alike to `position_mm`, row and column directions to
+/// `direction`, and the same size.
+void expect_same_geometry(const SliceGeometry& g, const SliceGeometry& h, double position_mm,
+                          double direction)
+{
+  EXPECT_LT(norm(g.origin - h.origin), position_mm);
+  EXPECT_LT(norm(g.row - h.row), direction);
+  EXPECT_LT(norm(g.column - h.column), direction);
+  EXPECT_EQ(g.size, h.size);
+  EXPECT_NEAR(g.spacing[0], h.spacing[0], position_mm);
+  EXPECT_NEAR(g.spacing[1], h.spacing[1], position_mm);
+}
+
+/// same(read, written) for every slice of oblique_examination: the two
+/// short-axis ones matched by position (a reader orders the stack along its
+/// normal) and the long-axis one.
+template <class Same>
+void compare_slices(const CineExamination& read, const CineExamination& written, Same same)
+{
+  int matched = 0;
+  for (const CineSlice& w : written.short_axis)
+    for (const CineSlice& r : read.short_axis)
+      if (norm(r.geometry.origin - w.geometry.origin) < 1)
+        same(r, w), ++matched;
+  EXPECT_EQ(matched, 2);
+  same(read.long_axis[0], written.long_axis[0]);
+}
 } // namespace
 
 TEST(DicomWriter, TheReaderGetsBackTheGeometryTimesAndPixels)
@@ -183,28 +211,15 @@ TEST(DicomWriter, TheReaderGetsBackTheGeometryTimesAndPixels)
   ASSERT_EQ(read.short_axis.size(), 2u);
   ASSERT_EQ(read.long_axis.size(), 1u);
   EXPECT_NEAR(std::abs(dot(read.short_axis_normal, written.short_axis_normal)), 1, 1e-12);
-  const auto same = [](const CineSlice& a, const CineSlice& b)
-  {
-    const SliceGeometry &g = a.geometry, &h = b.geometry;
-    EXPECT_LT(norm(g.origin - h.origin), 1e-9);
-    EXPECT_LT(norm(g.row - h.row), 1e-12);
-    EXPECT_LT(norm(g.column - h.column), 1e-12);
-    EXPECT_EQ(g.size, h.size);
-    EXPECT_DOUBLE_EQ(g.spacing[0], h.spacing[0]);
-    EXPECT_DOUBLE_EQ(g.spacing[1], h.spacing[1]);
-    EXPECT_DOUBLE_EQ(g.thickness, h.thickness);
-    EXPECT_EQ(a.trigger_ms, b.trigger_ms);
-    EXPECT_EQ(a.frames, b.frames);
-    EXPECT_EQ(a.description, b.description); // without DICOM's padding
-  };
-  // The reader orders the stack along its normal: match by position.
-  int matched = 0;
-  for (const CineSlice& w : written.short_axis)
-    for (const CineSlice& r : read.short_axis)
-      if (norm(r.geometry.origin - w.geometry.origin) < 1)
-        same(r, w), ++matched;
-  EXPECT_EQ(matched, 2);
-  same(read.long_axis[0], written.long_axis[0]);
+  compare_slices(read, written,
+                 [](const CineSlice& a, const CineSlice& b)
+                 {
+                   expect_same_geometry(a.geometry, b.geometry, 1e-9, 1e-12);
+                   EXPECT_DOUBLE_EQ(a.geometry.thickness, b.geometry.thickness);
+                   EXPECT_EQ(a.trigger_ms, b.trigger_ms);
+                   EXPECT_EQ(a.frames, b.frames);
+                   EXPECT_EQ(a.description, b.description); // without DICOM's padding
+                 });
 }
 
 TEST(DicomReader, RefusesASliceNeitherAcrossNorAlongTheStack)
@@ -259,28 +274,16 @@ TEST(NiftiWriter, TheReaderGetsBackTheGeometryTimesAndPixels)
   ASSERT_EQ(read.short_axis.size(), 2u);
   ASSERT_EQ(read.long_axis.size(), 1u);
   // NIfTI keeps its geometry in single precision.
-  const auto same = [](const CineSlice& a, const CineSlice& b)
-  {
-    const SliceGeometry &g = a.geometry, &h = b.geometry;
-    EXPECT_LT(norm(g.origin - h.origin), 1e-4);
-    EXPECT_LT(norm(g.row - h.row), 1e-6);
-    EXPECT_LT(norm(g.column - h.column), 1e-6);
-    EXPECT_EQ(g.size, h.size);
-    EXPECT_NEAR(g.spacing[0], h.spacing[0], 1e-6);
-    EXPECT_NEAR(g.spacing[1], h.spacing[1], 1e-6);
-    ASSERT_EQ(a.phases(), b.phases());
-    // The times from the first phase's (NIfTI keeps the step only).
-    for (int p = 0; p < a.phases(); ++p)
-      EXPECT_NEAR(a.trigger_ms[p], b.trigger_ms[p] - b.trigger_ms[0], 1e-4);
-    EXPECT_EQ(a.frames, b.frames);
-  };
-  int matched = 0;
-  for (const CineSlice& w : written.short_axis)
-    for (const CineSlice& r : read.short_axis)
-      if (norm(r.geometry.origin - w.geometry.origin) < 1)
-        same(r, w), ++matched;
-  EXPECT_EQ(matched, 2);
-  same(read.long_axis[0], written.long_axis[0]);
+  compare_slices(read, written,
+                 [](const CineSlice& a, const CineSlice& b)
+                 {
+                   expect_same_geometry(a.geometry, b.geometry, 1e-4, 1e-6);
+                   ASSERT_EQ(a.phases(), b.phases());
+                   // The times from the first phase's (NIfTI keeps the step only).
+                   for (int p = 0; p < a.phases(); ++p)
+                     EXPECT_NEAR(a.trigger_ms[p], b.trigger_ms[p] - b.trigger_ms[0], 1e-4);
+                   EXPECT_EQ(a.frames, b.frames);
+                 });
   // The stack's thickness is its spacing; the long-axis slice's its own.
   EXPECT_NEAR(read.short_axis[0].geometry.thickness, 17.7, 1e-5);
   EXPECT_NEAR(read.long_axis[0].geometry.thickness, 6, 1e-6);
