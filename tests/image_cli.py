@@ -21,7 +21,7 @@ images fitted back by heart fit.
 - the estimation from the tracking: one sigma_0 for the LV, estimated from
   the normal components of the tracked displacements (patient.toml's
   observation.components), at least twice as near the truth's 120 kPa as
-  from the whole displacements (on this heart 19 % low against 42 %; on the
+  from the whole displacements (on this heart 18 % low against 42 %; on the
   default heart 3.6 % against 27 %, README);
 - breath-holds: slices displaced in their planes by known shifts, found
   again by the fit (to half a pixel RMS, after the heart's own
