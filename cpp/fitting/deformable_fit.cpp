@@ -151,7 +151,7 @@ void DeformableFit::for_each_edge(const PhaseEdges& edges,
   // into brighter blood; the epicardium from the wall into darker lung or
   // brighter fat, whichever is nearer.
   const double blood = classes.blood_threshold;
-  const double dark = 0.5 * (classes.mean[0] + classes.mean[1]);
+  const double dark = classes.dark_level();
   for (std::int32_t d = 0; d < owned; ++d)
   {
     const Vec3 x = node_mm(d);

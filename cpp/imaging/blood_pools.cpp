@@ -152,9 +152,10 @@ IntensityMixture fit_mixture(const CineExamination& exam, const Vec3& centre)
     m.weight[k] = estimator->GetProportions()[order[k]];
   }
   // Blood where the bright class is the more probable of the upper two.
-  double lo = m.mean[1], hi = m.mean[2];
-  const auto excess = [&m](double x)
-  { return m.weight[2] * gaussian(x, m.mean[2], m.sd[2]) - m.weight[1] * gaussian(x, m.mean[1], m.sd[1]); };
+  const std::size_t b = blood_class, t = tissue_class;
+  double lo = m.mean[t], hi = m.mean[b];
+  const auto excess = [&m, b, t](double x)
+  { return m.weight[b] * gaussian(x, m.mean[b], m.sd[b]) - m.weight[t] * gaussian(x, m.mean[t], m.sd[t]); };
   for (int it = 0; it < 60; ++it)
   {
     const double mid = 0.5 * (lo + hi);

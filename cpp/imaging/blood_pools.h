@@ -15,12 +15,20 @@ namespace heart
 {
 enum PoolLabel : std::uint8_t { no_pool = 0, lv_pool = 1, rv_pool = 2 };
 
-/// The three intensity classes (dark background and lung, myocardium and
-/// other tissue, blood) and the intensity above which a pixel is blood.
+/// The three intensity classes, darkest first: background and lung,
+/// myocardium and other tissue, blood.
+enum IntensityClass : std::size_t { dark_class = 0, tissue_class = 1, blood_class = 2 };
+
+/// The classes' intensities (indexed by IntensityClass) and the intensity
+/// above which a pixel is blood.
 struct IntensityMixture
 {
   std::array<double, 3> mean, sd, weight;
   double blood_threshold;
+
+  /// Halfway between the dark class and the tissue: what is darker than
+  /// the wall.
+  double dark_level() const { return 0.5 * (mean[dark_class] + mean[tissue_class]); }
 };
 
 struct SlicePools

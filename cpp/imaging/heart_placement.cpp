@@ -139,7 +139,7 @@ double lv_wall_thickness(const CineExamination& exam, const BloodPools& pools, i
                          double edge_window_mm)
 {
   constexpr double longest_mm = 25;
-  const double dark = 0.5 * (pools.mixture.mean[0] + pools.mixture.mean[1]);
+  const double dark = pools.mixture.dark_level();
   const double blood = pools.mixture.blood_threshold;
   std::vector<double> thickness;
   for (std::size_t k = 0; k < exam.short_axis.size(); ++k)

@@ -14,7 +14,7 @@ std::vector<float> lv_cavity_image(const SliceGeometry& g, const std::vector<flo
   std::vector<float> cavity = image;
   for (std::size_t k = 0; k < pixels; ++k)
     if (labels[k] == lv_pool and cavity[k] < classes.blood_threshold)
-      cavity[k] = static_cast<float>(classes.mean[2]);
+      cavity[k] = static_cast<float>(classes.mean[blood_class]);
   return cavity;
 }
 } // namespace heart
