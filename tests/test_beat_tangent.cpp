@@ -149,14 +149,15 @@ void expect_second_order(ObservedBeat& beat, const Figures& base, std::size_t j,
           << "group " << j + 1 << ", quantity " << q << ", h " << hs[k];
   }
 }
-/// The beat passes through every phase, so that the tangent is checked
-/// through the valves' switching and both isovolumetric phases.
-void expect_all_four_phases(const Figures& beat)
+/// Whether the beat passes through every phase, so that the tangent is
+/// checked through the valves' switching and both isovolumetric phases.
+testing::AssertionResult passes_all_four_phases(const Figures& beat)
 {
   for (Phase p : {Phase::isovolumetric_contraction, Phase::ejection,
                   Phase::isovolumetric_relaxation, Phase::filling})
-    EXPECT_NE(std::find(beat.phases.begin(), beat.phases.end(), int(p)), beat.phases.end())
-        << phase_name(p);
+    if (std::find(beat.phases.begin(), beat.phases.end(), int(p)) == beat.phases.end())
+      return testing::AssertionFailure() << "the beat has no " << phase_name(p);
+  return testing::AssertionSuccess();
 }
 
 /// max |a - b| / max |b|.
@@ -184,7 +185,7 @@ TEST_P(BeatTangentOfGroup, MatchesCentralDifferencesOfWholeBeatsFallingAsHSquare
   const HeartModel model = coarse_lv(config);
   ObservedBeat beat(model, config, observed_points());
   const Figures base = run(beat, theta, true);
-  expect_all_four_phases(base);
+  ASSERT_TRUE(passes_all_four_phases(base));
   expect_second_order(beat, base, GetParam());
 }
 
@@ -248,7 +249,7 @@ TEST(BeatTangent, OfTheTwoStepRuleMatchesCentralDifferencesFallingAsHSquared)
   const HeartModel model = coarse_lv(config);
   ObservedBeat beat(model, config, observed_points());
   const Figures base = run(beat, theta, true);
-  expect_all_four_phases(base);
+  ASSERT_TRUE(passes_all_four_phases(base));
   expect_second_order(beat, base, 0);
 }
 
