@@ -1,5 +1,8 @@
-# Quasi-static large-deformation mechanics of the myocardium (paper eq. 2
-# without inertia and viscosity), total Lagrangian, displacement u.
+# Large-deformation mechanics of the myocardium, total Lagrangian,
+# displacement u: the quasi-static residual (paper eq. 2 without inertia and
+# viscosity; heart inflate), below; the heart beat's residual, which adds
+# inertia, viscosity and the active law, and the tangent of its time step
+# (heart simulate, heart estimate), further down.
 #
 #   R(u; v) = int P : grad v dX
 #           + sum over cavities p_c int_endo_c v . (J F^-T N) dA   (follower pressure)

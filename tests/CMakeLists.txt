@@ -13,7 +13,7 @@ endfunction()
 # Pieces with closed forms, no mesh.
 add_test_program(unit_tests test_config.cpp test_mesh_quality.cpp
                  test_aha_segments.cpp test_generic_anatomy.cpp test_circulation.cpp
-                 test_time_scheme.cpp test_ejection_fraction.cpp)
+                 test_time_scheme.cpp test_ejection_fraction.cpp test_anatomy_volumes.cpp)
 add_test(NAME unit COMMAND unit_tests)
 
 # The generic anatomy on meshes, serial and on two ranks.
@@ -57,10 +57,18 @@ set(HEART_TEST_DATA ${CMAKE_SOURCE_DIR}/../shared/data CACHE PATH
 add_test_program(imaging_tests test_imaging.cpp test_phantom_fit.cpp
                  test_synthetic_images.cpp test_affine_registration.cpp)
 target_compile_definitions(imaging_tests PRIVATE HEART_TEST_DATA="${HEART_TEST_DATA}")
-add_test(NAME imaging COMMAND imaging_tests)
+# The checks on the shared examination are tests of their own, reported as
+# skipped (not passed) where it is absent.
+add_test(NAME imaging COMMAND imaging_tests --gtest_filter=-SharedExamination.*)
+add_test(NAME imaging_examination COMMAND imaging_tests --gtest_filter=SharedExamination.*)
+set_tests_properties(imaging_examination PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 add_test(NAME fit_cli
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fit_cli.py $<TARGET_FILE:heart>
-                 ${HEART_TEST_DATA})
+                 ${HEART_TEST_DATA} inputs)
+add_test(NAME fit_cli_examination
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fit_cli.py $<TARGET_FILE:heart>
+                 ${HEART_TEST_DATA} examination)
+set_tests_properties(fit_cli_examination PROPERTIES SKIP_RETURN_CODE 77)
 
 # A small beat imaged as MRI, and fitted back (the synthetic round trip).
 add_test(NAME image_cli
@@ -95,7 +103,8 @@ add_test(NAME paraview_views
 set_tests_properties(paraview_views PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(rotated_mesh PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 set_tests_properties(heart_model_mpi2 mechanics_mpi2 heart_beat_mpi2 beat_tangent_mpi2
-                     estimation_cli paraview_views fit_cli image_cli mesh_serial_vs_mpi2
+                     estimation_cli paraview_views fit_cli fit_cli_examination image_cli
+                     mesh_serial_vs_mpi2
                      inflate_serial_vs_mpi2 simulate_serial_vs_mpi2 PROPERTIES
                      PROCESSORS 2 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 

@@ -57,6 +57,10 @@ expect_error taylor_hood_of_degree_1 2 "needs mechanics.degree = 2" inflate \
   --set mechanics.formulation=taylor-hood
 expect_error incompressible_without_pressure 2 "needs a pressure unknown" inflate \
   --set mechanics.formulation=displacement --set material.incompressible=true
+expect_error mooney_rivlin_without_shear 2 "material.c1_kpa + material.c2_kpa > 0" inflate \
+  --set material.c1_kpa=0 --set material.c2_kpa=0
+expect_error guccione_without_shear 2 "material.guccione_bt > 0" inflate \
+  --set material.law=guccione --set material.guccione_bt=0
 # An iterative solver that does not converge (held to 3 iterations) names
 # its reason.
 PETSC_OPTIONS="-beat_ksp_max_it 3" expect_error beat_gmres_diverges 1 "DIVERGED_ITS" simulate \
@@ -120,7 +124,7 @@ expect_error beat_newton_fails 1 "did not converge" simulate "${coarse[@]}" \
 lv=(--set geometry.kind=lv --set mesh.size_mm=9 --set time.period_ms=100
   --set "estimation.groups=[[1, 2, 3, 4, 5, 6], [7]]")
 "$heart" observe "${lv[@]}" --set observation.nodes=3 --set observation.every_ms=50 \
-  --out "$work/obs" >/dev/null 2>&1 || echo "FAIL observe on a coarse LV"
+  --out "$work/obs" >/dev/null 2>&1 || { echo "FAIL observe on a coarse LV"; failures=$((failures + 1)); }
 good="$work/obs/observations.csv"
 head -1 "$good" >"$work/outside.csv"; echo "50,0,0,500,0,0,0" >>"$work/outside.csv"
 head -1 "$good" >"$work/late.csv"; sed -n 2p "$good" | sed 's/^50,/1234,/' >>"$work/late.csv"
@@ -157,9 +161,17 @@ expect_error estimate_newton_fails 1 "did not converge" estimate "${lv[@]}" --ob
   --set solver.max_iterations=1 --set time.max_halvings=0
 expect_error observation_interval 2 "observation.every_ms" observe "${lv[@]}" \
   --set observation.every_ms=7
+expect_error observation_interval_beyond_the_beat 2 "longer than the beat" observe "${lv[@]}" \
+  --set observation.every_ms=200
+expect_error no_observed_points 2 "no point to observe" observe "${lv[@]}" \
+  --set observation.nodes=0 --set observation.per_group=0
+expect_error smoothing_without_a_scale 2 "active.sigma0_kpa, which is 0" estimate "${lv[@]}" \
+  --observations "$good" --set estimation.smoothing=1 --set active.sigma0_kpa=0
 
 if [[ $(id -u) -ne 0 ]]; then # root reads any file
   expect_error unreadable_config 2 "unreadable.toml" mesh --config "$work/unreadable.toml"
+else
+  echo "SKIP unreadable_config: root reads any file"
 fi
 
 # An earlier result survives a failed run.

@@ -3,7 +3,9 @@ small: three groups (AHA 7 and 13 weakened), 18 random nodes plus one per
 group, every 10 ms.
 
 - no noise: every group recovered to 0.01 % in at most 8 iterations;
-- 15 % noise: every group within 3 reported standard deviations of the truth;
+- 15 % noise: the noise inferred from the final residual within 5 % of the
+  noise added, and every group within 3 reported standard deviations of the
+  truth;
 - the same estimate serially and on two ranks (to 1e-6);
 - killed with SIGKILL in the middle of an iteration, no estimate.json is left,
   and --resume reaches the uninterrupted answer (to 1e-10), the killed run's
@@ -128,6 +130,14 @@ def noiseless(work):
 
 def noisy(work):
     noisy = estimate(work, "noisy_estimate", f"{work}/noisy")
+    # The standard deviations scale with the noise the estimate infers from
+    # its residual: it must be the noise the observer added (|r|^2 / (m - n)
+    # of some 2,000 values is within a few percent of it).
+    with open(f"{work}/noisy/truth.json") as f:
+        added = json.load(f)["noise_std_mm"]
+    inferred = noisy["noise_std_estimated"]
+    check(abs(inferred / added - 1) <= 0.05,
+          f"15 % noise: {inferred} mm inferred from the residual, {added} mm added")
     for j, (s, sd, t) in enumerate(zip(noisy["sigma0_kpa"], noisy["std_kpa"], TRUTH)):
         check(abs(s - t) <= 3 * sd, f"15 % noise, group {j + 1}: {s} +- {sd} kPa for {t}")
 

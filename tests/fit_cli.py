@@ -23,15 +23,18 @@ contours, and its bad inputs.
 - a tracking too soft for the examination: the phases it folds fitted
   again, stiffer, and the tracking completed;
 - no examination, a missing folder or NIfTI file, a folder without DICOM, a
-  corrupt .dcm file and a series of one phase: exit code 2, a message naming
+  corrupt .dcm file, a series of one phase and, for a tracking to contour
+  points, phases without their contour file: exit code 2, a message naming
   the file or folder, no result;
   image forces that turn elements inside out: exit code 1, no result.
 
 The examination is read from DATA_FOLDER/cine-patient1 (CMake's
-HEART_TEST_DATA); the checks that need it are skipped, with a message, where it
-is absent.
+HEART_TEST_DATA); the part that needs it says so and is skipped where it is
+absent.
 
-usage: fit_cli.py HEART DATA_FOLDER"""
+usage: fit_cli.py HEART DATA_FOLDER inputs|examination (the bad inputs that
+need no examination, or everything else; exit code 77, CTest's skip, without
+the examination)"""
 import glob
 import json
 import os
@@ -77,7 +80,7 @@ def write_nifti_cine(path, frame_s):
         f.write(header + bytes(4) + struct.pack("<192f", *range(192)))
 
 
-def bad_inputs(work, dicom):
+def bad_inputs(work):
     expect_error(work, "missing", "does not exist", "--dicom", f"{work}/nowhere")
     expect_error(work, "no_examination", "--dicom DIR or --nifti FILE")
     expect_error(work, "nifti_missing", "none.nii.gz' does not exist", "--nifti",
@@ -97,27 +100,37 @@ def bad_inputs(work, dicom):
                  f"{work}/timeless.nii")
     expect_error(work, "guide_points_unnamed", "give their folder with --reference", "--dicom",
                  f"{work}/empty", "--set", 'fit.forces="guide-points"')
-    if dicom:
-        os.makedirs(f"{work}/one_phase")
-        shutil.copy(sorted(glob.glob(f"{dicom}/Se1/*.dcm"))[0], f"{work}/one_phase/")
-        expect_error(work, "one_phase", "one phase only", "--dicom", f"{work}/one_phase")
-        # Image forces far too strong for the model: a computation that fails.
-        expect_error(work, "inverted", "elements inside out", "--dicom", dicom, "--set",
-                           "fit.edge_force_kpa_per_mm=1", code=1)
-        # An affine refinement gone astray (steps of 40 mm, from the generic
-        # RV: a determinant of 0.66) is not applied: the placement stays,
-        # with a warning.
-        out = f"{work}/affine_astray"
-        result = run("fit", *SIZE, "--dicom", dicom, "--set", "fit.iterations=0", "--set",
-                     "fit.track_iterations=0", "--set", "fit.affine_iterations=100", "--set",
-                     "fit.affine_step_mm=40", "--set", "fit.rv_width_from_pools=false",
-                     "--out", out)
-        check(result.returncode == 0, f"affine_astray failed: {result.stderr}")
-        if result.returncode == 0:
-            with open(f"{out}/summary.json") as f:
-                affine = json.load(f)["transform"]["affine_refinement"]
-            check(not affine["applied"] and "determinant" in affine.get("warning", "")
-                  and "not applied" in result.stdout + result.stderr, f"affine_astray: {affine}")
+
+
+def bad_inputs_of_the_examination(work, dicom, contours):
+    os.makedirs(f"{work}/one_phase")
+    shutil.copy(sorted(glob.glob(f"{dicom}/Se1/*.dcm"))[0], f"{work}/one_phase/")
+    expect_error(work, "one_phase", "one phase only", "--dicom", f"{work}/one_phase")
+    # Tracked to contour points, a phase without its file is known before
+    # the fit.
+    os.makedirs(f"{work}/few_contours")
+    for frame in (0, 9):
+        shutil.copy(f"{contours}/GPFile_{frame:03d}.txt", f"{work}/few_contours/")
+    expect_error(work, "contours_missing", "lacks GPFile_001.txt, GPFile_002.txt", "--dicom",
+                 dicom, "--reference", f"{work}/few_contours", "--set",
+                 'fit.forces="guide-points"')
+    # Image forces far too strong for the model: a computation that fails.
+    expect_error(work, "inverted", "elements inside out", "--dicom", dicom, "--set",
+                 "fit.edge_force_kpa_per_mm=1", code=1)
+    # An affine refinement gone astray (steps of 40 mm, from the generic
+    # RV: a determinant of 0.66) is not applied: the placement stays, with a
+    # warning.
+    out = f"{work}/affine_astray"
+    result = run("fit", *SIZE, "--dicom", dicom, "--set", "fit.iterations=0", "--set",
+                 "fit.track_iterations=0", "--set", "fit.affine_iterations=100", "--set",
+                 "fit.affine_step_mm=40", "--set", "fit.rv_width_from_pools=false",
+                 "--out", out)
+    check(result.returncode == 0, f"affine_astray failed: {result.stderr}")
+    if result.returncode == 0:
+        with open(f"{out}/summary.json") as f:
+            affine = json.load(f)["transform"]["affine_refinement"]
+        check(not affine["applied"] and "determinant" in affine.get("warning", "")
+              and "not applied" in result.stdout + result.stderr, f"affine_astray: {affine}")
 
 
 def dicom_number(file, group, element):
@@ -354,22 +367,24 @@ def guide_point_fit(work, dicom, contours):
         check(abs(p - d["mean"]) <= 1e-6 * d["mean"], f"guided {surface}: {d['mean']} serially, {p} on 2 ranks")
 
 
-def main(work):
+def main(work, part):
+    if part == "inputs":
+        bad_inputs(work)
+        return report()
     patient = os.path.join(DATA, "cine-patient1")
     dicom = os.path.join(patient, "dicoms", "patient1")
     contours = os.path.join(patient, "guidepoints", "default", "patient1")
-    have_data = os.path.isdir(dicom)
-    bad_inputs(work, dicom if have_data else None)
-    if have_data:
-        patient_fit(work, dicom, contours)
-        stiffened_tracking(work, dicom, contours)
-        guide_point_fit(work, dicom, contours)
-    else:
-        print(f"SKIP the patient fit: no examination at {dicom}")
+    if not os.path.isdir(dicom):
+        print(f"SKIP: no examination at {dicom}")
+        return 77  # CTest's SKIP_RETURN_CODE
+    bad_inputs_of_the_examination(work, dicom, contours)
+    patient_fit(work, dicom, contours)
+    stiffened_tracking(work, dicom, contours)
+    guide_point_fit(work, dicom, contours)
     return report()
 
 
 if __name__ == "__main__":
-    HEART, DATA = sys.argv[1], sys.argv[2]
+    HEART, DATA, PART = sys.argv[1], sys.argv[2], sys.argv[3]
     with tempfile.TemporaryDirectory() as work:
-        sys.exit(main(work))
+        sys.exit(main(work, PART))

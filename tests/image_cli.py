@@ -20,15 +20,17 @@ images fitted back by heart fit.
   volume kept, the preload's share of the LV the truth's;
 - the estimation from the tracking: one sigma_0 for the LV, estimated from
   the normal components of the tracked displacements (patient.toml's
-  observation.components), at least twice as near the truth's 120 kPa as
-  from the whole displacements (on this heart 18 % low against 42 %; on the
+  observation.components), within 25 % of the truth's 120 kPa and at least
+  twice as near it as from the whole displacements (on this heart 18 % low against 42 %; on the
   default heart 3.6 % against 27 %, README);
 - breath-holds: slices displaced in their planes by known shifts, found
   again by the fit (to half a pixel RMS, after the heart's own
   translation), its LV closer to the truth than without the correction;
 - the same images from two ranks;
 - a missing motion file, one without displacement frames or without its
-  .h5, a bad key: exit code 2, a message, no result, an earlier result kept.
+  .h5, a bad key: exit code 2, a message, no result, an earlier result kept;
+  a DICOM file of the images cut short, or with a pixel spacing of 0: heart
+  fit's exit code 2, a message naming the file, no result.
 
 usage: image_cli.py HEART"""
 import csv
@@ -208,7 +210,7 @@ def estimation_from_tracking(work):
             return
         sigma0 = read_json(f"{work}/estimate_{components}/estimate.json")["sigma0_kpa"][0]
         errors[components] = abs(sigma0 / 120 - 1)
-    check(errors["normal"] < 0.5 * errors["vector"],
+    check(errors["normal"] < 0.25 and errors["normal"] < 0.5 * errors["vector"],
           f"sigma_0 {100 * errors['normal']:.1f} % from the truth by the normal components, "
           f"{100 * errors['vector']:.1f} % by the whole displacements")
 
@@ -365,6 +367,39 @@ def breath_holds(work, sim):
           f"LV endocardium {lv[0]:.2f} mm without the shifts' correction, {lv[1]:.2f} with it")
 
 
+def damaged_dicom(work, img):
+    """The cine's DICOM folder with one file cut short, or with a pixel spacing
+    of 0: heart fit names the file and what is wrong with it."""
+    def expect_fit_error(name, message, damage):
+        folder = f"{work}/{name}"
+        shutil.copytree(f"{img}/cine", folder)
+        damaged = sorted(glob.glob(f"{folder}/cine_sax_02/*.dcm"))[3]
+        with open(damaged, "rb") as f:
+            data = bytearray(f.read())
+        with open(damaged, "wb") as f:
+            f.write(damage(data))
+        out = f"{work}/{name}_fit"
+        result = run("fit", "--dicom", folder, "--out", out)
+        check(result.returncode == 2, f"{name}: exit code {result.returncode}, expected 2")
+        check(os.path.basename(damaged) in result.stderr and message in result.stderr,
+              f"{name}: message {result.stderr!r} lacks the file or {message!r}")
+        check(not os.path.exists(f"{out}/summary.json"), f"{name}: left a summary.json")
+
+    def zero_spacing(data):
+        # PixelSpacing (0028,0030): its length after "DS" (explicit VR) or
+        # right after the tag (implicit VR, as heart image writes).
+        at = data.find(struct.pack("<HH", 0x28, 0x30))
+        explicit = bytes(data[at + 4:at + 6]).isalpha()
+        length = struct.unpack("<H" if explicit else "<I",
+                               data[at + 6:at + 8] if explicit else data[at + 4:at + 8])[0]
+        data[at + 8:at + 8 + length] = b"0\\0".ljust(length)
+        return data
+
+    expect_fit_error("truncated_dicom", "is truncated", lambda data: data[:len(data) // 2])
+    expect_fit_error("zero_spacing_dicom", "PixelSpacing (0028|0030) is not positive",
+                     zero_spacing)
+
+
 def bad_inputs(work, sim, img):
     def expect_error(name, message, *args):
         out = f"{work}/{name}"
@@ -386,6 +421,7 @@ def bad_inputs(work, sim, img):
     expect_error("still", "without the grid 'displacement'", "--motion", f"{sim}/still.xdmf")
     expect_error("bad_key", "image.samples", "--motion", f"{sim}/motion.xdmf", "--set",
                  "image.samples=0")
+    damaged_dicom(work, img)
     # A failed run into an earlier result leaves it as it was.
     before = read_json(f"{img}/truth.json")
     result = run("image", "--motion", f"{work}/nowhere.xdmf", "--out", img)

@@ -289,9 +289,18 @@ TEST(BeatTangent, OfGmresIsTheDirectSolversBeatAndTangent)
   EXPECT_LT(relative_difference(iterative.displacement, direct.displacement), 1e-8);
   EXPECT_LT(relative_difference(iterative.volume, direct.volume), 1e-8);
   EXPECT_LT(relative_difference(iterative.pressure, direct.pressure), 1e-8);
+  EXPECT_LT(relative_difference(iterative.arterial, direct.arterial), 1e-8);
   for (std::size_t j = 0; j < theta.size(); ++j)
+  {
     EXPECT_LT(relative_difference(iterative.d_displacement[j], direct.d_displacement[j]), 1e-8)
         << "group " << j + 1;
+    EXPECT_LT(relative_difference(iterative.d_volume[j], direct.d_volume[j]), 1e-8)
+        << "group " << j + 1;
+    EXPECT_LT(relative_difference(iterative.d_pressure[j], direct.d_pressure[j]), 1e-8)
+        << "group " << j + 1;
+    EXPECT_LT(relative_difference(iterative.d_arterial[j], direct.d_arterial[j]), 1e-8)
+        << "group " << j + 1;
+  }
 }
 
 // The refinement serves the steps where Newton factorised (fewer

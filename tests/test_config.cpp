@@ -96,8 +96,10 @@ TEST(Config, TypesRangesAndChoicesAreChecked)
   EXPECT_NE(input_error([] { Config::load(std::nullopt, {"geometry.endo_short_mm=-3"}); })
                 .find("geometry.endo_short_mm"),
             std::string::npos);
-  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"geometry.endo_short_mm=0"}); }), "");
-  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"fibres.endo_deg=91"}); }), "");
+  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"geometry.endo_short_mm=0"}); }).find("geometry.endo_short_mm"),
+            std::string::npos);
+  EXPECT_NE(input_error([] { Config::load(std::nullopt, {"fibres.endo_deg=91"}); }).find("fibres.endo_deg"),
+            std::string::npos);
   EXPECT_NE(input_error([] { Config::load(std::nullopt, {"mesh.size_mm=abc"}); }).find("number"),
             std::string::npos);
   EXPECT_NE(input_error([] { Config::load(std::nullopt, {"geometry.kind=rv"}); }).find("biv, lv"),

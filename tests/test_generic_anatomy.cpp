@@ -91,6 +91,7 @@ TEST(GenericAnatomy, InconsistentShapesAreErrorsNamingTheKeys)
   EXPECT_NE(error_of({"geometry.base_z_mm=-70"}).find("base_z_mm"), std::string::npos);
   EXPECT_NE(error_of({"geometry.rv_endo_radial_mm=45"}).find("rv_endo_radial_mm"),
             std::string::npos);
-  EXPECT_NE(error_of({"geometry.rv_offset_mm=90"}), "");  // RV detached from the LV
+  // The RV detached from the LV.
+  EXPECT_NE(error_of({"geometry.rv_offset_mm=90"}).find("rv_offset_mm"), std::string::npos);
   EXPECT_EQ(error_of({"geometry.kind=lv", "geometry.rv_offset_mm=90"}), ""); // RV unused
 }

@@ -1,6 +1,7 @@
 // The generic anatomy on meshes, against closed forms. Collective: the same
 // tests run serially and under mpirun -np 2.
 #include "geometry/aha_segments.h"
+#include "geometry/anatomy_volumes.h"
 #include "geometry/boundary_tags.h"
 #include "geometry/cavity_volumes.h"
 #include "geometry/fibres.h"
@@ -260,8 +261,9 @@ TEST(DefaultBiventricle, QualitySegmentsSurfacesAndVolumes)
 
   const Volumes v = measure_volumes(m);
   EXPECT_NEAR(v.lv_cavity / (g.lv_cavity_volume() * 1e-9), 1, 0.02);
-  EXPECT_NEAR(v.rv_cavity / m.reference_rv_cavity, 1, 0.02);
-  EXPECT_NEAR(v.myocardium / m.reference_wall, 1, 0.02);
+  const AnatomyVolumes reference = anatomy_volumes(g);
+  EXPECT_NEAR(v.rv_cavity / (reference.rv_cavity * 1e-9), 1, 0.02);
+  EXPECT_NEAR(v.myocardium / (reference.wall * 1e-9), 1, 0.02);
 
   // Septal cells (segments 2, 3, 8, 9) lie between the LV axis and the RV.
   const auto centroid = owned_cell_centroids(*m.mesh);
@@ -318,9 +320,11 @@ void expect_surfaces_on_their_ellipsoids(const GenericAnatomy& g)
   // septum's (tagged RV endocardium) among them, and no other.
   const auto on_lv_epi = [&](const Vec3& p_mm) { return std::abs(g.lv_epi.rho(p_mm) - 1) < 1e-6; };
   const std::vector<Triangle> scored = scored_triangles(m, HeartSurface::lv_epicardium);
+  double off_ellipsoid = 0; // counted, not asserted, on each rank: the sums below are collective
   for (const Triangle& t : scored)
     for (const Vec3& p : t)
-      ASSERT_TRUE(on_lv_epi(p)) << p[0] << ", " << p[1] << ", " << p[2];
+      off_ellipsoid += !on_lv_epi(p);
+  EXPECT_EQ(sum_over_ranks(off_ellipsoid), 0.0);
   double on_ellipsoid = 0;
   const std::int32_t owned_facets = m.mesh->topology().index_map(2)->size_local();
   for (int tag : {tags::lv_endocardium, tags::rv_endocardium, tags::epicardium, tags::base})

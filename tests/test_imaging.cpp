@@ -284,7 +284,7 @@ TEST(PatchTracking, RecoversAKnownInPlaneMotion)
   EXPECT_FALSE(match_patch(slice, 0, 1, g.point(2, 2), 16, 5, 0.9));
 }
 
-TEST(CineExamination, ReadsTheSharedExaminationAsItsReadmeDescribes)
+TEST(SharedExamination, ReadsAsItsReadmeDescribes)
 {
   REQUIRE_DATA();
   const CineExamination& exam = examination();
@@ -311,7 +311,7 @@ TEST(CineExamination, ReadsTheSharedExaminationAsItsReadmeDescribes)
                 17.7, 0.05);
 }
 
-TEST(BloodPools, EndDiastolicLvPoolsMatchTheAnalystsContours)
+TEST(SharedExamination, EndDiastolicLvPoolsMatchTheAnalystsContours)
 {
   REQUIRE_DATA();
   const CineExamination& exam = examination();
@@ -343,7 +343,7 @@ TEST(BloodPools, EndDiastolicLvPoolsMatchTheAnalystsContours)
   EXPECT_NEAR(ours, theirs, 0.06 * theirs);
 }
 
-TEST(BloodPools, LongAxisPoolsEdgesLieOnTheAnalystsContours)
+TEST(SharedExamination, LongAxisPoolsEdgesLieOnTheAnalystsContours)
 {
   // On the long-axis slices the LV, the RV and the atria touch through thin
   // septa and open valves (on the 4-chamber view the LV's bright region

@@ -331,7 +331,7 @@ TEST_P(JacobianTaylorTest, RemainderIsSecondOrder)
   {
     problem.u_prev->interpolate(smooth(0.0005, 0.0001, 0.08));
     problem.v_prev->interpolate(smooth(0.01, -0.02, 0.3));
-    problem.set("dt", 5e-3);
+    active.set_time_step(5e-3);
   }
   apply_loads(problem, {1.5 * kpa, 0, 10 * kpa}, 1);
   // A 10 % dilatation with a ripple of a few percent: large strains, and
@@ -496,6 +496,8 @@ TEST(LvContraction, ThinWallWithFibresAtTheMaterialPointsMovesTheApexAsTheRefine
                 coarse_p2, coarse_p1);
   EXPECT_GT(refined, 5);
   EXPECT_NEAR(coarse_p2, refined, 0.3 * refined);
+  // What makes the test: this mesh's P1 with one fibre per cell misses it.
+  EXPECT_LT(coarse_p1, 0.3 * refined);
 }
 
 TEST(LvInflation, ApexDisplacementConvergesUnderRefinementAndFromP1ToP2)

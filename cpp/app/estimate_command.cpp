@@ -161,6 +161,10 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
     throw InputError(fmt::format("{} observed values cannot determine {} parameters", y.size(),
                                  parameters.size()));
 
+  // The prior's weight is relative to the configured sigma_0.
+  if (config.real("estimation.smoothing") > 0 and config.real("active.sigma0_kpa") <= 0)
+    throw InputError("estimation.smoothing weighs differences of sigma_0 against "
+                     "active.sigma0_kpa, which is 0: set it to a typical sigma_0");
   const SmoothnessPrior prior(parameters.groups(), config.real("estimation.smoothing"), y,
                               config.real("active.sigma0_kpa"));
 
@@ -215,20 +219,10 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
                                                {"forward_beats", forward_beats},
                                                {"wall_time_s", s.wall_time_s}})
                                              .dump(1));
-    double step = 0, size = 0;
-    if (history.size() > 1)
-    {
-      const auto before = history[history.size() - 2].at("sigma0_kpa").get<std::vector<double>>();
-      for (std::size_t j = 0; j < before.size(); ++j)
-      {
-        step += std::pow(s.theta[j] - before[j], 2);
-        size += std::pow(before[j], 2);
-      }
-    }
     const double per_iteration = it > 0 ? state.wall_time_s / it : state.wall_time_s;
     spdlog::info("iteration {}: cost {:.6g}  step {:.2e}  sigma_0 [{:.5g}] kPa  ({:.0f} s, at "
                  "most {:.0f} s left)",
-                 done + it, s.cost, size > 0 ? std::sqrt(step / size) : 0.0,
+                 done + it, s.cost, s.relative_step,
                  fmt::join(s.theta, ", "), s.wall_time_s,
                  per_iteration * (max_iterations - done - it));
   };
@@ -293,14 +287,14 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
     for (std::size_t j = 0; j < parameters.size(); ++j)
       estimate["error_percent"].push_back(
           truth[j].is_null() ? json()
-                             : json(100 * (result.theta[j] - truth[j].get<double>())
-                                    / truth[j].get<double>()));
+                             : finite(100 * (result.theta[j] - truth[j].get<double>())
+                                      / truth[j].get<double>()));
   }
   results.write_text("iterations.csv", iterations_csv(history, parameters.size()));
   if (!result.converged)
     throw ComputationError(fmt::format("the estimation did not converge in {} iterations ({}); "
                                        "the iterations so far are in {}",
-                                       max_iterations, result.reason,
+                                       done + result.iterations, result.reason,
                                        checkpoint_file.string()));
   estimate["wall_time_s_all_runs"]
       = earlier_time

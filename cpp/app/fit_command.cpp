@@ -31,6 +31,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fmt/format.h>
 #include <map>
 #include <spdlog/spdlog.h>
 
@@ -98,8 +99,11 @@ nlohmann::json correct_slice_shifts(const DeformableFit& deform, CineExamination
   // The translation T of the whole heart that explains the shifts best,
   // sum |P_k (t_k - T)|^2 least (P_k the projection on slice k's plane):
   // (sum P_k) T = sum t_k.
+  // Slices of one orientation alone (a short-axis stack) leave T along
+  // their normal free (sum P_k singular): then T is their mean shift in
+  // their plane, sum P_k t_k / count.
   std::array<std::array<double, 3>, 3> m{};
-  Vec3 rhs{0, 0, 0};
+  Vec3 rhs{0, 0, 0}, in_plane{0, 0, 0};
   int count = 0;
   for (std::size_t k = 0; k < slices.size(); ++k)
     if (shifts[k])
@@ -109,9 +113,13 @@ nlohmann::json correct_slice_shifts(const DeformableFit& deform, CineExamination
         for (int j = 0; j < 3; ++j)
           m[i][j] += (i == j) - n[i] * n[j];
       rhs = rhs + *shifts[k], ++count;
+      in_plane = in_plane + (*shifts[k] - dot(*shifts[k], n) * n);
     }
-  AffineMap solve{m, {0, 0, 0}};
-  const Vec3 common = count >= 3 ? solve.inverse().linear(rhs) : Vec3{0, 0, 0};
+  const AffineMap solve{m, {0, 0, 0}};
+  const bool spans = solve.determinant() > 1e-3 * std::pow(double(count), 3);
+  const Vec3 common = count < 3  ? Vec3{0, 0, 0}
+                      : spans    ? solve.inverse().linear(rhs)
+                                 : (1.0 / count) * in_plane;
   double largest = 0;
   for (std::size_t k = 0; k < slices.size(); ++k)
   {
@@ -488,10 +496,11 @@ nlohmann::json fit_end_diastole(const Config& config, const DeformableFitOptions
                                 const BloodPools& pools,
                                 const std::optional<GuidePoints>& guide_points)
 {
-  spdlog::info("deformable model: {} iterations towards the edges of phase {}", options.iterations,
-               end_diastole);
+  const bool guided = config.string("fit.forces") == "guide-points";
+  spdlog::info("deformable model: {} iterations towards the {} of phase {}", options.iterations,
+               guided ? "analyst's points" : "edges", end_diastole);
   nlohmann::json record;
-  if (config.string("fit.forces") == "guide-points")
+  if (guided)
   {
     const auto [before, after]
         = fit_to_guide_points(deform, model, exam, end_diastole, *guide_points, options);
@@ -633,6 +642,22 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   ResultDirectory results(comm, out);
 
   CineExamination exam = dicom ? read_cine_dicom(*dicom) : read_cine_nifti(nifti);
+  const DeformableFitOptions options = DeformableFitOptions::from_config(config);
+  // Tracked to the analyst's points, every phase needs its file: known now,
+  // not after the fit of end-diastole.
+  if (guide_points and config.string("fit.forces") == "guide-points"
+      and options.iterations > 0 and options.track_iterations > 0)
+  {
+    std::vector<std::string> missing;
+    for (int phase = 1; phase < exam.phases(); ++phase)
+      if (!std::filesystem::exists(guide_point_file(*reference_folder, phase)))
+        missing.push_back(guide_point_file(*reference_folder, phase).filename().string());
+    if (!missing.empty())
+      throw InputError(fmt::format("fit.forces = \"guide-points\" tracks every phase to its "
+                                   "contour points, and '{}' lacks {} (or set "
+                                   "fit.track_iterations = 0)",
+                                   reference_folder->string(), fmt::join(missing, ", ")));
+  }
   const CineTiming timing = cine_timing(exam, config.real("time.dt_ms"));
   // A phase's time is a mean over slices whose own TriggerTimes differ far
   // more than a tenth of a step: moving it that much onto the grid is nothing.
@@ -643,7 +668,6 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   const BloodPools pools = segment_blood_pools(exam);
   const std::filesystem::path pool_labels = results.file("pools");
   on_rank_zero(comm, [&] { write_pool_labels(exam, pools, pool_labels); });
-  const DeformableFitOptions options = DeformableFitOptions::from_config(config);
   const ShapedAnatomy shaped
       = shape_to_images(config, generic, exam, pools, options.edge_window_mm);
   const HeartPlacement& placement = shaped.placement;

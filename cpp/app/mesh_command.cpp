@@ -1,5 +1,6 @@
 #include "app/commands.h"
 #include "io/units.h"
+#include "geometry/anatomy_volumes.h"
 #include "geometry/cavity_volumes.h"
 #include "geometry/fibre_angles.h"
 #include "geometry/heart_model.h"
@@ -46,6 +47,7 @@ void run_mesh(const Config& config, const std::filesystem::path& out,
   const QualityStatistics q = mesh_quality(*model.mesh);
   const Volumes v = measure_volumes(model);
   const LayerElevation e = mean_elevation_by_layer(model, anatomy);
+  const AnatomyVolumes reference = anatomy_volumes(anatomy);
   using units::ml;
   constexpr double mm3 = units::mm * units::mm * units::mm;
   nlohmann::json summary = {
@@ -60,14 +62,12 @@ void run_mesh(const Config& config, const std::filesystem::path& out,
         {"rv_cavity", v.rv_cavity / ml},
         {"myocardium", v.myocardium / ml}}},
       // Closed forms where they exist (the LV cavity; the wall of kind lv),
-      // otherwise the volume of the OpenCASCADE solid the mesh approximates.
+      // otherwise the ellipsoids' regions integrated.
       {"reference_volumes_ml",
        {{"lv_cavity", anatomy.lv_cavity_volume() * mm3 / ml},
-        {"rv_cavity", model.reference_rv_cavity / ml},
-        {"myocardium", (anatomy.biventricular()
-                            ? model.reference_wall
-                            : anatomy.lv_wall_volume() * mm3)
-                           / ml}}},
+        {"rv_cavity", reference.rv_cavity * mm3 / ml},
+        {"myocardium",
+         (anatomy.biventricular() ? reference.wall : anatomy.lv_wall_volume()) * mm3 / ml}}},
       {"fibre_elevation_deg",
        {{"endo_mean", e.endo}, {"mid_mean", e.mid}, {"epi_mean", e.epi}}},
   };

@@ -29,6 +29,10 @@ std::vector<double> observation_times(const Config& config)
   std::vector<double> t;
   for (int k = 1; k * std::round(ratio) * dt <= end * (1 + 1e-12); ++k)
     t.push_back(k * std::round(ratio) * dt);
+  if (t.empty())
+    throw InputError(fmt::format("observation.every_ms = {} is longer than the beat ({} ms): "
+                                 "nothing would be observed",
+                                 every, end));
   return t;
 }
 
@@ -57,14 +61,15 @@ void run_observe(const Config& config, const std::optional<std::filesystem::path
   Observations o;
   const auto points = displacements ? observed_nodes(model, config)
                                     : std::vector<std::array<double, 3>>{};
+  if (displacements and points.empty())
+    throw InputError("observation.nodes and observation.per_group give no point to observe");
   for (double t : times)
     for (const auto& p : points)
       o.displacements.push_back({t, {p[0] / units::mm, p[1] / units::mm, p[2] / units::mm}, {0, 0, 0}});
-  int rv_facets = int(model.boundary->find(tags::rv_endocardium).size());
-  MPI_Allreduce(MPI_IN_PLACE, &rv_facets, 1, MPI_INT, MPI_SUM, comm);
+  const bool has_rv = has_facets(model, tags::rv_endocardium);
   if (volumes)
     for (double t : times)
-      o.volumes.push_back({t, 0, rv_facets > 0 ? 0.0 : NAN});
+      o.volumes.push_back({t, 0, has_rv ? 0.0 : NAN});
   // The truth's displacements are whole vectors; observation.components is
   // what heart estimate compares of them.
   Config truth_config = config;

@@ -88,7 +88,8 @@ PetscErrorCode converged(Tao tao, void* context)
   Vec x;
   PetscCall(TaoGetSolution(tao, &x));
   const std::vector<double> theta = values(x);
-  if (reason == TAO_CONTINUE_ITERATING and it > 0)
+  double relative_step = 0;
+  if (it > 0)
   {
     double step = 0, size = 0;
     for (std::size_t j = 0; j < theta.size(); ++j)
@@ -96,14 +97,15 @@ PetscErrorCode converged(Tao tao, void* context)
       step += std::pow(theta[j] - c.previous[j], 2);
       size += std::pow(c.previous[j], 2);
     }
-    if (std::sqrt(step) <= c.tolerance * std::sqrt(size))
+    relative_step = std::sqrt(step / size);
+    if (reason == TAO_CONTINUE_ITERATING and relative_step <= c.tolerance)
       PetscCall(TaoSetConvergedReason(tao, TAO_CONVERGED_USER));
   }
   c.previous = theta;
   const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count();
   try
   {
-    c.monitor(int(it), {theta, f, gnorm, t});
+    c.monitor(int(it), {theta, f, gnorm, relative_step, t});
   }
   catch (...)
   {

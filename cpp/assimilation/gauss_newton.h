@@ -25,6 +25,7 @@ struct GaussNewtonIteration
   std::vector<double> theta;
   double cost;          ///< 1/2 |r|^2
   double gradient_norm; ///< of the cost, projected on the bounds
+  double relative_step; ///< |theta_n - theta_n-1| / |theta_n-1|, what the tolerance bounds (0 at the start)
   double wall_time_s;   ///< since the start
 };
 

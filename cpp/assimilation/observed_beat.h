@@ -41,14 +41,14 @@ public:
   /// Called after every step with the state and its tangents (none without).
   using StepObserver = std::function<void(const BeatState&, const std::vector<BeatState>&)>;
 
-  /// The beat with sigma_0 = theta (kPa per group), or as configured when
-  /// theta is empty; with the tangents, the derivatives too. A
+  /// The beat with sigma_0 = theta (kPa per group), or, when theta is
+  /// empty, with the contractility it has (as configured until a theta is
+  /// given); with the tangents, the derivatives too. A
   /// ComputationError if a step fails even after halving. Collective.
   Prediction predict(const std::vector<double>& theta, bool with_tangents,
                      const StepObserver& observer = {});
 
   const SegmentParameters& parameters() const;
-  bool has_parameters() const { return _parameters.has_value(); }
   const HeartBeat& beat() const { return _beat; }
 
 private:

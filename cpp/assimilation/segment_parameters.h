@@ -18,7 +18,8 @@ class SegmentParameters
 public:
   /// estimation.groups, checked: an InputError for an empty list, an empty
   /// group, a label that is not a segment or a segment in two groups.
-  /// `segment_of_dofs`: the segment of each dof of the law's DG0 space.
+  /// `segment_of_dofs`: the segment of each material point (dof of the
+  /// law's quadrature space).
   SegmentParameters(const Config& config, std::vector<int> segment_of_dofs);
 
   std::size_t size() const { return _groups.size(); }

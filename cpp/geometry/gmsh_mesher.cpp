@@ -38,18 +38,6 @@ int add_ellipsoid(const Ellipsoid& e)
   return s;
 }
 
-double mass(const DimTags& v)
-{
-  double m = 0;
-  for (auto [d, t] : v)
-  {
-    double mt = 0;
-    gmsh::model::occ::getMass(d, t, mt);
-    m += mt;
-  }
-  return m;
-}
-
 /// The part of `v` below the basal plane.
 DimTags below_base(const DimTags& v, double base_z, double extent)
 {
@@ -109,19 +97,6 @@ TetrahedralMesh mesh_with_gmsh(const GenericAnatomy& g, double size)
   const double extent = 10 * g.lv_epi.semi_axes[2];
   TetrahedralMesh m;
 
-  // The RV cavity has no closed form: measure its CAD solid, then discard it.
-  if (g.biventricular())
-  {
-    DimTags rv;
-    std::vector<DimTags> map;
-    occ::cut({{3, add_ellipsoid(*g.rv_endo)}}, {{3, add_ellipsoid(g.lv_epi)}},
-             rv, map);
-    DimTags rv_cavity = below_base(rv, g.base_z, extent);
-    occ::synchronize();
-    m.rv_cavity_volume = mass(rv_cavity);
-    occ::remove(rv_cavity, true);
-  }
-
   // Walls: LV = LV epi - LV endo; RV = RV epi - RV endo - LV epi.
   DimTags walls, out;
   std::vector<DimTags> map;
@@ -149,7 +124,6 @@ TetrahedralMesh mesh_with_gmsh(const GenericAnatomy& g, double size)
     map = {walls};
   }
   occ::synchronize();
-  m.wall_volume = mass(out);
   std::map<int, int> region_of_volume;
   for (std::size_t i = 0; i < walls.size(); ++i)
     for (auto [d, t] : map[i])

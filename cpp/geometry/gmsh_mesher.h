@@ -15,8 +15,6 @@ struct TetrahedralMesh
   std::vector<std::int32_t> region;    ///< per cell: tags::lv_wall / rv_wall
   std::vector<std::int64_t> facets;    ///< (boundary facets, 3)
   std::vector<std::int32_t> facet_tag; ///< per facet: tags::lv_endocardium ...
-  double rv_cavity_volume = 0; ///< of the CAD solids, mm^3
-  double wall_volume = 0;
 };
 
 /// Meshes the anatomy with target edge length `size` (mm).

@@ -79,6 +79,13 @@ std::array<double, 3> mean_node(const mesh::Mesh& mesh)
 
 } // namespace
 
+bool has_facets(const HeartModel& model, int tag)
+{
+  int local = !model.boundary->find(tag).empty(), any = 0;
+  MPI_Allreduce(&local, &any, 1, MPI_INT, MPI_LOR, model.mesh->comm());
+  return any;
+}
+
 void find_base_plane(HeartModel& model)
 {
   const auto& mesh = *model.mesh;
@@ -192,15 +199,6 @@ HeartModel build_heart_model(MPI_Comm comm, const GenericAnatomy& anatomy,
     tm = mesh_anatomy(anatomy, size_mm);
 
   HeartModel model;
-  const auto broadcast = [&](double v)
-  {
-    MPI_Bcast(&v, 1, MPI_DOUBLE, 0, comm);
-    return v;
-  };
-  constexpr double mm3 = mm * mm * mm;
-  model.reference_rv_cavity = broadcast(tm.rv_cavity_volume) * mm3;
-  model.reference_wall = broadcast(tm.wall_volume) * mm3;
-
   auto mesh = distribute(comm, tm);
   model.mesh = mesh;
   model.base_point = {0, 0, anatomy.base_z * mm};

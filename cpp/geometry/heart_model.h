@@ -42,8 +42,6 @@ struct HeartModel
   /// The basal plane (m): cavities are closed there, the base moves in it.
   std::array<double, 3> base_point, base_normal;
 
-  /// Volumes of the CAD solids the mesh approximates, m^3.
-  double reference_rv_cavity = 0, reference_wall = 0;
 };
 
 /// The space of cell-wise constant fields (DG0) with `value_size` components.
@@ -71,6 +69,10 @@ std::vector<std::int32_t> p1_node_dofs(const dolfinx::fem::FunctionSpace& V);
 /// mean point and mean unit normal, the normal from the apex to the base.
 /// Collective.
 void find_base_plane(HeartModel& model);
+
+/// Whether the boundary has facets tagged `tag` on any process (the RV
+/// endocardium: whether there is an RV). Collective.
+bool has_facets(const HeartModel& model, int tag);
 
 /// Meshes the anatomy (gmsh on rank 0), distributes it over `comm`, labels
 /// it and computes its fibres. `size_mm` is the target edge length.

@@ -144,4 +144,15 @@ void MaterialPoints::cell_means(std::span<const double> values, fem::Function<do
     }
   }
 }
+std::vector<int> cell_label_of_points(const mesh::MeshTags<std::int32_t>& cell_labels,
+                                      const fem::Function<double>& f)
+{
+  const auto labels = cell_labels.values();
+  const auto& dofmap = *f.function_space()->dofmap();
+  std::vector<int> of_points(f.x()->array().size(), 0);
+  for (std::size_t c = 0; c < labels.size(); ++c)
+    for (std::int32_t point : dofmap.cell_dofs(c))
+      of_points[point] = labels[c];
+  return of_points;
+}
 } // namespace heart

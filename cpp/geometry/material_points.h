@@ -7,6 +7,7 @@
 #include <dolfinx/fem/Expression.h>
 #include <dolfinx/fem/Function.h>
 #include <dolfinx/mesh/Mesh.h>
+#include <dolfinx/mesh/MeshTags.h>
 #include <memory>
 #include <span>
 #include <vector>
@@ -58,4 +59,10 @@ private:
   std::shared_ptr<const dolfinx::fem::FunctionSpace> _spaces[2]; ///< 1 and 3 components
   std::vector<double> _volumes;
 };
+
+/// The label of every value of `f`, a scalar field of the points: that of
+/// its point's cell in `cell_labels` (tags of every local cell, in order),
+/// 0 for a point of a cell without one.
+std::vector<int> cell_label_of_points(const dolfinx::mesh::MeshTags<std::int32_t>& cell_labels,
+                                      const dolfinx::fem::Function<double>& f);
 } // namespace heart

@@ -19,14 +19,14 @@ using Volume = itk::Image<float, 3>;
 using Transform = itk::AffineTransform<double, 3>;
 using SliceMetric = itk::CorrelationImageToImageMetricv4<Volume, Volume>;
 
-/// The slices' metrics summed: ITK's multi-metric takes the first metric's
+/// The slices' metrics averaged: ITK's multi-metric takes the first metric's
 /// value and the sum of the derivatives each scaled to unit length, so that
 /// a slice far from its optimum would weigh as much as one at it; here the
 /// mean of the values and of the derivatives, the derivative of the value.
-class SliceSum : public itk::ObjectToObjectMultiMetricv4<3, 3, Volume>
+class SliceMean : public itk::ObjectToObjectMultiMetricv4<3, 3, Volume>
 {
 public:
-  using Self = SliceSum;
+  using Self = SliceMean;
   using Pointer = itk::SmartPointer<Self>;
   itkNewMacro(Self);
 
@@ -148,7 +148,7 @@ AffineRegistration register_affine(const VolumeImage& model, const CineExaminati
   Transform::InputPointType c;
   std::copy(frame.centre.begin(), frame.centre.end(), c.Begin());
   transform->SetCenter(c);
-  auto metric = SliceSum::New();
+  auto metric = SliceMean::New();
   // The parameters' scales: a matrix entry moves a point r mm from the
   // centre by r mm per unit, a translation 1 mm (ITK's physical-shift
   // estimate), r the RMS distance of the sampled pixels from the centre.

@@ -2,6 +2,7 @@
 #include "imaging/itk_images.h"
 #include "io/errors.h"
 
+#include <gdcmReader.h>
 #include <gdcmTrace.h>
 #include <itkGDCMImageIO.h>
 #include <itkImage.h>
@@ -9,8 +10,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fmt/format.h>
+#include <fstream>
+#include <iterator>
 #include <map>
+#include <set>
 #include <sstream>
 #include <spdlog/spdlog.h>
 
@@ -50,15 +55,77 @@ std::vector<double> numbers(const itk::MetaDataDictionary& dictionary, const std
   std::vector<double> values;
   for (double v; in >> v;)
     values.push_back(v);
-  if (values.size() != count || !std::all_of(values.begin(), values.end(),
-                                             [](double v) { return std::isfinite(v); }))
+  in.clear();
+  in >> std::ws; // what stopped the numbers: the end, or text that is not one
+  if (!in.eof() || values.size() != count
+      || !std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); }))
     throw InputError(fmt::format("DICOM file '{}': {} ({}) is missing or not {} numbers",
                                  file.string(), name, key, count));
   return values;
 }
 
+/// InputError unless the file holds the whole of its Pixel Data: GDCM reads
+/// a truncated file without an error and fills in what is missing.
+void check_pixel_data_complete(const std::filesystem::path& file)
+{
+  const gdcm::Tag pixel_data(0x7fe0, 0x0010);
+  gdcm::Reader reader;
+  reader.SetFileName(file.c_str());
+  if (!reader.Read() || !reader.GetFile().GetDataSet().FindDataElement(pixel_data))
+    throw InputError(fmt::format("DICOM file '{}' has no Pixel Data (7FE0,0010)", file.string()));
+  const gdcm::VL length = reader.GetFile().GetDataSet().GetDataElement(pixel_data).GetVL();
+  if (length.IsUndefined())
+    return; // encapsulated (compressed): its decoder sees a cut stream
+  // The element's header in the file: its tag, then the length (implicit VR)
+  // or OB/OW, two reserved bytes and the length (explicit VR), little-endian.
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+  const std::string tag_bytes("\xe0\x7f\x10\x00", 4);
+  const auto length_at = [&](std::size_t k)
+  {
+    std::uint32_t l = 0;
+    for (int b = 3; b >= 0; --b)
+      l = (l << 8) | static_cast<unsigned char>(bytes[k + b]);
+    return l;
+  };
+  for (std::size_t k = bytes.find(tag_bytes); k != std::string::npos;
+       k = bytes.find(tag_bytes, k + 1))
+    for (std::size_t header : {8, 12})
+      if (k + header <= bytes.size() and length_at(k + header - 4) == std::uint32_t(length))
+      {
+        if (k + header + length > bytes.size())
+          throw InputError(fmt::format("DICOM file '{}' is truncated: its Pixel Data has {} of "
+                                       "its {} bytes",
+                                       file.string(), bytes.size() - k - header,
+                                       std::uint32_t(length)));
+        return;
+      }
+}
+
+/// The geometry tags' values make a slice: positive spacing and thickness,
+/// row and column directions of unit length and at right angles.
+void check_geometry(const std::vector<double>& orientation, const std::vector<double>& spacing,
+                    double thickness, const std::filesystem::path& file)
+{
+  const Vec3 row = {orientation[0], orientation[1], orientation[2]},
+             column = {orientation[3], orientation[4], orientation[5]};
+  // Within what values written to a few digits can be.
+  const auto unit = [](const Vec3& v) { return std::abs(norm(v) - 1) < 1e-2; };
+  if (!unit(row) || !unit(column) || std::abs(dot(row, column)) > 1e-2)
+    throw InputError(fmt::format("DICOM file '{}': ImageOrientationPatient (0020|0037) is not "
+                                 "two directions of unit length at right angles",
+                                 file.string()));
+  if (spacing[0] <= 0 || spacing[1] <= 0)
+    throw InputError(fmt::format("DICOM file '{}': PixelSpacing (0028|0030) is not positive",
+                                 file.string()));
+  if (thickness <= 0)
+    throw InputError(fmt::format("DICOM file '{}': SliceThickness (0018|0050) is not positive",
+                                 file.string()));
+}
+
 DicomImage read_image(const std::filesystem::path& file)
 {
+  check_pixel_data_complete(file);
   using Image = itk::Image<float, 2>;
   auto io = itk::GDCMImageIO::New();
   const Image::Pointer loaded = itk_images::read<Image>(io, file, "DICOM file");
@@ -69,6 +136,8 @@ DicomImage read_image(const std::filesystem::path& file)
   const auto position = numbers(d, "0020|0032", "ImagePositionPatient", 3, file);
   const auto orientation = numbers(d, "0020|0037", "ImageOrientationPatient", 6, file);
   const auto spacing = numbers(d, "0028|0030", "PixelSpacing", 2, file);
+  const double thickness = numbers(d, "0018|0050", "SliceThickness", 1, file)[0];
+  check_geometry(orientation, spacing, thickness, file);
   SliceGeometry& g = image.geometry;
   g.origin = {position[0], position[1], position[2]};
   g.row = normalised({orientation[0], orientation[1], orientation[2]});
@@ -78,7 +147,7 @@ DicomImage read_image(const std::filesystem::path& file)
   g.spacing = {spacing[1], spacing[0]};
   const Image::SizeType size = loaded->GetLargestPossibleRegion().GetSize();
   g.size = {static_cast<int>(size[0]), static_cast<int>(size[1])};
-  g.thickness = numbers(d, "0018|0050", "SliceThickness", 1, file)[0];
+  g.thickness = thickness;
   image.trigger_ms = numbers(d, "0018|1060", "TriggerTime", 1, file)[0];
   // NominalInterval is optional (type 3; some scanners write 0): without
   // it the cycle is the phases'.
@@ -100,12 +169,15 @@ std::string slice_key(const SliceGeometry& g)
                      g.column[0], g.column[1], g.column[2]);
 }
 
-CineSlice make_slice(std::vector<DicomImage>& images)
+/// The slice of `images`, named by their folder, or by its first file where
+/// the folder holds other slices too.
+CineSlice make_slice(std::vector<DicomImage>& images, bool folder_shared)
 {
   std::sort(images.begin(), images.end(),
             [](const DicomImage& a, const DicomImage& b) { return a.trigger_ms < b.trigger_ms; });
   CineSlice slice;
-  slice.source = images.front().file.parent_path().string();
+  slice.source = folder_shared ? images.front().file.string()
+                               : images.front().file.parent_path().string();
   slice.description = images.front().description;
   slice.geometry = images.front().geometry;
   slice.cycle_ms = images.front().cycle_ms;
@@ -207,9 +279,15 @@ CineExamination read_cine_dicom(const std::filesystem::path& folder)
   if (by_slice.empty())
     throw InputError(fmt::format("no DICOM image under '{}'", folder.string()));
 
+  // A folder of several slices names none of them.
+  std::map<std::filesystem::path, std::set<std::string>> slices_in_folder;
+  for (const auto& [key, images] : by_slice)
+    for (const DicomImage& image : images)
+      slices_in_folder[image.file.parent_path()].insert(key);
   std::vector<CineSlice> slices;
   for (auto& [key, images] : by_slice)
-    slices.push_back(make_slice(images));
+    slices.push_back(
+        make_slice(images, slices_in_folder[images.front().file.parent_path()].size() > 1));
   CineExamination exam = arrange_examination(std::move(slices), folder.string());
   spdlog::info("read {} files under {}: {} short-axis and {} long-axis slices, {} phases",
                files.size(), folder.string(), exam.short_axis.size(), exam.long_axis.size(),

@@ -12,7 +12,7 @@ namespace heart
 {
 struct CineSlice
 {
-  std::string source;      ///< the folder (or file) it was read from, for messages
+  std::string source;      ///< the folder (or first file) it was read from, for messages
   std::string description; ///< DICOM SeriesDescription
   SliceGeometry geometry;
   std::vector<double> trigger_ms;         ///< per phase, increasing

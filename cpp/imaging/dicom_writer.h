@@ -9,8 +9,9 @@
 namespace heart
 {
 /// Writes `exam` under `folder` (created): `<label>_sax_NN/phase_PPP.dcm`
-/// and `<label>_lax_NN/phase_PPP.dcm`. Intensities are rounded and clamped
-/// to [0, 65535]; an image above 65535 is an error rather than clipped.
+/// and `<label>_lax_NN/phase_PPP.dcm`. Intensities are rounded, negative ones
+/// set to 0; one above 65535 (or not a number) is a ComputationError rather
+/// than clipped.
 void write_dicom(const CineExamination& exam, const std::filesystem::path& folder,
                  const std::string& label);
 } // namespace heart

@@ -68,17 +68,8 @@ CineExamination render_phantom(const GenericAnatomy& anatomy, const PhantomOptio
   std::mt19937 random(o.seed);
   const Vec3 ex = normalised(o.map.linear({1, 0, 0})), ez = normalised(o.map.linear({0, 0, 1}));
   const Vec3 ey = cross(ez, ex);
-  const double half = 0.5 * (o.pixels - 1) * o.pixel_mm;
   const auto plane = [&](const Vec3& centre, const Vec3& row, const Vec3& column)
-  {
-    SliceGeometry g;
-    g.row = row, g.column = column, g.normal = cross(row, column);
-    g.spacing = {o.pixel_mm, o.pixel_mm};
-    g.size = {o.pixels, o.pixels};
-    g.thickness = o.pixel_mm;
-    g.origin = centre - half * row - half * column;
-    return g;
-  };
+  { return SliceGeometry::square(centre, row, column, o.pixels, o.pixel_mm, o.pixel_mm); };
   CineExamination exam;
   exam.short_axis_normal = ez;
   // Short axis: from 10 % above the LV apex to 5 mm below the base.

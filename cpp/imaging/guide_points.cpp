@@ -9,9 +9,14 @@
 
 namespace heart
 {
+std::filesystem::path guide_point_file(const std::filesystem::path& folder, int frame)
+{
+  return folder / fmt::format("GPFile_{:03d}.txt", frame);
+}
+
 GuidePoints read_guide_points(const std::filesystem::path& folder, int frame)
 {
-  const std::filesystem::path file = folder / fmt::format("GPFile_{:03d}.txt", frame);
+  const std::filesystem::path file = guide_point_file(folder, frame);
   std::ifstream in(file);
   if (!in)
     throw InputError(fmt::format("cannot open the reference contour file '{}'", file.string()));
@@ -74,7 +79,7 @@ std::optional<int> end_systolic_frame(const std::filesystem::path& folder, int f
   double least = 0;
   for (int frame = 1; frame < frames; ++frame)
   {
-    if (!std::filesystem::exists(folder / fmt::format("GPFile_{:03d}.txt", frame)))
+    if (!std::filesystem::exists(guide_point_file(folder, frame)))
       continue;
     const GuidePoints points = read_guide_points(folder, frame);
     const std::vector<Vec3>& lv = points.surface[0];

@@ -21,6 +21,9 @@ struct GuidePoints
   std::array<std::vector<int>, 4> slice;
 };
 
+/// The frame's file in `folder`: GPFile_NNN.txt, NNN = frame, three digits.
+std::filesystem::path guide_point_file(const std::filesystem::path& folder, int frame);
+
 /// Reads the frame's file `GPFile_NNN.txt` (NNN = frame, three digits) in
 /// `folder`. Valve, insertion and apex points are not contours and are left
 /// out. A missing or malformed file is an InputError naming it and the line.

@@ -100,6 +100,14 @@ HeartPlacement place_heart(const CineExamination& exam, const BloodPools& pools,
   const double base_h
       = apex_below ? std::clamp(median(high), highest->height, highest->height + spacing)
                    : std::clamp(median(low), lowest->height - spacing, lowest->height);
+  // The apex beyond every short-axis section of the LV pool (else the
+  // fitted profile would miss them, and the length be the wrong way).
+  const double apical_section = apex_below ? lowest->height : highest->height;
+  if ((apex_below ? apical_section - apex_h : apex_h - apical_section) <= 0)
+    throw InputError(fmt::format(
+        "the long-axis slices put the LV's apex {:.1f} mm short of the most apical short-axis "
+        "slice with an LV pool: the two stacks do not agree on where the apex is",
+        std::abs(apical_section - apex_h)));
   const double length = std::abs(base_h - apex_h);
   const double s_long = length / (generic.base_z + generic.half_length);
   const double centre_h = apex_h + (apex_below ? 1 : -1) * generic.half_length * s_long;

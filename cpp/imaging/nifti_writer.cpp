@@ -17,6 +17,13 @@ void write_nifti_stack(const std::vector<const CineSlice*>& slices, double spaci
   const SliceGeometry& g = first.geometry;
   const int phases = first.phases();
   const double dt_ms = phases > 1 ? (first.trigger_ms.back() - first.trigger_ms.front()) / (phases - 1) : 1;
+  // One time step for all: NIfTI has no time per phase.
+  for (const CineSlice* slice : slices)
+    for (int p = 0; p < phases; ++p)
+      if (std::abs(slice->trigger_ms.at(p) - first.trigger_ms.front() - p * dt_ms) > 1e-3 * dt_ms)
+        throw InputError(fmt::format("the phases of the slice '{}' are not {:.4g} ms apart: no "
+                                     "NIfTI image of it",
+                                     slice->description, dt_ms));
   using Image = itk::Image<float, 4>;
   auto image = Image::New();
   Image::RegionType region;

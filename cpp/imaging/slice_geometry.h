@@ -31,5 +31,15 @@ struct SliceGeometry
   /// Whether x lies in the slab the slice images: within half its
   /// thickness of its plane.
   bool holds(const Vec3& x) const { return std::abs(pixel(x)[2]) < 0.5 * thickness; }
+
+  /// A square slice of `pixels` x `pixels` square pixels of `pixel_mm`,
+  /// centred on `centre`, along the unit vectors `row` and `column`.
+  static SliceGeometry square(const Vec3& centre, const Vec3& row, const Vec3& column, int pixels,
+                              double pixel_mm, double thickness_mm)
+  {
+    const double half = 0.5 * (pixels - 1) * pixel_mm;
+    return {centre - half * row - half * column, row, column, cross(row, column),
+            {pixel_mm, pixel_mm}, {pixels, pixels}, thickness_mm};
+  }
 };
 } // namespace heart

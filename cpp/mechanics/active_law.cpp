@@ -87,8 +87,7 @@ ActiveLaw::evaluate(int which, std::shared_ptr<const fem::Function<double>> u) c
       = {{"u", u},           {"f0", _fibres.f0},       {"activation", activation},
          {"sigma0", sigma0}, {"k0", k0},               {"kc_prev", kc},
          {"tauc_prev", tauc}, {"ec_prev", ec},         {"ec_rate_prev", ec_rate}};
-  const std::map<std::string, std::shared_ptr<const fem::Constant<double>>> c(_constants.begin(),
-                                                                               _constants.end());
+  const auto c = constants();
   const int n = components[which];
   const std::vector<double> values = _points->evaluate(
       fem::create_expression<double>(generated(_points->degree(), which), w, c, _model.mesh));

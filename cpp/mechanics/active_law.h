@@ -95,10 +95,10 @@ public:
                                                            const std::string& name) const;
 
   /// The law's constants (alpha, mu_active, series_compliance, xi0, dt) by name,
-  /// shared with the forms that use sigma_1D (read-only: set_time_step sets dt).
-  const std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>>& constants() const
+  /// shared with the forms that use sigma_1D, read-only (set_time_step sets dt).
+  std::map<std::string, std::shared_ptr<const dolfinx::fem::Constant<double>>> constants() const
   {
-    return _constants;
+    return {_constants.begin(), _constants.end()};
   }
 
 private:

@@ -67,13 +67,6 @@ std::vector<TimeSeries> read_prescribed_pressures(const Config& c, bool has_rv)
   return p;
 }
 
-double global_count(const HeartModel& m, int tag)
-{
-  double n = m.boundary->find(tag).size();
-  MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_DOUBLE, MPI_SUM, m.mesh->comm());
-  return n;
-}
-
 /// The phase after a step whose outflow has this sign (valves open), or
 /// none (both closed).
 Phase next_phase(Phase before, int outflow_sign)
@@ -118,8 +111,7 @@ HeartBeat::HeartBeat(const HeartModel& model, const Config& config)
   _problem->set_bcs(base_condition(*_problem, config.string("boundary.base")));
   _problem->set("viscous_weight", _scheme.viscous_weight());
 
-  _cavities = {global_count(model, tags::lv_endocardium) > 0,
-               global_count(model, tags::rv_endocardium) > 0};
+  _cavities = {has_facets(model, tags::lv_endocardium), has_facets(model, tags::rv_endocardium)};
   // Backward Euler keeps the exact decay of the Windkessel over a step of
   // constant flow; a second-order rule needs its own step.
   const bool exact_decay = !_scheme.second_order();
@@ -177,13 +169,7 @@ void HeartBeat::set_contractility(const std::vector<double>& sigma0, const std::
 
 std::vector<int> HeartBeat::segment_of_dofs() const
 {
-  const auto segment = _model.segment->values();
-  const auto& dofmap = *_law->sigma0->function_space()->dofmap();
-  std::vector<int> labels(_law->sigma0->x()->array().size(), 0); // 0: a cell without a tag
-  for (std::size_t c = 0; c < segment.size(); ++c)
-    for (std::int32_t point : dofmap.cell_dofs(c))
-      labels[point] = segment[c];
-  return labels;
+  return cell_label_of_points(*_model.segment, *_law->sigma0);
 }
 
 PreviousStep previous_step(const BeatState& s, double dt)

@@ -13,6 +13,11 @@ struct Loads
   double lv_pressure = 0, rv_pressure = 0, active_tension = 0; ///< Pa
   /// Active tension per segment 1-18 (Pa); replaces active_tension if given.
   std::vector<double> segment_tension = {};
+
+  /// Every load times s.
+  Loads scaled(double s) const;
+  /// The largest active tension of any segment (Pa).
+  double peak_tension() const;
 };
 
 struct ConvergedStep

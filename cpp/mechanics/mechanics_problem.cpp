@@ -153,6 +153,16 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
     throw InputError(fmt::format("mechanics.formulation = \"{}\" needs mechanics.degree = {} "
                                  "(it is {})",
                                  p.formulation, mixed_degree.at(p.formulation), p.degree));
+  // Without shear stiffness at rest the material holds no shape (and the
+  // pressure stabilisation, scaled by its inverse, is infinite).
+  const std::map<std::string, std::string> shear_keys
+      = {{"mooney-rivlin", "material.c1_kpa + material.c2_kpa"},
+         {"guccione", "material.guccione_bt"},
+         {"holzapfel-ogden", "material.ho_a_kpa"}};
+  if (shear_modulus(p.law, p.constants) <= 0)
+    throw InputError(fmt::format("material.law = \"{}\" has no shear stiffness at rest: set "
+                                 "{} > 0",
+                                 p.law, shear_keys.at(p.law)));
   if (p.incompressible and !with_pressure)
     throw InputError("material.incompressible = true needs a pressure unknown: set "
                      "mechanics.formulation = \"taylor-hood\" or \"p1p1-stabilised\" (the "
@@ -224,7 +234,7 @@ MechanicsProblem::MechanicsProblem(const HeartModel& model, const MechanicsParam
                           {"activation", a.activation}, {"sigma0", a.sigma0}, {"k0", a.k0},
                           {"kc_prev", a.kc}, {"tauc_prev", a.tauc}, {"ec_prev", a.ec},
                           {"ec_rate_prev", a.ec_rate}});
-    _constants.insert(a.constants().begin(), a.constants().end());
+    _law_constants = a.constants();
   }
   _R = bind(dynamic ? *g.Rdyn : *g.R, {_W});
   _J = bind(dynamic ? *g.Jdyn : *g.J, {_W, _W});
@@ -295,7 +305,10 @@ MechanicsProblem::bind(const ufcx_form& form,
 std::map<std::string, std::shared_ptr<const fem::Constant<double>>>
 MechanicsProblem::form_constants() const
 {
-  return {_constants.begin(), _constants.end()};
+  std::map<std::string, std::shared_ptr<const fem::Constant<double>>> all(_constants.begin(),
+                                                                          _constants.end());
+  all.insert(_law_constants.begin(), _law_constants.end());
+  return all;
 }
 
 std::map<fem::IntegralType, const mesh::MeshTags<int>*> MechanicsProblem::form_subdomains() const
@@ -307,7 +320,8 @@ void MechanicsProblem::set(const std::string& name, double value)
 {
   auto it = _constants.find(name);
   if (it == _constants.end())
-    throw std::logic_error("no constant " + name + " in the mechanics forms");
+    throw std::logic_error("no constant " + name + " of the mechanics forms to set"
+                           + (_law_constants.count(name) ? " (the active law sets it)" : ""));
   it->second->value = {value};
 }
 

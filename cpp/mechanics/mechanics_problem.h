@@ -133,6 +133,8 @@ private:
   std::shared_ptr<const MaterialPoints> _points;
   PointFibres _fibres;
   std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<double>>> _constants;
+  /// The active law's, which the law sets (none in a quasi-static problem).
+  std::map<std::string, std::shared_ptr<const dolfinx::fem::Constant<double>>> _law_constants;
   std::map<std::string, std::shared_ptr<const dolfinx::fem::Function<double>>> _coefficients;
   std::shared_ptr<dolfinx::fem::Form<double>> _R, _J;
   std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<double>>> _bcs;

@@ -30,17 +30,8 @@ SlicePlan plan_slices(const HeartFrame& frame, const SyntheticMriOptions& o)
   const Vec3 rv = normalised(frame.rv_direction - dot(frame.rv_direction, axis) * axis);
   const Vec3 middle = 0.5 * (frame.lv_rim_centre + frame.apex);
   const int pixels = static_cast<int>(std::lround(o.field_mm / o.pixel_mm));
-  const double half = 0.5 * (pixels - 1) * o.pixel_mm;
   const auto plane = [&](const Vec3& centre, const Vec3& row, const Vec3& column)
-  {
-    SliceGeometry g;
-    g.row = row, g.column = column, g.normal = cross(row, column);
-    g.spacing = {o.pixel_mm, o.pixel_mm};
-    g.size = {pixels, pixels};
-    g.thickness = o.thickness_mm;
-    g.origin = centre - half * row - half * column;
-    return g;
-  };
+  { return SliceGeometry::square(centre, row, column, pixels, o.pixel_mm, o.thickness_mm); };
   std::seed_seq seeds{o.seed, 2u};
   std::mt19937 random(seeds);
   // Spreads times a standard normal: no breath-holds is no distribution of
