@@ -6,18 +6,27 @@
 
 namespace heart
 {
+/// What a voxel holds: fractions of blood and myocardium as rasterised (the
+/// blood no more than the myocardium leaves), the rest background.
+struct VoxelFractions
+{
+  double blood, myocardium, rest;
+
+  static VoxelFractions of(double blood_fraction, double myocardium_fraction)
+  {
+    const double b = std::min(blood_fraction, 1 - myocardium_fraction);
+    return {b, myocardium_fraction, std::max(0.0, 1 - b - myocardium_fraction)};
+  }
+};
+
 struct CineContrast
 {
   static constexpr double blood = 300, myocardium = 80, background = 30;
 
-  /// The noiseless signal of a voxel holding these fractions of blood and
-  /// myocardium (the blood no more than the myocardium leaves), the rest
-  /// background.
-  static double signal(double blood_fraction, double myocardium_fraction)
+  /// The noiseless signal of a voxel.
+  static double signal(const VoxelFractions& v)
   {
-    const double b = std::min(blood_fraction, 1 - myocardium_fraction);
-    const double rest = std::max(0.0, 1 - b - myocardium_fraction);
-    return blood * b + myocardium * myocardium_fraction + background * rest;
+    return blood * v.blood + myocardium * v.myocardium + background * v.rest;
   }
 };
 struct TaggedContrast

@@ -36,7 +36,7 @@ VolumeImage cine_volume(const HeartShape& heart, double voxel_mm, double margin_
     for (std::size_t p = 0; p < plane; ++p)
     {
       image.values[k * plane + p]
-          = static_cast<float>(CineContrast::signal(c.blood[p], c.myocardium[p]));
+          = static_cast<float>(CineContrast::signal(VoxelFractions::of(c.blood[p], c.myocardium[p])));
       image.heart[k * plane + p] = c.blood[p] > 0 || c.myocardium[p] > 0;
     }
   }

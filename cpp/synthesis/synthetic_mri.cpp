@@ -98,13 +98,12 @@ CineSlice image_slice(const std::vector<HeartShape>& frames, const std::vector<d
       for (int i = 0; i < g.size[0]; ++i)
       {
         const std::size_t p = i + static_cast<std::size_t>(j) * g.size[0];
-        const double blood = std::min<double>(c.blood[p], 1 - c.myocardium[p]);
-        const double rest = std::max(0.0, 1 - blood - c.myocardium[p]);
+        const VoxelFractions v = VoxelFractions::of(c.blood[p], c.myocardium[p]);
         const double signal
-            = tagged ? TaggedContrast::blood * blood
+            = tagged ? TaggedContrast::blood * v.blood
                            + TaggedContrast::myocardium * c.myocardium_field[p]
-                           + TaggedContrast::background * rest * modulation(g.point(i, j))
-                     : CineContrast::signal(c.blood[p], c.myocardium[p]);
+                           + TaggedContrast::background * v.rest * modulation(g.point(i, j))
+                     : CineContrast::signal(v);
         // Rician: the magnitude of the signal with noise in both channels,
         // the imaginary one drawn first.
         const double imaginary = o.noise * standard(random);
