@@ -650,8 +650,8 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   {
     std::vector<std::string> missing;
     for (int phase = 1; phase < exam.phases(); ++phase)
-      if (!std::filesystem::exists(guide_point_file(*reference_folder, phase)))
-        missing.push_back(guide_point_file(*reference_folder, phase).filename().string());
+      if (const auto file = guide_point_file(*reference_folder, phase); !std::filesystem::exists(file))
+        missing.push_back(file.filename().string());
     if (!missing.empty())
       throw InputError(fmt::format("fit.forces = \"guide-points\" tracks every phase to its "
                                    "contour points, and '{}' lacks {} (or set "

@@ -41,7 +41,6 @@ struct HeartModel
 
   /// The basal plane (m): cavities are closed there, the base moves in it.
   std::array<double, 3> base_point, base_normal;
-
 };
 
 /// The space of cell-wise constant fields (DG0) with `value_size` components.

@@ -144,6 +144,7 @@ void MaterialPoints::cell_means(std::span<const double> values, fem::Function<do
     }
   }
 }
+
 std::vector<int> cell_label_of_points(const mesh::MeshTags<std::int32_t>& cell_labels,
                                       const fem::Function<double>& f)
 {

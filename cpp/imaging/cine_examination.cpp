@@ -2,7 +2,6 @@
 #include "imaging/itk_images.h"
 #include "io/errors.h"
 
-#include <gdcmReader.h>
 #include <gdcmTrace.h>
 #include <itkGDCMImageIO.h>
 #include <itkImage.h>
@@ -64,20 +63,16 @@ std::vector<double> numbers(const itk::MetaDataDictionary& dictionary, const std
   return values;
 }
 
-/// InputError unless the file holds the whole of its Pixel Data: GDCM reads
-/// a truncated file without an error and fills in what is missing.
-void check_pixel_data_complete(const std::filesystem::path& file)
+/// InputError unless the file holds the whole of its Pixel Data, of
+/// `pixel_bytes` as its header gives them: GDCM reads a truncated file
+/// without an error and fills in what is missing.
+void check_pixel_data_complete(const std::filesystem::path& file, std::uint64_t pixel_bytes)
 {
-  const gdcm::Tag pixel_data(0x7fe0, 0x0010);
-  gdcm::Reader reader;
-  reader.SetFileName(file.c_str());
-  if (!reader.Read() || !reader.GetFile().GetDataSet().FindDataElement(pixel_data))
-    throw InputError(fmt::format("DICOM file '{}' has no Pixel Data (7FE0,0010)", file.string()));
-  const gdcm::VL length = reader.GetFile().GetDataSet().GetDataElement(pixel_data).GetVL();
-  if (length.IsUndefined())
-    return; // encapsulated (compressed): its decoder sees a cut stream
   // The element's header in the file: its tag, then the length (implicit VR)
-  // or OB/OW, two reserved bytes and the length (explicit VR), little-endian.
+  // or OB/OW, two reserved bytes and the length (explicit VR), little-endian;
+  // the length even (an odd one padded). A compressed image's length is
+  // undefined, matches none, and its decoder sees a cut stream.
+  const std::uint64_t length = pixel_bytes + pixel_bytes % 2;
   std::ifstream in(file, std::ios::binary);
   const std::string bytes{std::istreambuf_iterator<char>(in), {}};
   const std::string tag_bytes("\xe0\x7f\x10\x00", 4);
@@ -91,13 +86,12 @@ void check_pixel_data_complete(const std::filesystem::path& file)
   for (std::size_t k = bytes.find(tag_bytes); k != std::string::npos;
        k = bytes.find(tag_bytes, k + 1))
     for (std::size_t header : {8, 12})
-      if (k + header <= bytes.size() and length_at(k + header - 4) == std::uint32_t(length))
+      if (k + header <= bytes.size() and length_at(k + header - 4) == length)
       {
         if (k + header + length > bytes.size())
           throw InputError(fmt::format("DICOM file '{}' is truncated: its Pixel Data has {} of "
                                        "its {} bytes",
-                                       file.string(), bytes.size() - k - header,
-                                       std::uint32_t(length)));
+                                       file.string(), bytes.size() - k - header, length));
         return;
       }
 }
@@ -125,11 +119,15 @@ void check_geometry(const std::vector<double>& orientation, const std::vector<do
 
 DicomImage read_image(const std::filesystem::path& file)
 {
-  check_pixel_data_complete(file);
   using Image = itk::Image<float, 2>;
   auto io = itk::GDCMImageIO::New();
   const Image::Pointer loaded = itk_images::read<Image>(io, file, "DICOM file");
   const itk::MetaDataDictionary& d = io->GetMetaDataDictionary();
+  std::uint64_t pixel_bits = 1;
+  for (const auto [key, name] : {std::pair{"0028|0010", "Rows"}, {"0028|0011", "Columns"},
+                                 {"0028|0100", "BitsAllocated"}, {"0028|0002", "SamplesPerPixel"}})
+    pixel_bits *= static_cast<std::uint64_t>(numbers(d, key, name, 1, file)[0]);
+  check_pixel_data_complete(file, pixel_bits / 8);
   DicomImage image;
   image.file = file;
   image.description = tag(d, "0008|103e");
