@@ -21,13 +21,13 @@ add_test_program(heart_model_tests test_heart_model.cpp)
 add_test(NAME heart_model COMMAND heart_model_tests)
 add_test(NAME heart_model_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_model_tests>)
 
-# The mechanics core, serial and on two ranks (the studies of the mesh, the
-# degree and the formulation serially: their figures, not their parallel
-# code, are what they add).
+# The mechanics core, serial and on two ranks (the LV studies of the mesh and
+# the formulation serially: their figures, not their parallel code, are what
+# they add; the sphere's closed form on two ranks too).
 add_test_program(mechanics_tests test_mechanics.cpp)
 add_test(NAME mechanics COMMAND mechanics_tests)
 add_test(NAME mechanics_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:mechanics_tests>
-         --gtest_filter=-*ConvergesUnderRefinement*:*AsTheRefinedMesh:*InflateANearlyIncompressible*)
+         --gtest_filter=-*AsTheRefinedMesh:*InflateANearlyIncompressible*)
 
 # Heart beats, serial and on two ranks (the time convergence study and the
 # finer healthy beat serially).

@@ -500,24 +500,97 @@ TEST(LvContraction, ThinWallWithFibresAtTheMaterialPointsMovesTheApexAsTheRefine
   EXPECT_LT(coarse_p1, 0.3 * refined);
 }
 
-TEST(LvInflation, ApexDisplacementConvergesUnderRefinementAndFromP1ToP2)
+namespace
 {
-  const double h1 = apex_displacement(9, 1), h2 = apex_displacement(6, 1),
-               h3 = apex_displacement(4, 1), q1 = apex_displacement(9, 2),
-               q2 = apex_displacement(6, 2);
+/// The pressure (Pa) inside an incompressible Mooney-Rivlin sphere of radii
+/// R_i < R_o whose cavity's radius is stretched by lambda_i. The radial
+/// equilibrium gives P = int 2 (s_tt - s_rr) / r dr over the deformed wall,
+/// with s_tt - s_rr = 2 (l^2 - l^-4) (c1 + c2 l^2), l = r / R and
+/// R^3 = r^3 - r_i^3 + R_i^3 (Ogden, Non-linear elastic deformations, 5.3);
+/// Simpson's rule.
+double sphere_pressure(double lambda_i, double R_i, double R_o, double c1, double c2)
+{
+  const double r_i = lambda_i * R_i, shift = std::pow(r_i, 3) - std::pow(R_i, 3);
+  const double r_o = std::cbrt(std::pow(R_o, 3) + shift);
+  const auto integrand = [&](double r)
+  {
+    const double l = r / std::cbrt(r * r * r - shift), l2 = l * l;
+    return 4 * (l2 - 1 / (l2 * l2)) * (c1 + c2 * l2) / r;
+  };
+  const int n = 2000;
+  const double h = (r_o - r_i) / n;
+  double sum = integrand(r_i) + integrand(r_o);
+  for (int k = 1; k < n; ++k)
+    sum += (k % 2 ? 4 : 2) * integrand(r_i + k * h);
+  return sum * h / 3;
+}
+
+/// A hemispherical LV wall of radii 30 and 40 mm cut at its equator.
+HeartModel hemispherical_shell(double size_mm)
+{
+  const Config c = Config::load(std::nullopt, {"geometry.kind=lv", "geometry.endo_short_mm=30",
+                                               "geometry.endo_long_mm=30", "geometry.epi_short_mm=40",
+                                               "geometry.epi_long_mm=40", "geometry.base_z_mm=0"});
+  return build_heart_model(MPI_COMM_WORLD, GenericAnatomy::from_config(c), size_mm, 70, -70);
+}
+
+/// |P(lambda_i) / P - 1| for the shell of `size_mm` inflated to P, its
+/// cavity's stretch taken from its volume: (V / V_0)^(1/3).
+double sphere_pressure_error(const std::string& formulation, double size_mm)
+{
+  const double R_i = 30e-3, R_o = 40e-3, P = 3 * kpa;
+  const HeartModel m = hemispherical_shell(size_mm);
+  MechanicsParameters parameters = parameters_of("mooney-rivlin", formulation, degree_of(formulation));
+  parameters.incompressible = true;
+  // The base's in-plane springs only remove the rigid motions: at their
+  // default they hold its rim back by 0.3 % of the pressure.
+  parameters.constants["base_spring"] *= 1e-4;
+  MechanicsProblem problem(m, parameters);
+  problem.set_bcs(base_condition(problem, "sliding"));
+  NewtonSolver newton(problem, NewtonSettings::from_config(Config()));
+  const double v0 = measure_volumes(m, problem.u).lv_cavity;
+  ramp_loads(problem, newton, {P, 0, 0}, 6, 1.0 / 64, [](const ConvergedStep&) {});
+  const double lambda_i = std::cbrt(measure_volumes(m, problem.u).lv_cavity / v0);
+  const auto& k = parameters.constants;
+  return std::abs(sphere_pressure(lambda_i, R_i, R_o, k.at("c1"), k.at("c2")) / P - 1);
+}
+} // namespace
+
+// A hemispherical shell sliding on its equatorial plane is half of a
+// sphere: inflated to 3 kPa (below the closed form's limit pressure of 5.1
+// kPa), its cavity's stretch has the closed form's pressure, to an error that
+// falls at second order in the cell size (P1/P1's displacement, and both
+// formulations' polyhedral surfaces). Measured: P1/P1
+// 4.4e-2, 1.7e-2, 8.4e-3 at 6, 4 and 3 mm; Taylor-Hood 5.4e-3 and 2.3e-3 at 6
+// and 4 mm. The displacement formulation is left out: its P1 locks (10 % at
+// 3 mm) and its penalty is not the closed form's incompressibility.
+class ThickSphere : public ::testing::TestWithParam<std::tuple<std::string, std::vector<double>>>
+{
+};
+
+TEST_P(ThickSphere, InflationConvergesToTheClosedFormsPressureAtSecondOrder)
+{
+  const auto& [formulation, sizes] = GetParam();
+  std::vector<double> errors;
+  for (const double h : sizes)
+    errors.push_back(sphere_pressure_error(formulation, h));
   int rank;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  if (rank == 0)
-    std::printf("apex displacement (mm): P1 h=9,6,4: %.4f %.4f %.4f; P2 h=9,6: %.4f %.4f\n", h1, h2,
-                h3, q1, q2);
-  // Successive differences shrink (a Cauchy sequence); P2 changes less
-  // between the two coarse meshes than P1 does, and the P1 results approach
-  // the finer P2 one (P1 tetrahedra lock under near-incompressibility).
-  EXPECT_LT(std::abs(h3 - h2), std::abs(h2 - h1));
-  EXPECT_LT(std::abs(q2 - q1), std::abs(h2 - h1));
-  EXPECT_LT(std::abs(h3 - q2), std::abs(h2 - q2));
-  EXPECT_LT(std::abs(h2 - q2), std::abs(h1 - q2));
+  for (std::size_t k = 1; k < sizes.size(); ++k)
+  {
+    const double order = std::log(errors[k - 1] / errors[k]) / std::log(sizes[k - 1] / sizes[k]);
+    if (rank == 0)
+      std::printf("%s: error %.3e at %.1f mm, %.3e at %.1f mm: order %.2f\n", formulation.c_str(),
+                  errors[k - 1], sizes[k - 1], errors[k], sizes[k], order);
+    EXPECT_GT(order, 1.8);
+  }
+  EXPECT_LT(errors.back(), 0.01);
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    MixedFormulations, ThickSphere,
+    ::testing::Values(std::tuple{std::string("p1p1-stabilised"), std::vector<double>{6, 4, 3}},
+                      std::tuple{std::string("taylor-hood"), std::vector<double>{6, 4}}));
 
 namespace
 {
