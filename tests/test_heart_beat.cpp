@@ -1,5 +1,5 @@
-// Heart beats of a coarse LV: the phases agree with the pressures and the
-// volume, the cavity volume balances the outflow, a healthy beat is within
+// Heart beats of a coarse LV: the phases, the valve flows and the mesh
+// volume agree with the pressures, a healthy beat is within
 // physiological ranges, prescribed pressures reproduce a coupled beat, a
 // released heart follows the discrete energy balance (backward Euler) and
 // keeps its energy to second order (the trapezoidal rule), backward Euler
@@ -142,9 +142,9 @@ double peak_pressure(const Beat& beat)
 // The phases against what the code does not derive them from. The valves
 // against the pressures: the aortic valve open exactly when P_v > P_ar, the
 // mitral exactly when P_v < P_at, the flow through an open valve K times the
-// pressure difference across it. The mesh volume falls in ejection, rises in
-// filling and is held while both valves are closed (to the balance's Newton
-// tolerance, 1e-10 of the volume); the pressure rises in isovolumetric
+// pressure difference across it. The mesh volume falls in ejection and
+// rises in filling by dt times that flow, and is held while both valves are
+// closed (to the balance's Newton tolerance, 1e-10 of the volume); the pressure rises in isovolumetric
 // contraction and falls in isovolumetric relaxation; with the aortic valve
 // closed the artery decays as exp(-t / (R_p C)) towards P_sv (eq. 5). The
 // beat, from the end of filling, passes the four phases once, in order.
@@ -169,14 +169,19 @@ TEST(HeartBeat, PhasesAgreeWithThePressuresAndTheVolume)
     // Round-off: the pressure difference across an open valve is a
     // fraction of a pascal, the pressures' rounding 1e-16 of them.
     const double rounding = 1e-14 * K * lv.pressure;
+    // Backward Euler: the mesh volume changes by dt times the flow that the
+    // step's pressures drive through the open valve, to the balance's tolerance.
+    const double balance = 1e-10 * before.volume;
     if (lv.phase == Phase::ejection)
     {
       EXPECT_NEAR(lv.outflow, K * (lv.pressure - lv.arterial_pressure), rounding) << n;
+      EXPECT_NEAR(dV, -beat.dt * K * (lv.pressure - lv.arterial_pressure), balance) << n;
       EXPECT_LT(dV, 0) << n;
     }
     else if (lv.phase == Phase::filling)
     {
       EXPECT_NEAR(lv.outflow, K * (lv.pressure - P_at), rounding) << n;
+      EXPECT_NEAR(dV, -beat.dt * K * (lv.pressure - P_at), balance) << n;
       EXPECT_GT(dV, 0) << n;
     }
     else
@@ -201,18 +206,6 @@ TEST(HeartBeat, PhasesAgreeWithThePressuresAndTheVolume)
   const std::vector<Phase> expected = {Phase::isovolumetric_contraction, Phase::ejection,
                                        Phase::isovolumetric_relaxation, Phase::filling};
   EXPECT_EQ(sequence, expected);
-}
-
-TEST(HeartBeat, VolumeBalancesTheOutflow)
-{
-  const Beat& beat = coarse_lv_beat();
-  double volume = beat.start.cavity[0].volume;
-  for (const auto& s : beat.steps)
-  {
-    // V_(n+1) = V_n - dt Q: the balance Newton solves, to its tolerance.
-    EXPECT_NEAR(s[0].volume, volume - beat.dt * s[0].outflow, 1e-10 * volume);
-    volume = s[0].volume;
-  }
 }
 
 // A healthy beat of the default LV against published adult ranges: ejection

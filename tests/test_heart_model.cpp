@@ -10,6 +10,7 @@
 #include "geometry/mesh_quality.h"
 #include "geometry/surface_normals.h"
 #include "geometry/surface_triangles.h"
+#include "mechanics/mechanics_problem.h"
 
 #include <basix/quadrature.h>
 #include <cmath>
@@ -184,6 +185,35 @@ TEST_F(SphericalShell, VolumesMatchTheHemispheres)
   EXPECT_NEAR(v.lv_cavity / (2.0 / 3 * M_PI * a * a * a * mm3), 1, 0.01);
   EXPECT_NEAR(v.myocardium / (2.0 / 3 * M_PI * (b * b * b - a * a * a) * mm3), 1, 0.01);
   EXPECT_EQ(v.rv_cavity, 0);
+}
+
+// Deformed by u = (F - I) X with F's last row (0, 0, F_zz), the base stays
+// in its plane z = 0 and the polyhedral cavity and wall, mapped affinely,
+// scale by det F exactly: the cap-free flux of the cavity's volume and the
+// wall's int J, through Nanson's J F^-T N, for a P1 and a P2 displacement
+// (the affine field is in both).
+TEST_F(SphericalShell, AffinelyDeformedVolumesScaleByTheDeterminant)
+{
+  const double F[3][3] = {{1.2, 0.1, 0.3}, {0.05, 0.9, -0.2}, {0, 0, 1.1}};
+  const double det = F[2][2] * (F[0][0] * F[1][1] - F[0][1] * F[1][0]);
+  const Volumes before = measure_volumes(*shell);
+  for (const int degree : {1, 2})
+  {
+    auto u = std::make_shared<dolfinx::fem::Function<double>>(displacement_space(*shell, degree));
+    u->interpolate(
+        [&](auto&& x) -> xt::xarray<double>
+        {
+          xt::xarray<double> v = xt::zeros<double>({std::size_t(3), x.shape(1)});
+          for (std::size_t p = 0; p < x.shape(1); ++p)
+            for (int i = 0; i < 3; ++i)
+              for (int j = 0; j < 3; ++j)
+                v(i, p) += (F[i][j] - (i == j)) * x(j, p);
+          return v;
+        });
+    const Volumes after = measure_volumes(*shell, u);
+    EXPECT_NEAR(after.lv_cavity / before.lv_cavity, det, 1e-12) << "P" << degree;
+    EXPECT_NEAR(after.myocardium / before.myocardium, det, 1e-12) << "P" << degree;
+  }
 }
 
 TEST(DefaultLv, VolumesWithinTwoPercentOfTheTruncatedEllipsoids)
