@@ -29,12 +29,11 @@ add_test(NAME mechanics COMMAND mechanics_tests)
 add_test(NAME mechanics_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:mechanics_tests>
          --gtest_filter=-*AsTheRefinedMesh:*InflateANearlyIncompressible*)
 
-# Heart beats, serial and on two ranks (the time convergence study and the
-# finer healthy beat serially).
+# Heart beats, serial and on two ranks (the time convergence study serially).
 add_test_program(heart_beat_tests test_heart_beat.cpp)
 add_test(NAME heart_beat COMMAND heart_beat_tests)
 add_test(NAME heart_beat_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:heart_beat_tests>
-                                      --gtest_filter=-TimeConvergence.*:HealthyBeat.*)
+                                      --gtest_filter=-TimeConvergence.*)
 
 # The tangent of a beat against finite differences, serial and on two
 # ranks. Serially only: Taylor-Hood, the longest (its two parts, P2 and a
@@ -94,6 +93,10 @@ add_test(NAME simulate_serial_vs_mpi2
 # same with the Robin base; the sliding base is refused there.
 add_test(NAME rotated_mesh
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/rotated_mesh.py $<TARGET_FILE:heart>)
+# The shipped healthy beat of the default heart against adult ranges.
+add_test(NAME healthy_heart
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/healthy_heart.py $<TARGET_FILE:heart>
+                 ${CMAKE_SOURCE_DIR}/meshes/healthy.toml)
 add_test(NAME estimation_cli
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/estimation_cli.py $<TARGET_FILE:heart>)
 # Every field file opened with ParaView (pvbatch), serially and on two ranks;
@@ -101,7 +104,7 @@ add_test(NAME estimation_cli
 add_test(NAME paraview_views
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paraview_views.py $<TARGET_FILE:heart>)
 set_tests_properties(paraview_views PROPERTIES SKIP_RETURN_CODE 77)
-set_tests_properties(rotated_mesh PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+set_tests_properties(rotated_mesh healthy_heart PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 set_tests_properties(heart_model_mpi2 mechanics_mpi2 heart_beat_mpi2 beat_tangent_mpi2
                      estimation_cli paraview_views fit_cli fit_cli_examination image_cli
                      mesh_serial_vs_mpi2
@@ -113,6 +116,7 @@ set_tests_properties(heart_model_mpi2 mechanics_mpi2 heart_beat_mpi2 beat_tangen
 set_tests_properties(beat_tangent_mpi2 PROPERTIES COST 125)
 set_tests_properties(heart_beat mechanics image_cli PROPERTIES COST 120)
 set_tests_properties(estimation_cli PROPERTIES COST 90)
+set_tests_properties(healthy_heart PROPERTIES COST 45)
 
 # The checked-in reference of the configuration is the program's own.
 add_test(NAME config_reference_is_current

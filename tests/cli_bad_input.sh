@@ -106,6 +106,8 @@ expect_error missing_pressure_file 2 "circulation.pressure_file" simulate "${coa
   --set circulation.mode=prescribed --set circulation.pressure_file="$work/absent.csv"
 expect_error pressures_short_of_the_beat 2 "cover the beat" simulate "${coarse[@]}" \
   --set circulation.mode=prescribed --set circulation.pressure_file="$work/short.csv"
+expect_error missing_activation_file 2 "activation.times_file: cannot read the CSV file" simulate \
+  "${coarse[@]}" --set activation.kind=times_file --set activation.times_file="$work/absent.csv"
 expect_error activation_time_not_a_number 2 "'abc' in column 'z_mm' is not a number" simulate \
   "${coarse[@]}" --set activation.kind=times_file --set activation.times_file="$work/times.csv"
 expect_error input_without_its_columns 2 "no column 't_s'" simulate "${coarse[@]}" \
@@ -118,6 +120,10 @@ expect_error period_not_whole_steps 2 "time.period_ms = 800 ms is not a whole nu
 with h5py.File(sys.argv[1], 'r+') as f: f['MeshTags/segment/Values'][0] = 19" "$work/labels/mesh.h5"
 expect_error segment_label_19 2 "a cell's 'segment' is 19, not one of 1 to 18" inflate \
   --mesh "$work/labels/mesh.xdmf"
+# Far past what this LV's wall holds (its load steps stop near 4.2 kPa): no
+# load step converges.
+expect_error unreachable_pressure 1 "did not converge at load factor" inflate "${coarse[@]}" \
+  --set load.lv_pressure_kpa=50
 expect_error beat_newton_fails 1 "did not converge" simulate "${coarse[@]}" \
   --set solver.max_iterations=1 --set time.max_halvings=0
 # The estimation: observations and groups.

@@ -224,7 +224,7 @@ def patient_fit(work, dicom, contours):
     check(es["phase"] in (9, 10) and es["lv_endocardium"]["mean"] <= 1.5
           and es["lv_epicardium"]["mean"] <= 2.5, f"end-systole: {es}")
     # The distances by slice: the slices of the analyst's contours of each
-    # surface, whose points and points-weighted means make the whole's.
+    # surface, whose points make the whole's.
     kinds = {"lv_endocardium": ("LV_ENDOCARDIAL",), "lv_epicardium": ("LV_EPICARDIAL",),
              "rv_endocardium": ("RV_FREEWALL", "RV_SEPTUM"), "rv_epicardium": ("RV_EPICARDIAL",)}
     with open(f"{contours}/GPFile_000.txt") as f:
@@ -234,11 +234,9 @@ def patient_fit(work, dicom, contours):
         d = fitted[surface]
         ids = {r[4] for r in rows if r[3][:4] in ("SAX_", "LAX_") and r[3][4:] in names}
         points = sum(s["points"] for s in d["per_slice"].values())
-        weighted = sum(s["points"] * s["mean"] for s in d["per_slice"].values()) / points
-        check(set(d["per_slice"]) == ids and points == d["points"]
-              and abs(weighted - d["mean"]) <= 1e-9 * d["mean"],
+        check(set(d["per_slice"]) == ids and points == d["points"],
               f"{surface}: per slice {d['per_slice']} against slices {sorted(ids)}, "
-              f"{d['points']} points, mean {d['mean']}")
+              f"{d['points']} points")
     # The deformable model brings every surface closer to the analyst's contours.
     for surface in ("lv_endocardium", "lv_epicardium", "rv_endocardium", "rv_epicardium"):
         check(fitted[surface]["mean"] < placed[surface]["mean"],

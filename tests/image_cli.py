@@ -187,7 +187,7 @@ def round_trip(work, img, truth):
     unloading(work, out, fit)
     edv = fit["volumes_ml"]["lv_cavity"][0]
     # The 3 % and 3 points are for the default heart (-1.4 %, -0.4
-    # point); this 6 mm heart's coarser mesh gives -1.9 % and -1.1 points.
+    # point); this 6 mm heart's coarser mesh gives -2.5 % and -0.5 points.
     check(abs(edv / truth["lv"]["edv_ml"] - 1) < 0.04, f"EDV {edv:.1f} ml, truth {truth['lv']['edv_ml']:.1f}")
     ef = fit["ef_percent"]["lv"]
     check(abs(ef - truth["lv"]["ef_percent"]) < 2, f"LV EF {ef:.1f} %, truth {truth['lv']['ef_percent']:.1f}")
@@ -438,7 +438,6 @@ def main(work):
     if result.returncode == 0:
         truth = read_json(f"{img}/truth.json")
         truth_checks(sim, img, truth)
-
 
         def tags_breath_holds_tracking_and_nifti():
             tag_fading(work, sim)

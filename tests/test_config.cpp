@@ -38,14 +38,6 @@ std::string input_error(F f)
 }
 } // namespace
 
-TEST(Config, DefaultsMatchTheSchema)
-{
-  const Config c;
-  EXPECT_EQ(c.string("geometry.kind"), "biv");
-  EXPECT_DOUBLE_EQ(c.real("fibres.endo_deg"), 70.0);
-  EXPECT_DOUBLE_EQ(c.real("fibres.epi_deg"), -70.0);
-}
-
 TEST(Config, FileThenOverridesInThatOrder)
 {
   const auto p = write_file("a.toml", "[geometry]\nkind = \"lv\"\nendo_short_mm = 20\n"

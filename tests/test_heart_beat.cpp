@@ -1,6 +1,5 @@
-// Heart beats of a coarse LV: the phases, the valve flows and the mesh
-// volume agree with the pressures, a healthy beat is within
-// physiological ranges, prescribed pressures reproduce a coupled beat, a
+// Heart beats of a coarse LV: the mesh volume follows the valve flows of
+// the pressures and the phases come in order, prescribed pressures reproduce a coupled beat, a
 // released heart follows the discrete energy balance (backward Euler) and
 // keeps its energy to second order (the trapezoidal rule), backward Euler
 // converges at first order in time and the two-step rule at second, and the
@@ -25,7 +24,7 @@ using namespace heart;
 
 namespace
 {
-using units::kpa, units::mmhg;
+using units::kpa;
 
 int rank()
 {
@@ -93,21 +92,13 @@ Beat run(const Config& config, int steps, double dt, double size_mm = 9)
   return b;
 }
 
-/// The coarse LV by backward Euler, whose volume balance and Windkessel
-/// decay over a step have the closed forms the phase tests check.
+/// The coarse LV by backward Euler, whose volume balance over a step is the
+/// plain dV = -dt Q that the volume test checks.
 const Beat& coarse_lv_beat()
 {
   static const Beat beat
       = run(Config::load(std::nullopt, {"geometry.kind=lv", "time.scheme=backward-euler"}), 160,
             0.005);
-  return beat;
-}
-
-/// The default LV at 5 mm: the coarsest mesh with two cells through the wall
-/// (EF 48.8 % at 6 and 9 mm, 56.9 % at 5 mm, 58.6 % at 3.7 mm).
-const Beat& healthy_lv_beat()
-{
-  static const Beat beat = run(Config::load(std::nullopt, {"geometry.kind=lv"}), 160, 0.005, 5);
   return beat;
 }
 
@@ -139,63 +130,44 @@ double peak_pressure(const Beat& beat)
 }
 } // namespace
 
-// The phases against what the code does not derive them from. The valves
-// against the pressures: the aortic valve open exactly when P_v > P_ar, the
-// mitral exactly when P_v < P_at, the flow through an open valve K times the
-// pressure difference across it. The mesh volume falls in ejection and
-// rises in filling by dt times that flow, and is held while both valves are
-// closed (to the balance's Newton tolerance, 1e-10 of the volume); the pressure rises in isovolumetric
-// contraction and falls in isovolumetric relaxation; with the aortic valve
-// closed the artery decays as exp(-t / (R_p C)) towards P_sv (eq. 5). The
-// beat, from the end of filling, passes the four phases once, in order.
-TEST(HeartBeat, PhasesAgreeWithThePressuresAndTheVolume)
+// The mechanics against the circulation: with a valve open, the mesh volume
+// changes by dt times the flow that the step's pressures drive through it,
+// K (P_v - P_ar) or K (P_v - P_at) (backward Euler), and it is held while
+// both valves are closed, to the balance's Newton tolerance (1e-10 of the
+// volume); the pressure rises in isovolumetric contraction and falls in
+// isovolumetric relaxation. The beat, from the end of filling, passes the
+// four phases once, in order. (The valves' law and the Windkessel alone are
+// the circulation's tests: the beat records their values.)
+TEST(HeartBeat, MeshVolumeFollowsTheValveFlowsOfThePressuresAndThePhasesComeInOrder)
 {
   const Beat& beat = coarse_lv_beat();
   const Config config;
-  const double P_at = config.real("circulation.lv_pat_kpa") * kpa,
-               P_sv = config.real("circulation.lv_psv_kpa") * kpa;
-  // mmHg s/ml times ml/mmHg: seconds.
-  const double RpC = config.real("circulation.lv_rp_mmhg_s_per_ml")
-                     * config.real("circulation.lv_c_ml_per_mmhg");
+  const double P_at = config.real("circulation.lv_pat_kpa") * kpa;
   const double K = config.real("circulation.valve_conductance_ml_per_s_per_kpa") * 1e-6 / kpa;
   std::vector<Phase> sequence;
   CavityState before = beat.start.cavity[0];
   for (std::size_t n = 0; n < beat.steps.size(); ++n)
   {
     const CavityState& lv = beat.steps[n][0];
-    EXPECT_EQ(lv.phase == Phase::ejection, lv.pressure > lv.arterial_pressure) << n;
-    EXPECT_EQ(lv.phase == Phase::filling, lv.pressure < P_at) << n;
-    const double dV = lv.volume - before.volume;
-    // Round-off: the pressure difference across an open valve is a
-    // fraction of a pascal, the pressures' rounding 1e-16 of them.
-    const double rounding = 1e-14 * K * lv.pressure;
-    // Backward Euler: the mesh volume changes by dt times the flow that the
-    // step's pressures drive through the open valve, to the balance's tolerance.
-    const double balance = 1e-10 * before.volume;
+    const double dV = lv.volume - before.volume, balance = 1e-10 * before.volume;
     if (lv.phase == Phase::ejection)
     {
-      EXPECT_NEAR(lv.outflow, K * (lv.pressure - lv.arterial_pressure), rounding) << n;
       EXPECT_NEAR(dV, -beat.dt * K * (lv.pressure - lv.arterial_pressure), balance) << n;
       EXPECT_LT(dV, 0) << n;
     }
     else if (lv.phase == Phase::filling)
     {
-      EXPECT_NEAR(lv.outflow, K * (lv.pressure - P_at), rounding) << n;
       EXPECT_NEAR(dV, -beat.dt * K * (lv.pressure - P_at), balance) << n;
       EXPECT_GT(dV, 0) << n;
     }
     else
     {
-      EXPECT_LE(std::abs(dV), 1e-10 * before.volume) << n;
+      EXPECT_LE(std::abs(dV), balance) << n;
       if (lv.phase == Phase::isovolumetric_contraction)
         EXPECT_GT(lv.pressure, before.pressure) << n;
       else
         EXPECT_LT(lv.pressure, before.pressure) << n;
     }
-    if (lv.phase != Phase::ejection and before.phase != Phase::ejection)
-      EXPECT_NEAR((lv.arterial_pressure - P_sv) / (before.arterial_pressure - P_sv),
-                  std::exp(-beat.dt / RpC), 1e-12)
-          << n;
     if (sequence.empty() or sequence.back() != lv.phase)
       sequence.push_back(lv.phase);
     before = lv;
@@ -206,60 +178,6 @@ TEST(HeartBeat, PhasesAgreeWithThePressuresAndTheVolume)
   const std::vector<Phase> expected = {Phase::isovolumetric_contraction, Phase::ejection,
                                        Phase::isovolumetric_relaxation, Phase::filling};
   EXPECT_EQ(sequence, expected);
-}
-
-// A healthy beat of the default LV against published adult ranges: ejection
-// fraction 50-70 % (Lang et al., J Am Soc Echocardiogr 28:1, 2015: normal
-// LVEF 52-72 % in men, 54-74 % in women), peak LV pressure 14-18 kPa
-// (DESIGN 4.6), and a normal blood pressure, above hypotension (90/60 mmHg)
-// and below high-normal (130/85 mmHg; ESC/ESH guidelines, Eur Heart J
-// 39:3021, 2018): the aortic minimum within 60-85 mmHg, its maximum within
-// 90-130 mmHg.
-TEST(HealthyBeat, EjectionFractionAndPressuresAreWithinAdultRanges)
-{
-  const Beat& beat = healthy_lv_beat();
-  double edv = 0, esv = INFINITY, peak = 0, aortic_min = INFINITY, aortic_max = 0;
-  for (const auto& s : beat.steps)
-  {
-    const CavityState& lv = s[0];
-    edv = std::max(edv, lv.volume);
-    esv = std::min(esv, lv.volume);
-    peak = std::max(peak, lv.pressure);
-    aortic_min = std::min(aortic_min, lv.arterial_pressure);
-    aortic_max = std::max(aortic_max, lv.arterial_pressure);
-  }
-  const double ef = (edv - esv) / edv;
-  if (rank() == 0)
-    std::printf("healthy LV beat: EF %.2f %%, peak LV pressure %.3f kPa, aortic %.3f-%.3f kPa\n",
-                100 * ef, peak / kpa, aortic_min / kpa, aortic_max / kpa);
-  EXPECT_GE(ef, 0.50);
-  EXPECT_LE(ef, 0.70);
-  EXPECT_GE(peak, 14 * kpa);
-  EXPECT_LE(peak, 18 * kpa);
-  EXPECT_GE(aortic_min, 60 * mmhg);
-  EXPECT_LE(aortic_min, 85 * mmhg);
-  EXPECT_GE(aortic_max, 90 * mmhg);
-  EXPECT_LE(aortic_max, 130 * mmhg);
-}
-
-// The phase durations of the same beat against the 95 % prediction intervals
-// of 1969 healthy adults (Alhakak et al., the Copenhagen City Heart Study,
-// Clin Res Cardiol; tissue Doppler): isovolumic contraction 20-59 ms,
-// ejection 248-336 ms, isovolumic relaxation 59-134 ms.
-TEST(HealthyBeat, PhaseDurationsAreWithinAdultRanges)
-{
-  const Beat& beat = healthy_lv_beat();
-  std::map<Phase, double> duration;
-  for (const auto& s : beat.steps)
-    duration[s[0].phase] += beat.dt;
-  const auto within = [&](Phase p, double low_ms, double high_ms)
-  {
-    EXPECT_GE(duration[p], low_ms * 1e-3 - 1e-9) << phase_name(p);
-    EXPECT_LE(duration[p], high_ms * 1e-3 + 1e-9) << phase_name(p);
-  };
-  within(Phase::isovolumetric_contraction, 20, 59);
-  within(Phase::ejection, 248, 336);
-  within(Phase::isovolumetric_relaxation, 59, 134);
 }
 
 // The coupled beat's own pressures, prescribed at its step times, give back

@@ -105,9 +105,12 @@ TEST(SurfaceTriangles, DistanceToATriangleInEachVoronoiRegion)
 {
   const std::vector<Triangle> t = {{{{0, 0, 0}, {2, 0, 0}, {0, 2, 0}}}};
   EXPECT_NEAR(distance_to_surface({0.5, 0.5, 3}, t), 3, 1e-14);           // face
-  EXPECT_NEAR(distance_to_surface({-1, -1, 0}, t), std::sqrt(2.0), 1e-14); // vertex
-  EXPECT_NEAR(distance_to_surface({1, -2, 0}, t), 2, 1e-14);               // edge
-  EXPECT_NEAR(distance_to_surface({2, 2, 0}, t), std::sqrt(2.0), 1e-14);   // hypotenuse
+  EXPECT_NEAR(distance_to_surface({-1, -1, 0}, t), std::sqrt(2.0), 1e-14); // vertex a
+  EXPECT_NEAR(distance_to_surface({3, -1, 1}, t), std::sqrt(3.0), 1e-14);  // vertex b
+  EXPECT_NEAR(distance_to_surface({-1, 3, -1}, t), std::sqrt(3.0), 1e-14); // vertex c
+  EXPECT_NEAR(distance_to_surface({1, -2, 0}, t), 2, 1e-14);               // edge ab
+  EXPECT_NEAR(distance_to_surface({-2, 1, 1}, t), std::sqrt(5.0), 1e-14);  // edge ac
+  EXPECT_NEAR(distance_to_surface({2, 2, 0}, t), std::sqrt(2.0), 1e-14);   // edge bc
 }
 
 TEST(SurfaceTriangles, PlaneSectionOfATriangle)
