@@ -16,7 +16,12 @@ find_package(spdlog REQUIRED)
 find_package(pugixml REQUIRED) # reading XDMF files
 find_package(LAPACK REQUIRED) # the posterior's eigenvalues (through PETSc's prototypes)
 # ITK for the images, only the modules used: the full set would pull in serial
-# HDF5 (and MINC, DCMTK), which clashes with DOLFINx's MPI HDF5.
+# HDF5 (and MINC, DCMTK), which clashes with DOLFINx's MPI HDF5. Debian's
+# ITKConfig.cmake still reads every enabled module's file before the requested
+# ones, and ITKHDF5's looks for the serial HDF5 and warns of the clash: marked
+# as read, it is skipped (none of the modules below needs it; their libraries
+# are the same).
+set(ITKHDF5_LOADED 1)
 find_package(ITK REQUIRED COMPONENTS ITKIOGDCM ITKGDCM ITKIONIFTI ITKIOPNG ITKStatistics
              ITKSmoothing ITKThresholding ITKConnectedComponents ITKImageIntensity
              ITKImageGradient ITKBinaryMathematicalMorphology ITKDistanceMap
