@@ -1,9 +1,10 @@
 // Heart beats of a coarse LV: the mesh volume follows the valve flows of
-// the pressures and the phases come in order, prescribed pressures reproduce a coupled beat, a
-// released heart follows the discrete energy balance (backward Euler) and
-// keeps its energy to second order (the trapezoidal rule), backward Euler
-// converges at first order in time and the two-step rule at second, and the
-// electrical input rises at the times the geometry gives.
+// the pressures and the phases come in order, prescribed pressures
+// reproduce a coupled beat, a released heart follows the discrete energy
+// balance (backward Euler) and keeps its energy to second order (the
+// trapezoidal rule), backward Euler converges at first order in time and
+// the two-step rule at second, and the electrical input rises at the times
+// the geometry gives.
 // Collective: runs serially and on two ranks.
 #include "activation/activation.h"
 #include "io/units.h"

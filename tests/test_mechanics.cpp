@@ -528,9 +528,9 @@ double sphere_pressure(double lambda_i, double R_i, double R_o, double c1, doubl
 /// A hemispherical LV wall of radii 30 and 40 mm cut at its equator.
 HeartModel hemispherical_shell(double size_mm)
 {
-  const Config c = Config::load(std::nullopt, {"geometry.kind=lv", "geometry.endo_short_mm=30",
-                                               "geometry.endo_long_mm=30", "geometry.epi_short_mm=40",
-                                               "geometry.epi_long_mm=40", "geometry.base_z_mm=0"});
+  const Config c = Config::load(
+      std::nullopt, {"geometry.kind=lv", "geometry.endo_short_mm=30", "geometry.endo_long_mm=30",
+                     "geometry.epi_short_mm=40", "geometry.epi_long_mm=40", "geometry.base_z_mm=0"});
   return build_heart_model(MPI_COMM_WORLD, GenericAnatomy::from_config(c), size_mm, 70, -70);
 }
 
@@ -540,7 +540,8 @@ double sphere_pressure_error(const std::string& formulation, double size_mm)
 {
   const double R_i = 30e-3, R_o = 40e-3, P = 3 * kpa;
   const HeartModel m = hemispherical_shell(size_mm);
-  MechanicsParameters parameters = parameters_of("mooney-rivlin", formulation, degree_of(formulation));
+  MechanicsParameters parameters
+      = parameters_of("mooney-rivlin", formulation, degree_of(formulation));
   parameters.incompressible = true;
   // The base's in-plane springs only remove the rigid motions: at their
   // default they hold its rim back by 0.3 % of the pressure.
