@@ -97,7 +97,8 @@ PetscErrorCode converged(Tao tao, void* context)
       step += std::pow(theta[j] - c.previous[j], 2);
       size += std::pow(c.previous[j], 2);
     }
-    relative_step = std::sqrt(step / size);
+    // From theta = 0 (at a lower bound of 0) any move is an infinite step.
+    relative_step = size > 0 ? std::sqrt(step / size) : step > 0 ? INFINITY : 0.0;
     if (reason == TAO_CONTINUE_ITERATING and relative_step <= c.tolerance)
       PetscCall(TaoSetConvergedReason(tao, TAO_CONVERGED_USER));
   }
