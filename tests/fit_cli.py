@@ -8,7 +8,10 @@ contours, and its bad inputs.
   closer to them than after the placement alone, an overlay per slice at end-diastole and end-systole, a
   label image of the pools per slice;
 - the tracking: the base's descent from end-diastole within 3 mm RMS of the
-  analyst's mitral valve points' over the 25 phases; 25 phases, observations
+  analyst's mitral valve points' over the 25 phases; the LV's
+  end-diastolic volume and ejection fraction by disc summation on the
+  short-axis slices against the analyst's contours' by the same rule
+  (within 2 x 1.5 mm / radius, 5 points); 25 phases, observations
   of the surface nodes and the volumes
   from the first phase at the 24 later ones, on the time grid of
   patient.toml: its cycle the
@@ -182,6 +185,62 @@ def mitral_heights(contours, axis):
     return dict(sorted(heights.items()))
 
 
+def analyst_disc_volumes(contours):
+    """Per phase, the analyst's LV and RV cavity volumes (ml) by disc
+    summation: the area each short-axis slice's contour encloses (the RV's
+    free wall and septum joined) times the slices' spacing, summed over the
+    slices that have a contour at that phase. A contour is the file's points
+    in order, in runs where they jump by more than 10 mm, the runs joined end
+    to nearest end."""
+    planes = {}
+    with open(f"{contours}/SliceInfoFile.txt") as f:
+        for line in f:
+            w = line.split()
+            origin, row, column = ([float(v) for v in w[k:k + 3]] for k in (4, 8, 11))
+            planes[int(w[2])] = origin, row, column
+    cross = lambda a, b: [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    dot = lambda a, b: sum(x * y for x, y in zip(a, b))
+    normal = cross(*planes[1][1:])
+    stack = [k for k, (_, r, c) in planes.items() if abs(dot(cross(r, c), normal)) > 0.99]
+    heights = sorted(dot(planes[k][0], normal) for k in stack)
+    spacing = (heights[-1] - heights[0]) / (len(heights) - 1)
+
+    def area(points, origin, row, column):
+        q = [(dot([p - o for p, o in zip(x, origin)], row), dot([p - o for p, o in zip(x, origin)], column))
+             for x in points]
+        runs, run = [], [q[0]]
+        for a, b in zip(q, q[1:]):
+            if (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 > 100:
+                runs.append(run)
+                run = []
+            run.append(b)
+        runs.append(run)
+        polygon = runs.pop(0)
+        while runs:
+            gap = lambda r, end: (r[end][0] - polygon[-1][0]) ** 2 + (r[end][1] - polygon[-1][1]) ** 2
+            k, end = min(((k, end) for k in range(len(runs)) for end in (0, -1)),
+                         key=lambda ke: gap(runs[ke[0]], ke[1]))
+            nearest = runs.pop(k)
+            polygon += nearest if end == 0 else nearest[::-1]
+        return 0.5 * abs(sum(a[0] * b[1] - b[0] * a[1] for a, b in zip(polygon, polygon[1:] + polygon[:1])))
+
+    kinds = {"lv": ("SAX_LV_ENDOCARDIAL",), "rv": ("SAX_RV_FREEWALL", "SAX_RV_SEPTUM")}
+    volumes = {"lv": [], "rv": []}
+    for phase in range(len(glob.glob(f"{contours}/GPFile_*.txt"))):
+        with open(f"{contours}/GPFile_{phase:03d}.txt") as f:
+            next(f)
+            rows = [line.split() for line in f if line.strip()]
+        for cavity, names in kinds.items():
+            total = 0
+            for k in stack:
+                points = [[float(v) for v in r[:3]] for name in names for r in rows
+                          if r[3] == name and int(r[4]) == k]
+                if len(points) > 2:
+                    total += area(points, *planes[k])
+            volumes[cavity].append(total * spacing / 1000)
+    return volumes
+
+
 def fit(work, name, dicom, contours, *settings, launcher=()):
     out = f"{work}/{name}"
     result = subprocess.run([*launcher, HEART, "fit", "--dicom", dicom, "--reference",
@@ -271,6 +330,23 @@ def patient_fit(work, dicom, contours):
     check(len(changes) == 24 and all(abs(c[1] - (v - lv[0])) <= 1e-9 * lv[0]
                                      for c, v in zip(changes, lv[1:])),
           "volumes.csv is not the LV volume's change from the first phase at the 24 others")
+    # The cavities by disc summation, the rule cardiac MRI reports by, against
+    # the analyst's contours' by the same rule: the LV's end-diastolic volume
+    # within what the 1.5 mm asked of its endocardium makes of a section of
+    # the placed radius r (2 x 1.5 / r of its area), and its ejection
+    # fraction within 5 points (the coefficient of repeatability of the LV EF
+    # between two observers of one scan is 2.8 to 10 points, Gandy et al.,
+    # J Magn Reson Imaging 2008).
+    analyst = analyst_disc_volumes(contours)["lv"]
+    discs = summary["disc_volumes_ml"]["lv_cavity"]
+    bound = 2 * 1.5 / summary["transform"]["lv_cavity_radius_mm"]
+    check(len(discs) == 25 and abs(discs[0] / analyst[0] - 1) <= bound,
+          f"LV EDV by disc summation {discs[0]:.1f} ml, the analyst's contours' "
+          f"{analyst[0]:.1f} ml (within {100 * bound:.1f} % asked)")
+    expected = 100 * (max(analyst) - min(analyst)) / max(analyst)
+    ef = summary["ef_percent_discs"]["lv"]
+    check(abs(ef - expected) <= 5,
+          f"LV EF by disc summation {ef:.1f} %, the analyst's contours' {expected:.1f} %")
     # The base follows the valve planes: its descent towards the apex from
     # end-diastole against that of the analyst's mitral valve points (their
     # mean on the long axis), at every phase that has them; the edges alone

@@ -4,6 +4,7 @@
 #include "geometry/anatomy_volumes.h"
 #include "geometry/boundary_tags.h"
 #include "geometry/cavity_volumes.h"
+#include "geometry/disc_volumes.h"
 #include "geometry/fibres.h"
 #include "geometry/heart_model.h"
 #include "geometry/material_points.h"
@@ -270,6 +271,45 @@ TEST(DefaultLv, SurfaceNormalsApproachTheEllipsoidsNormals)
   // First order at least: half the size, half the error (or less).
   EXPECT_LT(mean_degrees[0], 1.0);
   EXPECT_LT(mean_degrees[1], 0.6 * mean_degrees[0]) << mean_degrees[0] << " then " << mean_degrees[1];
+}
+
+// The LV endocardium's sections by planes across its axis against the
+// ellipse's area, pi a^2 (1 - z^2 / c^2): the mesh's polygons lie inside the
+// ellipsoid by the chords' sag, which falls as the square of the cell size.
+// A plane that cuts the base meets the surface's open edge: no closed
+// section, and no disc.
+TEST(DefaultLv, SectionsAcrossTheAxisEncloseTheEllipsesAreaToSecondOrder)
+{
+  const GenericAnatomy g = anatomy({"geometry.kind=lv"});
+  const double a = g.lv_endo.semi_axes[0], c = g.lv_endo.semi_axes[2];
+  const std::vector<double> heights = {-50, -30, -10, 10};
+  std::vector<Plane> planes;
+  double exact = 0;
+  for (double z : heights)
+  {
+    planes.push_back({{0, 0, z}, {0, 0, 1}});
+    exact += M_PI * a * a * (1 - z * z / (c * c));
+  }
+  std::vector<double> errors;
+  for (double size_mm : {6.0, 3.0})
+  {
+    const HeartModel m = model(g, size_mm);
+    const auto endo = surface_triangles(m, HeartSurface::lv_endocardium);
+    double area = 0;
+    for (const Plane& p : planes)
+    {
+      const auto section = closed_section_area(endo, p);
+      ASSERT_TRUE(section.has_value()) << "at z = " << p.point[2];
+      area += *section;
+    }
+    errors.push_back(std::abs(area / exact - 1));
+    EXPECT_NEAR(disc_volume(endo, planes, 20), 20 * area, 1e-9 * area);
+    const Plane across_base = {{0, 0, g.base_z}, normalised({0.3, 0, 1})};
+    EXPECT_FALSE(closed_section_area(endo, across_base).has_value());
+    EXPECT_EQ(disc_volume(endo, {across_base}, 20), 0);
+  }
+  EXPECT_LT(errors[1], 0.01);
+  EXPECT_GT(errors[0] / errors[1], 3.0) << errors[0] << " then " << errors[1];
 }
 
 TEST(DefaultBiventricle, QualitySegmentsSurfacesAndVolumes)

@@ -5,6 +5,7 @@
 #include "fitting/motion_tracking.h"
 #include "fitting/unloading.h"
 #include "geometry/cavity_volumes.h"
+#include "geometry/disc_volumes.h"
 #include "geometry/ejection_fraction.h"
 #include "geometry/fibres.h"
 #include "geometry/generic_anatomy.h"
@@ -254,13 +255,25 @@ nlohmann::json surface_distances(const GuidePoints& points,
   return distances;
 }
 
-/// The volumes (ml) of every phase, and the ejection fractions when there
-/// are several.
-void add_volumes(nlohmann::json& summary, const std::vector<double>& t_ms,
-                 const std::vector<Volumes>& volumes)
+/// The short-axis slices' planes and the spacing between them (mm).
+std::pair<std::vector<Plane>, double> short_axis_discs(const CineExamination& exam)
 {
-  nlohmann::json per_phase = {{"t_ms", t_ms}};
-  std::map<std::string, std::vector<double>> ml;
+  std::vector<Plane> planes;
+  for (const CineSlice& s : exam.short_axis)
+    planes.push_back({s.geometry.origin, s.geometry.normal});
+  const double span = std::abs(dot(planes.back().point - planes.front().point, exam.short_axis_normal));
+  return {planes, span / (planes.size() - 1)};
+}
+
+/// The volumes (ml) of every phase, the mesh's and the cavities' by disc
+/// summation on the short-axis slices (`surfaces` per phase), and the
+/// ejection fractions from each when there are several phases.
+void add_volumes(nlohmann::json& summary, const std::vector<double>& t_ms,
+                 const std::vector<Volumes>& volumes, const std::vector<SurfaceTriangles>& surfaces,
+                 const CineExamination& exam)
+{
+  nlohmann::json per_phase = {{"t_ms", t_ms}}, discs = {{"t_ms", t_ms}};
+  std::map<std::string, std::vector<double>> ml, disc_ml;
   for (const auto& [key, member] : {std::pair{"lv_cavity", &Volumes::lv_cavity},
                                     std::pair{"rv_cavity", &Volumes::rv_cavity},
                                     std::pair{"myocardium", &Volumes::myocardium}})
@@ -269,13 +282,27 @@ void add_volumes(nlohmann::json& summary, const std::vector<double>& t_ms,
       ml[key].push_back(phase.*member / units::ml);
     per_phase[key] = ml[key];
   }
+  const auto [planes, spacing] = short_axis_discs(exam);
+  for (const auto& [key, surface] : {std::pair{"lv_cavity", HeartSurface::lv_endocardium},
+                                     std::pair{"rv_cavity", HeartSurface::rv_endocardium}})
+  {
+    for (const SurfaceTriangles& phase : surfaces)
+      disc_ml[key].push_back(disc_volume(phase[static_cast<int>(surface)], planes, spacing) * 1e-3);
+    discs[key] = disc_ml[key];
+  }
   summary["volumes_ml"] = per_phase;
+  summary["disc_volumes_ml"] = discs;
   if (volumes.size() < 2)
     return;
   const double lv = EjectionFraction::of(ml["lv_cavity"]).percent(),
                rv = EjectionFraction::of(ml["rv_cavity"]).percent();
+  const double lv_discs = EjectionFraction::of(disc_ml["lv_cavity"]).percent(),
+               rv_discs = EjectionFraction::of(disc_ml["rv_cavity"]).percent();
   summary["ef_percent"] = {{"lv", lv}, {"rv", rv}};
-  spdlog::info("from the tracked volumes: LV EF {:.1f} %, RV EF {:.1f} %", lv, rv);
+  summary["ef_percent_discs"] = {{"lv", lv_discs}, {"rv", rv_discs}};
+  spdlog::info("from the tracked volumes: LV EF {:.1f} %, RV EF {:.1f} %; by disc summation on "
+               "the short-axis slices {:.1f} % and {:.1f} %",
+               lv, rv, lv_discs, rv_discs);
 }
 
 /// The blood pools of every phase as label images (NIfTI, one per slice):
@@ -782,6 +809,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   // The volumes of every phase, by tracking when there is a deformable model.
   std::vector<double> t_ms = {0};
   std::vector<Volumes> volumes = {v};
+  std::vector<SurfaceTriangles> phase_surfaces = {surfaces};
   if (deform && options.track_iterations > 0)
   {
     const TrackedPhases tracked
@@ -789,6 +817,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
                        reference_folder, reference_nodes, results, summary);
     t_ms = timing.phase_ms;
     volumes = tracked.volumes;
+    phase_surfaces = tracked.surfaces;
     // End-systole: the analyst's (the smallest LV contours), or else the
     // smallest tracked LV cavity.
     const std::optional<int> analysts
@@ -805,7 +834,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
     on_rank_zero(comm, [&]
                  { write_overlays(exam, es, "es", tracked.surfaces[es], es_points, results); });
   }
-  add_volumes(summary, t_ms, volumes);
+  add_volumes(summary, t_ms, volumes, phase_surfaces, exam);
   on_rank_zero(comm,
                [&]
                { write_overlays(exam, end_diastole, "ed", surfaces, guide_points_fitted, results); });
