@@ -4,11 +4,12 @@ fit` with its defaults, then with changes that should not matter (a
 ten-thousandth more smoothing or edge force, a mesh 0.5 % finer or
 coarser), each scored against the analyst's contour points. Per run, the
 mean distance (mm) of each surface at end-diastole and end-systole, the
-fitted mesh's quality and the tracked LV EF; then each figure's range over
-the runs beside the issue's target. The fit is a long chain of discrete
-choices (which crossing a node finds, which slices' shifts are found, which
-phases are fitted stiffer), so that a change at its start of 1e-4 moves its
-end by more than that: the range, not one run, is what a figure stands on.
+fitted mesh's quality, the tracked LV EF and both EFs by disc summation;
+then each figure's range over the runs beside the issue's target. The fit
+is a long chain of discrete choices (which crossing a node finds, which
+slices' shifts are found, which phases are fitted stiffer), so that a change
+at its start of 1e-4 moves its end by more than that: the range, not one
+run, is what a figure stands on.
 
 usage: study_fit_robustness.py BUILD_DIR DATA_FOLDER OUTPUT_FILE
        (DATA_FOLDER holds cine-patient1, as CMake's HEART_TEST_DATA)"""
@@ -56,6 +57,8 @@ def figures(summary):
     row["quality mean"] = summary["quality"]["after"]["mean"]
     row["quality min"] = summary["quality"]["after"]["min"]
     row["LV EF %"] = summary["ef_percent"]["lv"]
+    row["LV EF % by discs"] = summary["ef_percent_discs"]["lv"]
+    row["RV EF % by discs"] = summary["ef_percent_discs"]["rv"]
     return row
 
 
