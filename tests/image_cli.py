@@ -15,7 +15,10 @@ images fitted back by heart fit.
   fitted surfaces, LV and RV, lie within half a pixel (mean) of the true
   ones; the
   base, which the beat holds along its normal, tracked within a pixel of
-  where it was at every phase; the NIfTI files give the same fit;
+  where it was at every phase; the LV's EDV and EF against the truth's,
+  and both cavities' EFs by disc summation on the short-axis slices
+  against the truth's by the same rule (3 points); the NIfTI files give the
+  same fit;
 - the unloading: the written mesh preloaded is the fitted heart, its wall
   volume kept, the preload's share of the LV the truth's;
 - the estimation from the tracking: one sigma_0 for the LV, estimated from
@@ -191,6 +194,11 @@ def round_trip(work, img, truth):
     check(abs(edv / truth["lv"]["edv_ml"] - 1) < 0.04, f"EDV {edv:.1f} ml, truth {truth['lv']['edv_ml']:.1f}")
     ef = fit["ef_percent"]["lv"]
     check(abs(ef - truth["lv"]["ef_percent"]) < 2, f"LV EF {ef:.1f} %, truth {truth['lv']['ef_percent']:.1f}")
+    # By disc summation on the short-axis slices, the truth's cavities by the
+    # same rule: the issue's 3 points.
+    for cavity in ("lv", "rv"):
+        ef, expected = fit["ef_percent_discs"][cavity], truth["ef_percent_discs"][cavity]
+        check(abs(ef - expected) < 3, f"{cavity} EF by disc summation {ef:.1f} %, truth {expected:.1f}")
     return fitted
 
 

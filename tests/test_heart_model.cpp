@@ -303,10 +303,9 @@ TEST(DefaultLv, SectionsAcrossTheAxisEncloseTheEllipsesAreaToSecondOrder)
       area += *section;
     }
     errors.push_back(std::abs(area / exact - 1));
-    EXPECT_NEAR(disc_volume(endo, planes, 20), 20 * area, 1e-9 * area);
+    EXPECT_NEAR(disc_volume(endo, planes), 20 * area, 1e-9 * area); // 20 mm apart
     const Plane across_base = {{0, 0, g.base_z}, normalised({0.3, 0, 1})};
     EXPECT_FALSE(closed_section_area(endo, across_base).has_value());
-    EXPECT_EQ(disc_volume(endo, {across_base}, 20), 0);
   }
   EXPECT_LT(errors[1], 0.01);
   EXPECT_GT(errors[0] / errors[1], 3.0) << errors[0] << " then " << errors[1];

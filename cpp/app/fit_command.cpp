@@ -255,14 +255,13 @@ nlohmann::json surface_distances(const GuidePoints& points,
   return distances;
 }
 
-/// The short-axis slices' planes and the spacing between them (mm).
-std::pair<std::vector<Plane>, double> short_axis_discs(const CineExamination& exam)
+/// The short-axis slices' planes, in order along the stack.
+std::vector<Plane> short_axis_planes(const CineExamination& exam)
 {
   std::vector<Plane> planes;
   for (const CineSlice& s : exam.short_axis)
     planes.push_back({s.geometry.origin, s.geometry.normal});
-  const double span = std::abs(dot(planes.back().point - planes.front().point, exam.short_axis_normal));
-  return {planes, span / (planes.size() - 1)};
+  return planes;
 }
 
 /// The volumes (ml) of every phase, the mesh's and the cavities' by disc
@@ -282,12 +281,12 @@ void add_volumes(nlohmann::json& summary, const std::vector<double>& t_ms,
       ml[key].push_back(phase.*member / units::ml);
     per_phase[key] = ml[key];
   }
-  const auto [planes, spacing] = short_axis_discs(exam);
+  const std::vector<Plane> planes = short_axis_planes(exam);
   for (const auto& [key, surface] : {std::pair{"lv_cavity", HeartSurface::lv_endocardium},
                                      std::pair{"rv_cavity", HeartSurface::rv_endocardium}})
   {
     for (const SurfaceTriangles& phase : surfaces)
-      disc_ml[key].push_back(disc_volume(phase[static_cast<int>(surface)], planes, spacing) * 1e-3);
+      disc_ml[key].push_back(disc_volume(phase[static_cast<int>(surface)], planes) * 1e-3);
     discs[key] = disc_ml[key];
   }
   summary["volumes_ml"] = per_phase;

@@ -1,4 +1,5 @@
 #include "app/commands.h"
+#include "geometry/disc_volumes.h"
 #include "geometry/ejection_fraction.h"
 #include "imaging/dicom_writer.h"
 #include "imaging/nifti_writer.h"
@@ -131,6 +132,18 @@ void run_image(const Config& config, const std::filesystem::path& motion_file,
                plan.short_axis.front().size[0], plan.short_axis.front().size[1],
                options.pixel_mm);
   const SyntheticMri mri = image_beat(shapes, motion.t_ms, plan, options, comm);
+  // The cavities as cardiac MRI reports them, on the short-axis slices.
+  std::vector<Plane> planes;
+  for (const SliceGeometry& g : plan.short_axis)
+    planes.push_back({g.origin, g.normal});
+  std::vector<double> lv_discs, rv_discs;
+  const auto discs = [&](const HeartShape& shape, HeartSurface endocardium)
+  { return disc_volume(shape.surfaces[static_cast<int>(endocardium)], planes) / 1e3; };
+  for (const HeartShape& shape : shapes)
+  {
+    lv_discs.push_back(discs(shape, HeartSurface::lv_endocardium));
+    rv_discs.push_back(discs(shape, HeartSurface::rv_endocardium));
+  }
 
   const nlohmann::json lv_json = cavity_json(lv), rv_json = cavity_json(rv);
   const int es = lv_json["es_frame"].get<int>();
@@ -174,6 +187,10 @@ void run_image(const Config& config, const std::filesystem::path& motion_file,
         {"tag_spacing_mm", options.tag_spacing_mm}}},
       {"volumes_ml",
        {{"t_ms", motion.t_ms}, {"lv_cavity", lv}, {"rv_cavity", rv}, {"myocardium", myocardium}}},
+      {"disc_volumes_ml", {{"lv_cavity", lv_discs}, {"rv_cavity", rv_discs}}},
+      {"ef_percent_discs",
+       {{"lv", EjectionFraction::of(lv_discs).percent()},
+        {"rv", EjectionFraction::of(rv_discs).percent()}}},
       {"lv", lv_json},
       {"rv", rv_json},
       {"reference_frames", {0, es}},

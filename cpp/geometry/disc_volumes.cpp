@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <stdexcept>
 
 namespace heart
 {
@@ -48,12 +49,15 @@ std::optional<double> closed_section_area(const std::vector<Triangle>& surface, 
   return area;
 }
 
-double disc_volume(const std::vector<Triangle>& surface, const std::vector<Plane>& planes,
-                   double spacing_mm)
+double disc_volume(const std::vector<Triangle>& surface, const std::vector<Plane>& planes)
 {
+  if (planes.size() < 2)
+    throw std::invalid_argument("disc_volume: discs need two planes at least");
+  const double spacing = std::abs(dot(planes.back().point - planes.front().point, planes.front().normal))
+                         / static_cast<double>(planes.size() - 1);
   double area = 0;
   for (const Plane& p : planes)
     area += closed_section_area(surface, p).value_or(0.0);
-  return area * spacing_mm;
+  return area * spacing;
 }
 } // namespace heart

@@ -24,8 +24,8 @@ struct Plane
 /// when a piece ends on an open edge of the surface.
 std::optional<double> closed_section_area(const std::vector<Triangle>& surface, const Plane& plane);
 
-/// The sum over the planes of the closed sections' areas times `spacing_mm`
-/// (mm^3).
-double disc_volume(const std::vector<Triangle>& surface, const std::vector<Plane>& planes,
-                   double spacing_mm);
+/// The sum over the planes (parallel, evenly spaced, in order along the
+/// first's normal; two at least) of the closed sections' areas times the
+/// planes' spacing (mm^3).
+double disc_volume(const std::vector<Triangle>& surface, const std::vector<Plane>& planes);
 } // namespace heart
