@@ -53,8 +53,9 @@ double disc_volume(const std::vector<Triangle>& surface, const std::vector<Plane
 {
   if (planes.size() < 2)
     throw std::invalid_argument("disc_volume: discs need two planes at least");
-  const double spacing = std::abs(dot(planes.back().point - planes.front().point, planes.front().normal))
-                         / static_cast<double>(planes.size() - 1);
+  const Vec3 span = planes.back().point - planes.front().point;
+  const double spacing
+      = std::abs(dot(span, planes.front().normal)) / static_cast<double>(planes.size() - 1);
   double area = 0;
   for (const Plane& p : planes)
     area += closed_section_area(surface, p).value_or(0.0);
