@@ -12,6 +12,7 @@
 #include "geometry/surface_normals.h"
 #include "geometry/surface_triangles.h"
 #include "mechanics/mechanics_problem.h"
+#include "hemispherical_shell.h"
 
 #include <basix/quadrature.h>
 #include <cmath>
@@ -75,14 +76,8 @@ double cell_scalar(const dolfinx::fem::Function<double>& f, std::int32_t c)
 class SphericalShell : public ::testing::Test
 {
 protected:
-  static constexpr double a = 30, b = 40;
-  static void SetUpTestSuite()
-  {
-    shell = new HeartModel(model(
-        anatomy({"geometry.kind=lv", "geometry.endo_short_mm=30", "geometry.endo_long_mm=30",
-                 "geometry.epi_short_mm=40", "geometry.epi_long_mm=40", "geometry.base_z_mm=0"}),
-        3.0));
-  }
+  static constexpr double a = shell_inner_mm, b = shell_outer_mm;
+  static void SetUpTestSuite() { shell = new HeartModel(hemispherical_shell(3.0)); }
   static void TearDownTestSuite() { delete shell; }
   static double exact_depth(double r_mm) { return (1 / a - 1 / r_mm) / (1 / a - 1 / b); }
   static HeartModel* shell;

@@ -7,6 +7,7 @@
 #include "mechanics/active_law.h"
 #include "mechanics/load_stepping.h"
 #include "mechanics/time_scheme.h"
+#include "hemispherical_shell.h"
 
 #include <cmath>
 #include <dolfinx/common/IndexMap.h>
@@ -525,20 +526,11 @@ double sphere_pressure(double lambda_i, double R_i, double R_o, double c1, doubl
   return sum * h / 3;
 }
 
-/// A hemispherical LV wall of radii 30 and 40 mm cut at its equator.
-HeartModel hemispherical_shell(double size_mm)
-{
-  const Config c = Config::load(
-      std::nullopt, {"geometry.kind=lv", "geometry.endo_short_mm=30", "geometry.endo_long_mm=30",
-                     "geometry.epi_short_mm=40", "geometry.epi_long_mm=40", "geometry.base_z_mm=0"});
-  return build_heart_model(MPI_COMM_WORLD, GenericAnatomy::from_config(c), size_mm, 70, -70);
-}
-
 /// |P(lambda_i) / P - 1| for the shell of `size_mm` inflated to P, its
 /// cavity's stretch taken from its volume: (V / V_0)^(1/3).
 double sphere_pressure_error(const std::string& formulation, double size_mm)
 {
-  const double R_i = 30e-3, R_o = 40e-3, P = 3 * kpa;
+  const double R_i = shell_inner_mm * 1e-3, R_o = shell_outer_mm * 1e-3, P = 3 * kpa;
   const HeartModel m = hemispherical_shell(size_mm);
   MechanicsParameters parameters
       = parameters_of("mooney-rivlin", formulation, degree_of(formulation));
