@@ -206,8 +206,8 @@ def analyst_disc_volumes(contours):
     spacing = (heights[-1] - heights[0]) / (len(heights) - 1)
 
     def area(points, origin, row, column):
-        q = [(dot([p - o for p, o in zip(x, origin)], row), dot([p - o for p, o in zip(x, origin)], column))
-             for x in points]
+        offsets = ([p - o for p, o in zip(x, origin)] for x in points)
+        q = [(dot(d, row), dot(d, column)) for d in offsets]
         runs, run = [], [q[0]]
         for a, b in zip(q, q[1:]):
             if (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 > 100:
