@@ -154,6 +154,8 @@ for group in 0 19; do
 done
 expect_error segment_in_two_groups 2 "segment 7 is in group 1 and in group 2" estimate "${lv[@]}" \
   --set "estimation.groups=[[1, 7], [7]]" --observations "$good"
+expect_error group_outside_the_mesh 2 "group 2 (AHA 18) has no cell in this mesh" estimate \
+  "${lv[@]}" --set "estimation.groups=[[1, 7], [18]]" --observations "$good"
 expect_error empty_group_list 2 "estimation.groups is empty" estimate "${lv[@]}" \
   --set "estimation.groups=[]" --observations "$good"
 expect_error lower_above_upper 2 "above estimation.upper_kpa" estimate "${lv[@]}" \

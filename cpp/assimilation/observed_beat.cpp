@@ -31,7 +31,7 @@ ObservedBeat::ObservedBeat(const HeartModel& model, const Config& config,
       _halvings(int(config.integer("time.max_halvings")))
 {
   if (!config.lists("estimation.groups").empty())
-    _parameters.emplace(config, _beat.segment_of_dofs());
+    _parameters.emplace(config, _beat.segment_of_dofs(), model.mesh->comm());
   const double dt_ms = config.real("time.dt_ms");
   _steps = steps_per_beat(config) * int(config.integer("time.beats"));
 

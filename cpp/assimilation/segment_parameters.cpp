@@ -13,7 +13,8 @@ constexpr int segments = 18;
 using units::kpa;
 } // namespace
 
-SegmentParameters::SegmentParameters(const Config& config, std::vector<int> segment_of_dofs)
+SegmentParameters::SegmentParameters(const Config& config, std::vector<int> segment_of_dofs,
+                                     MPI_Comm comm)
     : _k0_ratio(config.real("active.k0_ratio")),
       _k0_follows(config.boolean("estimation.k0_follows_sigma0"))
 {
@@ -57,6 +58,17 @@ SegmentParameters::SegmentParameters(const Config& config, std::vector<int> segm
     _directions[j].sigma0[i] = kpa;
     _directions[j].k0[i] = _k0_follows ? _k0_ratio * kpa : 0.0;
   }
+  std::vector<long> points(_groups.size(), 0);
+  for (int j : _group_of_dof)
+    if (j >= 0)
+      ++points[j];
+  MPI_Allreduce(MPI_IN_PLACE, points.data(), int(points.size()), MPI_LONG, MPI_SUM, comm);
+  for (std::size_t j = 0; j < _groups.size(); ++j)
+    if (points[j] == 0)
+      throw InputError(fmt::format("estimation.groups: group {} ({}) has no cell in this mesh, "
+                                   "so no observation can depend on its sigma_0 (an LV mesh "
+                                   "has no segment 18, the RV free wall)",
+                                   j + 1, name(j)));
 }
 
 std::string SegmentParameters::name(std::size_t j) const

@@ -8,6 +8,7 @@
 #include "io/config.h"
 #include "mechanics/heart_beat.h"
 
+#include <mpi.h>
 #include <string>
 #include <vector>
 
@@ -17,10 +18,11 @@ class SegmentParameters
 {
 public:
   /// estimation.groups, checked: an InputError for an empty list, an empty
-  /// group, a label that is not a segment or a segment in two groups.
+  /// group, a label that is not a segment, a segment in two groups or a group
+  /// with no material point in the mesh (its sigma_0 could not be seen).
   /// `segment_of_dofs`: the segment of each material point (dof of the
-  /// law's quadrature space).
-  SegmentParameters(const Config& config, std::vector<int> segment_of_dofs);
+  /// law's quadrature space) on this process of `comm`. Collective.
+  SegmentParameters(const Config& config, std::vector<int> segment_of_dofs, MPI_Comm comm);
 
   std::size_t size() const { return _groups.size(); }
   const std::vector<std::vector<int>>& groups() const { return _groups; }
