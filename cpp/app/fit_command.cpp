@@ -23,6 +23,7 @@
 #include "imaging/overlay.h"
 #include "imaging/rv_orientation.h"
 #include "imaging/rv_width.h"
+#include "io/errors.h"
 #include "io/heart_model_file.h"
 #include "io/on_rank_zero.h"
 #include "io/result_directory.h"
@@ -395,11 +396,21 @@ std::vector<double> write_reference_mesh(HeartModel& model, const Config& patien
   if (unloaded)
   {
     spdlog::info("unloading the fitted heart from the atrial pressures");
+    const std::vector<double> fitted_volumes = signed_cell_volumes(*model.mesh);
     const Unloading unloading = unload(model, patient);
+    if (const std::int64_t inverted = inverted_cells(*model.mesh, fitted_volumes); inverted > 0)
+      throw ComputationError(fmt::format("the unloading turned {} elements inside out; "
+                                         "fit.unload_iterations = 0 keeps the fitted heart as the "
+                                         "beat's reference",
+                                         inverted));
     const Volumes v = measure_volumes(model);
+    const QualityStatistics quality = mesh_quality(*model.mesh);
+    spdlog::info("unloaded heart (mesh.xdmf): quality mean {:.3f} min {:.3f}", quality.mean,
+                 quality.min);
     using units::ml;
     summary["unloading"] = {{"misfit_mm", unloading.misfit_mm},
                             {"relaxation", unloading.relaxation},
+                            {"quality", quality_json(quality)},
                             {"volumes_ml",
                              {{"lv_cavity", v.lv_cavity / ml},
                               {"rv_cavity", v.rv_cavity / ml},

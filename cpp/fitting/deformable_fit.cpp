@@ -1,6 +1,7 @@
 #include "fitting/deformable_fit.h"
 #include "fitting/pull_spreading.h"
 #include "geometry/boundary_tags.h"
+#include "geometry/mesh_quality.h"
 #include "geometry/surface_normals.h"
 #include "imaging/lv_cavity_image.h"
 #include "imaging/slice_edges.h"
@@ -50,21 +51,6 @@ std::shared_ptr<const fem::Constant<double>> constant(double value)
 {
   return std::make_shared<const fem::Constant<double>>(value);
 }
-
-/// Signed volumes of the local cells of a mesh with node coordinates x.
-std::vector<double> signed_volumes(const mesh::Mesh& mesh, std::span<const double> x)
-{
-  const auto& dofmap = mesh.geometry().dofmap();
-  const std::int32_t cells = mesh.topology().index_map(3)->size_local();
-  std::vector<double> v(cells);
-  for (std::int32_t c = 0; c < cells; ++c)
-  {
-    const auto n = dofmap.links(c);
-    const auto p = [&](int k) { return Vec3{x[3 * n[k]], x[3 * n[k] + 1], x[3 * n[k] + 2]}; };
-    v[c] = dot(p(1) - p(0), cross(p(2) - p(0), p(3) - p(0))) / 6;
-  }
-  return v;
-}
 } // namespace
 
 DeformableFit::DeformableFit(HeartModel& model, const DeformableFitOptions& options)
@@ -96,7 +82,7 @@ DeformableFit::DeformableFit(HeartModel& model, const DeformableFitOptions& opti
   la::petsc::options::set("fit_pc_factor_mat_solver_type", "mumps");
   _solver->set_from_options();
 
-  _origin_volumes = signed_volumes(*mesh, mesh->geometry().x());
+  _origin_volumes = signed_cell_volumes(*mesh);
   _node_of_dof = p1_dof_nodes(*_V);
   _dof_of_node = p1_node_dofs(*_V);
   rereference();
@@ -403,12 +389,7 @@ std::vector<FitIteration> DeformableFit::fit(const CineExamination& exam,
   move_mesh();
   rereference();
 
-  const std::vector<double> moved = signed_volumes(*_model.mesh, x);
-  std::int64_t inverted = 0;
-  for (std::size_t c = 0; c < moved.size(); ++c)
-    inverted += (moved[c] > 0) != (_origin_volumes[c] > 0);
-  MPI_Allreduce(MPI_IN_PLACE, &inverted, 1, MPI_INT64_T, MPI_SUM, _model.mesh->comm());
-  if (inverted > 0)
+  if (const std::int64_t inverted = inverted_cells(*_model.mesh, _origin_volumes); inverted > 0)
     throw ComputationError(fmt::format(
         "the deformable fit of phase {} turned {} elements inside out; lower "
         "fit.edge_force_kpa_per_mm or raise fit.stiffness_kpa",

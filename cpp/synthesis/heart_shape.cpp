@@ -104,7 +104,7 @@ double HeartShape::myocardium_volume() const
 {
   double v = 0;
   for (const Tetrahedron& t : cells)
-    v += std::abs(dot(t[1] - t[0], cross(t[2] - t[0], t[3] - t[0]))) / 6;
+    v += std::abs(signed_volume(t));
   return v;
 }
 

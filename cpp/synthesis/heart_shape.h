@@ -5,12 +5,11 @@
 // in the motion's frame (mm), which carried() takes into patient space.
 #include "geometry/affine_map.h"
 #include "geometry/surface_triangles.h"
+#include "geometry/tetrahedron.h"
 #include "io/mesh_motion_file.h"
 
 namespace heart
 {
-using Tetrahedron = std::array<Vec3, 4>;
-
 struct HeartShape
 {
   std::vector<Tetrahedron> cells;    ///< current positions
