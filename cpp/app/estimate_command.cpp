@@ -14,6 +14,7 @@
 #include "assimilation/observed_beat.h"
 #include "assimilation/posterior.h"
 #include "assimilation/smoothness_prior.h"
+#include "io/errors.h"
 #include "io/result_directory.h"
 #include "io/stopwatch.h"
 
@@ -196,7 +197,21 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
                             std::vector<std::vector<double>>& J)
   {
     Stopwatch watch(beats_time);
-    ObservedBeat::Prediction p = beat.predict(theta, true);
+    ObservedBeat::Prediction p = [&]
+    {
+      try
+      {
+        return beat.predict(theta, true);
+      }
+      catch (const ComputationError& e)
+      {
+        throw ComputationError(fmt::format(
+            "the beat at sigma_0 = [{:.6g}] kPa: {}; {}", fmt::join(theta, ", "), e.what(),
+            history.empty() ? std::string("no iteration had finished")
+                            : fmt::format("'{}' keeps the {} iterations before it (--resume)",
+                                          checkpoint_file.string(), history.size())));
+      }
+    }();
     ++forward_beats;
     r = p.values;
     for (std::size_t i = 0; i < r.size(); ++i)

@@ -6,6 +6,7 @@
 #include "assimilation/observed_beat.h"
 #include "assimilation/observed_nodes.h"
 #include "geometry/boundary_tags.h"
+#include "io/errors.h"
 #include "io/result_directory.h"
 #include "mechanics/active_law.h"
 
@@ -77,7 +78,17 @@ void run_observe(const Config& config, const std::optional<std::filesystem::path
   ObservedBeat observed(model, truth_config, o);
   spdlog::info("truth beat: {} points at {} times{}", points.size(), times.size(),
                volumes ? ", and the cavity volumes" : "");
-  const std::vector<double> clean = observed.predict({}, false).values;
+  const std::vector<double> clean = [&]
+  {
+    try
+    {
+      return observed.predict({}, false).values;
+    }
+    catch (const ComputationError& e)
+    {
+      throw ComputationError(fmt::format("the truth beat: {}", e.what()));
+    }
+  }();
 
   // Seeded Gaussian noise, of standard deviation noise x RMS of each kind.
   const std::size_t n_displacement = 3 * o.displacements.size();
