@@ -376,9 +376,10 @@ def breath_holds(work, sim):
 
 
 def damaged_dicom(work, img):
-    """The cine's DICOM folder with one file cut short, or with a pixel spacing
-    of 0: heart fit names the file and what is wrong with it."""
-    def expect_fit_error(name, message, damage):
+    """The cine's DICOM folder with one file cut short, with a pixel spacing
+    of 0, or overwritten and without the .dcm extension (which files of
+    scanners often lack): heart fit names the file and what is wrong."""
+    def expect_fit_error(name, message, damage, extension=True):
         folder = f"{work}/{name}"
         shutil.copytree(f"{img}/cine", folder)
         damaged = sorted(glob.glob(f"{folder}/cine_sax_02/*.dcm"))[3]
@@ -386,6 +387,9 @@ def damaged_dicom(work, img):
             data = bytearray(f.read())
         with open(damaged, "wb") as f:
             f.write(damage(data))
+        if not extension:
+            os.rename(damaged, damaged[:-len(".dcm")])
+            damaged = damaged[:-len(".dcm")]
         out = f"{work}/{name}_fit"
         result = run("fit", "--dicom", folder, "--out", out)
         check(result.returncode == 2, f"{name}: exit code {result.returncode}, expected 2")
@@ -406,6 +410,25 @@ def damaged_dicom(work, img):
     expect_fit_error("truncated_dicom", "is truncated", lambda data: data[:len(data) // 2])
     expect_fit_error("zero_spacing_dicom", "PixelSpacing (0028|0030) is not positive",
                      zero_spacing)
+    expect_fit_error("overwritten_dicom", "not readable DICOM and were left out",
+                     lambda data: b"not an image\n" * 100, extension=False)
+
+
+def unoriented_nifti(work, img):
+    """A NIfTI cine whose header has neither a qform nor an sform (both codes
+    0) does not say where its slices lie: heart fit refuses it."""
+    with gzip.open(f"{img}/nifti/cine_sax.nii.gz") as f:
+        data = bytearray(f.read())
+    struct.pack_into("<2h", data, 252, 0, 0)  # qform_code, sform_code
+    path = f"{work}/unoriented.nii.gz"
+    with gzip.open(path, "wb") as f:
+        f.write(data)
+    out = f"{work}/unoriented_fit"
+    result = run("fit", "--nifti", path, "--out", out)
+    check(result.returncode == 2 and "has no orientation" in result.stderr
+          and "unoriented.nii.gz" in result.stderr,
+          f"unoriented NIfTI: exit code {result.returncode}, message {result.stderr!r}")
+    check(not os.path.exists(f"{out}/summary.json"), "unoriented NIfTI: left a summary.json")
 
 
 def bad_inputs(work, sim, img):
@@ -430,6 +453,7 @@ def bad_inputs(work, sim, img):
     expect_error("bad_key", "image.samples", "--motion", f"{sim}/motion.xdmf", "--set",
                  "image.samples=0")
     damaged_dicom(work, img)
+    unoriented_nifti(work, img)
     # A failed run into an earlier result leaves it as it was.
     before = read_json(f"{img}/truth.json")
     result = run("image", "--motion", f"{work}/nowhere.xdmf", "--out", img)

@@ -260,15 +260,18 @@ CineExamination read_cine_dicom(const std::filesystem::path& folder)
   std::sort(files.begin(), files.end());
   auto probe = itk::GDCMImageIO::New();
   std::map<std::string, std::vector<DicomImage>> by_slice;
+  std::vector<std::filesystem::path> unreadable;
   for (const auto& file : files)
   {
     // A file named .dcm that GDCM does not recognise is corrupt; other files
-    // (notes, DICOMDIR indexes) are not images.
+    // (notes, DICOMDIR indexes, or images without the extension that are
+    // corrupt) are left out, and named where the images they leave fall short.
     const bool named_dicom = file.extension() == ".dcm" || file.extension() == ".DCM";
     if (!probe->CanReadFile(file.c_str()))
     {
       if (named_dicom)
         throw InputError(fmt::format("'{}' is not a readable DICOM file", file.string()));
+      unreadable.push_back(file);
       continue;
     }
     DicomImage image = read_image(file);
@@ -282,11 +285,30 @@ CineExamination read_cine_dicom(const std::filesystem::path& folder)
   for (const auto& [key, images] : by_slice)
     for (const DicomImage& image : images)
       slices_in_folder[image.file.parent_path()].insert(key);
-  std::vector<CineSlice> slices;
-  for (auto& [key, images] : by_slice)
-    slices.push_back(
-        make_slice(images, slices_in_folder[images.front().file.parent_path()].size() > 1));
-  CineExamination exam = arrange_examination(std::move(slices), folder.string());
+  if (!unreadable.empty())
+    spdlog::warn("left out {} files under {} that are not readable DICOM, e.g. '{}'",
+                 unreadable.size(), folder.string(), unreadable.front().string());
+  const auto arranged = [&]
+  {
+    try
+    {
+      std::vector<CineSlice> slices;
+      for (auto& [key, images] : by_slice)
+        slices.push_back(
+            make_slice(images, slices_in_folder[images.front().file.parent_path()].size() > 1));
+      return arrange_examination(std::move(slices), folder.string());
+    }
+    catch (const InputError& e)
+    {
+      if (unreadable.empty())
+        throw;
+      throw InputError(fmt::format("{} ({} files under '{}' are not readable DICOM and were "
+                                   "left out, e.g. '{}')",
+                                   e.what(), unreadable.size(), folder.string(),
+                                   unreadable.front().string()));
+    }
+  };
+  CineExamination exam = arranged();
   spdlog::info("read {} files under {}: {} short-axis and {} long-axis slices, {} phases",
                files.size(), folder.string(), exam.short_axis.size(), exam.long_axis.size(),
                exam.phases());

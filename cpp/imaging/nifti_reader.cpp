@@ -3,6 +3,7 @@
 #include "io/errors.h"
 
 #include <itkImage.h>
+#include <itkMetaDataObject.h>
 #include <itkNiftiImageIO.h>
 
 #include <fmt/format.h>
@@ -31,6 +32,18 @@ std::vector<CineSlice> read_slices(const std::filesystem::path& file)
   {
     throw InputError(fmt::format("cannot read NIfTI file '{}': {}", file.string(), e.GetDescription()));
   }
+  // Without a qform or sform a NIfTI file does not say where its voxels are:
+  // its axes would be taken for the patient's.
+  const auto xform = [&](const char* key)
+  {
+    std::string name;
+    itk::ExposeMetaData<std::string>(io->GetMetaDataDictionary(), key, name);
+    return name;
+  };
+  if (xform("qform_code_name") == "NIFTI_XFORM_UNKNOWN" and xform("sform_code_name") == "NIFTI_XFORM_UNKNOWN")
+    throw InputError(fmt::format("NIfTI file '{}' has no orientation (qform_code and sform_code "
+                                 "are 0): where its slices lie in the patient is unknown",
+                                 file.string()));
   const unsigned dimensions = io->GetNumberOfDimensions();
   if (dimensions != 4)
     throw InputError(fmt::format("NIfTI file '{}' has {} dimensions: a cine is 4D (columns, "
