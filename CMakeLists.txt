@@ -121,7 +121,8 @@ target_precompile_headers(heartlib PRIVATE <dolfinx.h> <dolfinx/fem/petsc.h> <do
 set_source_files_properties(${FORM_SOURCES} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
 # The images (ITK): its headers stay inside this target; its interface is
-# plain data (cpp/imaging/*.h include no ITK header).
+# plain data (of cpp/imaging's headers, only itk_images.h, which its own
+# sources share, includes ITK).
 add_library(heartimaging ${IMAGING_SOURCES})
 target_include_directories(heartimaging PUBLIC ${CMAKE_SOURCE_DIR}/cpp)
 target_link_libraries(heartimaging PRIVATE ${ITK_LIBRARIES}

@@ -166,7 +166,7 @@ def residual(P):
 
 
 # Bestel-Clement-Sorine active law in a Hill-Maxwell arrangement (paper
-# eq. 1, DESIGN 4.1), per material point. With |u|+ = max(u, 0):
+# eq. 1), per material point. With |u|+ = max(u, 0):
 #   dk_c/dt   = -(alpha |de_c/dt| + |u|) k_c   + k_0 |u|+
 #   dtau_c/dt =  k_c de_c/dt - (alpha |de_c/dt| + |u|) tau_c + sigma_0 |u|+
 #   sigma_c   =  tau_c + mu de_c/dt + k_c xi_0,   e_1D = f0.E f0 = e_c + e_s,

@@ -3,14 +3,15 @@ default biventricular heart) against published adult ranges, for both
 circulations:
 
 - LV: ejection fraction 50-70 % (Lang et al., J Am Soc Echocardiogr 28:1,
-  2015: normal 52-72 % in men, 54-74 % in women), peak pressure 14-18 kPa
-  (DESIGN 4.6), a normal blood pressure, above hypotension (90/60 mmHg) and
-  below high-normal (130/85 mmHg; ESC/ESH guidelines, Eur Heart J 39:3021,
-  2018): the aortic minimum within 60-85 mmHg and its maximum within 90-130
-  mmHg; isovolumic contraction 20-59 ms, ejection 248-336 ms and isovolumic
-  relaxation 59-134 ms (the 95 % prediction intervals of 1969 healthy adults
-  by tissue Doppler, Alhakak et al., the Copenhagen City Heart Study, Clin
-  Res Cardiol);
+  2015: normal 52-72 % in men, 54-74 % in women), peak pressure 90-140 mmHg
+  (the normal LV systolic pressure of catheterisation, Grossman & Baim's
+  Cardiac Catheterization, 8th ed., 2014), a normal blood pressure, above
+  hypotension (90/60 mmHg) and below high-normal (130/85 mmHg; ESC/ESH
+  guidelines, Eur Heart J 39:3021, 2018): the aortic minimum within 60-85 mmHg
+  and its maximum within 90-130 mmHg; isovolumic contraction 20-59 ms,
+  ejection 248-336 ms and isovolumic relaxation 59-134 ms (the 95 % prediction
+  intervals of 1969 healthy adults by tissue Doppler, Alhakak et al., the
+  Copenhagen City Heart Study, Clin Res Cardiol);
 - RV and lungs: the mean pulmonary arterial pressure over the beat within
   8-20 mmHg (above 20 is pulmonary hypertension, ESC/ERS guidelines, Eur
   Heart J 43:3618, 2022; healthy subjects at rest 14.0 +- 3.3 mmHg, Kovacs et
@@ -51,7 +52,7 @@ def main():
 
     lv, rv = summary["lv"], summary["rv"]
     within("LV ejection fraction (%)", lv["ef_percent"], 50, 70)
-    within("peak LV pressure (kPa)", lv["peak_pressure_kpa"], 14, 18)
+    within("peak LV pressure (mmHg)", lv["peak_pressure_kpa"] * MMHG_PER_KPA, 90, 140)
     within("aortic minimum (mmHg)", lv["arterial_pressure_kpa"]["min"] * MMHG_PER_KPA, 60, 85)
     within("aortic maximum (mmHg)", lv["arterial_pressure_kpa"]["max"] * MMHG_PER_KPA, 90, 130)
     # Durations are whole steps; 1e-9 ms of round-off in their sums.

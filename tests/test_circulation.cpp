@@ -40,14 +40,20 @@ TEST(Circulation, ValvesOpenOnlyPastTheirPressuresWithTheRightFlowSigns)
 {
   const Circulation c(systemic, true);
   const double dt = 5e-3, P_d = 10e3;
-  const double a = c.arterial_pressure(0, P_d, dt); // arterial pressure at zero flow
+  // Over a step of constant flow Q the Windkessel's distal pressure relaxes
+  // exactly, P_d(t + dt) = P_sv + (P_d - P_sv) e + R_p (1 - e) Q with
+  // e = exp(-dt / (R_p C)), and P_ar = P_d(t + dt) + R_c Q: the arterial
+  // pressure is a + b Q, a the valve's opening pressure.
+  const double e_decay = std::exp(-dt / (systemic.R_p * systemic.C));
+  const double a = systemic.P_sv + (P_d - systemic.P_sv) * e_decay,
+               b = systemic.R_p * (1 - e_decay) + systemic.R_c;
   // Both valves closed between the atrial and the arterial pressure.
   for (double P : {systemic.P_at, 0.5 * (systemic.P_at + a), a})
     EXPECT_EQ(c.outflow(P, P_d, dt).Q, 0) << P;
-  // Ejection: positive outflow, consistent with the artery it raises.
+  // Ejection: Q = K (P - a - b Q), the flow the pressure drop drives.
   const Outflow e = c.outflow(a + 2e3, P_d, dt);
-  EXPECT_GT(e.Q, 0);
-  EXPECT_NEAR(e.Q, systemic.K * (a + 2e3 - c.arterial_pressure(e.Q, P_d, dt)), 1e-12 * e.Q);
+  EXPECT_NEAR(e.Q, systemic.K * 2e3 / (1 + systemic.K * b), 1e-12 * e.Q);
+  EXPECT_NEAR(c.arterial_pressure(e.Q, P_d, dt), a + b * e.Q, 1e-12 * a);
   // Filling: negative outflow, from the atrium.
   const Outflow f = c.outflow(systemic.P_at - 500, P_d, dt);
   EXPECT_NEAR(f.Q, -systemic.K * 500, 1e-15);

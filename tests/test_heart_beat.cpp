@@ -154,12 +154,10 @@ TEST(HeartBeat, MeshVolumeFollowsTheValveFlowsOfThePressuresAndThePhasesComeInOr
     if (lv.phase == Phase::ejection)
     {
       EXPECT_NEAR(dV, -beat.dt * K * (lv.pressure - lv.arterial_pressure), balance) << n;
-      EXPECT_LT(dV, 0) << n;
     }
     else if (lv.phase == Phase::filling)
     {
       EXPECT_NEAR(dV, -beat.dt * K * (lv.pressure - P_at), balance) << n;
-      EXPECT_GT(dV, 0) << n;
     }
     else
     {

@@ -137,6 +137,8 @@ TEST_F(SphericalShell, FibresFollowTheHelixRuleAndFormAnOrthonormalFrame)
 {
   const auto centroid = owned_cell_centroids(*shell->mesh);
   double worst_angle = 0, worst_frame = 0, sum_error = 0, n = 0;
+  double worst_tilt = 0, sum_tilt = 0; // deg: the sheet off the radius, the fibre off the wall
+  const auto degrees_off = [](double cosine) { return std::acos(std::min(1.0, std::abs(cosine))) * 180 / M_PI; };
   for (std::size_t c = 0; c < centroid.size() / 3; ++c)
   {
     const Vec3 x = {centroid[3 * c], centroid[3 * c + 1], centroid[3 * c + 2]};
@@ -145,14 +147,21 @@ TEST_F(SphericalShell, FibresFollowTheHelixRuleAndFormAnOrthonormalFrame)
     for (double e : {std::abs(dot(f, f) - 1), std::abs(dot(s, s) - 1), std::abs(dot(m, m) - 1),
                      std::abs(dot(f, s)), std::abs(dot(f, m)), std::abs(dot(s, m))})
       worst_frame = std::isfinite(e) ? std::max(worst_frame, e) : 1e300;
-    // Exact frame of the sphere: radial, circumferential, meridional.
+    // Exact frame of the sphere: radial, circumferential, meridional. The
+    // sheet is across the wall, along the radius, and the fibre in the wall,
+    // everywhere.
+    const Vec3 e_r = normalised(x);
+    for (double tilt : {degrees_off(dot(s, e_r)), 90 - degrees_off(dot(f, e_r))})
+    {
+      worst_tilt = std::max(worst_tilt, tilt);
+      sum_tilt += tilt / 2;
+    }
     // Towards the apex the long axis is nearly normal to the wall and its
     // projection, hence the helix angle, is ill-conditioned: measure where the
     // summary does, on the basal and mid-ventricular levels.
     const int level = shell->level->values()[c];
     if (level != basal and level != mid_ventricular)
       continue;
-    const Vec3 e_r = normalised(x);
     const Vec3 e_c = normalised(cross({0, 0, 1}, e_r));
     const Vec3 e_l = cross(e_r, e_c);
     double helix = std::atan2(dot(f, e_l), dot(f, e_c)) * 180 / M_PI;
@@ -166,12 +175,22 @@ TEST_F(SphericalShell, FibresFollowTheHelixRuleAndFormAnOrthonormalFrame)
     n += 1;
   }
   EXPECT_LT(max_over_ranks(worst_frame), 1e-12);
+  const double mean_tilt = sum_over_ranks(sum_tilt) / sum_over_ranks(double(centroid.size() / 3)),
+               most_tilt = max_over_ranks(worst_tilt);
+  if (int r; MPI_Comm_rank(MPI_COMM_WORLD, &r) == MPI_SUCCESS and r == 0)
+    std::printf("sheet and fibre off the wall's frame: %.2f deg mean, %.2f deg at most\n",
+                mean_tilt, most_tilt);
   // A wrong rule or frame shows as a systematic error of tens of degrees; the
   // discretisation leaves a mean error well under a degree (measured 0.7) and,
   // per cell, a P1 gradient direction error of order h / R = 0.1 rad (6 deg;
   // measured 8).
   EXPECT_LT(sum_over_ranks(sum_error) / sum_over_ranks(n), 1.0); // mean, deg
   EXPECT_LT(max_over_ranks(worst_angle), 12.0);                  // deg
+  // The sheet along the wall's tangent or the fibre across the wall would be
+  // tens of degrees off on average; the P1 gradient's direction leaves 1.6
+  // (mean) and 11 (at most) measured.
+  EXPECT_LT(mean_tilt, 3.0);  // deg
+  EXPECT_LT(most_tilt, 15.0); // deg
 }
 
 TEST_F(SphericalShell, VolumesMatchTheHemispheres)

@@ -816,7 +816,7 @@ TEST(ActiveLaw, ConstantShorteningRateWithoutSeriesElementIsTheClosedForm)
 
 namespace
 {
-/// The law of DESIGN 4.1 with the series element, integrated by classical
+/// The Bestel-Clement-Sorine law (paper eq. 1) with the series element, integrated by classical
 /// RK4 with step h: de_c/dt = (E_s (e_1D - e_c) - tau_c) / mu from
 /// sigma_1D = E_s e_s = tau_c + mu de_c/dt; (tau_c, k_c, e_c, sigma_1D) every
 /// `every` steps. `with_alpha` and `with_kc_rate` switch the alpha |de_c/dt|

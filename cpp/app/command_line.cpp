@@ -110,7 +110,8 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
   RunOptions fit_options;
   std::string dicom_folder, reference_folder;
   CLI::App* fit = app.add_subcommand(
-      "fit", "the generic heart placed in a patient's cine MRI (DICOM folder)");
+      "fit", "the generic heart fitted to a patient's cine MRI (a DICOM folder or NIfTI files) and "
+             "tracked over its cycle");
   fit_options.add_to(*fit, true);
   std::vector<std::string> nifti_files;
   CLI::Option* dicom_option

@@ -156,15 +156,6 @@ std::vector<std::int32_t> p1_node_dofs(const fem::FunctionSpace& V)
   return dof_of_node;
 }
 
-std::vector<std::int32_t> dg0_cell_dofs(const fem::FunctionSpace& Q)
-{
-  const auto cells = Q.mesh()->topology().index_map(3);
-  std::vector<std::int32_t> dofs(cells->size_local() + cells->num_ghosts());
-  for (std::size_t c = 0; c < dofs.size(); ++c)
-    dofs[c] = Q.dofmap()->cell_dofs(c)[0];
-  return dofs;
-}
-
 int lagrange_degree(const fem::FunctionSpace& V)
 {
   const fem::FiniteElement& e = *V.element();

@@ -47,9 +47,6 @@ struct HeartModel
 std::shared_ptr<dolfinx::fem::FunctionSpace>
 dg0_space(const std::shared_ptr<dolfinx::mesh::Mesh>& mesh, int value_size);
 
-/// The dof (block) of each cell, owned cells then ghosts, of a DG0 space.
-std::vector<std::int32_t> dg0_cell_dofs(const dolfinx::fem::FunctionSpace& Q);
-
 /// The polynomial degree of a Lagrange space, scalar or vector.
 int lagrange_degree(const dolfinx::fem::FunctionSpace& V);
 

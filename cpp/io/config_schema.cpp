@@ -68,11 +68,11 @@ const std::vector<ConfigKey>& config_schema()
        -180.0, 180.0},
       // Mechanics (cpp/mechanics). Passive constants: Mooney-Rivlin chosen
       // so that 2 kPa inflates the default LV by about a third (114 to 150
-      // ml, a normal end-diastolic volume); the paper's values are not
-      // legible. A softer law (c1 = 2 kPa) reaches the inflation limit point
-      // of a neo-Hookean shell below 2 kPa. Guccione from Guccione et al.,
-      // J Biomech 28 (1995); Holzapfel-Ogden from Holzapfel & Ogden, Phil
-      // Trans R Soc A 367 (2009), table 1.
+      // ml, a normal end-diastolic volume). A softer law (c1 = 2 kPa)
+      // reaches the inflation limit point of a neo-Hookean shell below 2
+      // kPa. Guccione from Guccione et al., J Biomech 28 (1995);
+      // Holzapfel-Ogden from Holzapfel & Ogden, Phil Trans R Soc A 367
+      // (2009), table 1.
       {"mechanics.degree", std::int64_t(1), "",
        "polynomial degree of the displacement (1 or 2)", 1.0, 2.0},
       {"mechanics.formulation", std::string("p1p1-stabilised"), "",
