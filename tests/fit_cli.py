@@ -2,7 +2,8 @@
 contours, and its bad inputs.
 
 - the fitted heart: mesh quality mean >= 0.65 and min >= 0.1 (the issue's
-  bound for a fitted mesh), its LV endocardium within 1.5 mm and its LV
+  bound for a fitted mesh), the written (unloaded) mesh's quality as
+  reported (computed here from mesh.h5) and its minimum >= 0.1, its LV endocardium within 1.5 mm and its LV
   epicardium within 2.5 mm (means, the issue's targets) of the analyst's
   end-diastolic contour points and of the end-systolic ones, every surface
   closer to them than after the placement alone, an overlay per slice at end-diastole and end-systole, a
@@ -46,6 +47,9 @@ import struct
 import subprocess
 import sys
 import tempfile
+
+import h5py
+import numpy as np
 
 from check_tally import check, report
 from csv_rows import csv_rows
@@ -264,6 +268,20 @@ def stiffened_tracking(work, dicom, contours):
           and all(s in (1, 2, 4, 8) for s in stiffening), f"tracking stiffening {stiffening}")
 
 
+def tetrahedra_quality(h5_file):
+    """Q = 2 sqrt(6) r_in / l_max (1 for the regular tetrahedron) of every cell
+    of a mesh as heart writes it, computed here from its nodes."""
+    with h5py.File(h5_file) as f:
+        t = f["/Mesh/mesh/geometry"][:][f["/Mesh/mesh/topology"][:]]  # cells x 4 x 3
+    volume = np.abs(np.einsum("ij,ij->i", t[:, 1] - t[:, 0],
+                              np.cross(t[:, 2] - t[:, 0], t[:, 3] - t[:, 0]))) / 6
+    area = sum(0.5 * np.linalg.norm(np.cross(t[:, b] - t[:, a], t[:, c] - t[:, a]), axis=1)
+               for a, b, c in ((0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3)))
+    longest = np.max([np.linalg.norm(t[:, i] - t[:, j], axis=1)
+                      for i in range(4) for j in range(i + 1, 4)], axis=0)
+    return 2 * np.sqrt(6) * (3 * volume / area) / longest
+
+
 def patient_fit(work, dicom, contours):
     summary = fit(work, "fit", dicom, contours)
     if summary is None:
@@ -271,6 +289,13 @@ def patient_fit(work, dicom, contours):
     out = f"{work}/fit"
     q = summary["quality"]["after"]
     check(q["mean"] >= 0.65 and q["min"] >= 0.1, f"fitted mesh quality {q}")
+    # The written mesh, the beat's unloaded reference, is the fitted one moved:
+    # its quality as reported, and no cell degenerate.
+    written, reported = tetrahedra_quality(f"{out}/mesh.h5"), summary["unloading"]["quality"]
+    check(abs(written.mean() - reported["mean"]) < 1e-9 and abs(written.min() - reported["min"]) < 1e-9
+          and written.min() >= 0.1,
+          f"the written mesh's quality {written.mean():.4f} mean, {written.min():.4f} min; "
+          f"reported {reported}")
     placed, fitted = summary["placement_distance_mm"], summary["distance_mm"]
     lv, lv_epi = fitted["lv_endocardium"], fitted["lv_epicardium"]
     # The issue's targets for the LV at end-diastole: 1.5 mm (endocardium)
