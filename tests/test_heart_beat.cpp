@@ -309,8 +309,9 @@ TEST(HeartBeat, ReleasedPrestretchedHeartFollowsTheDiscreteEnergyBalance)
 
 // Without viscosity the trapezoidal rule (two-step, rho_inf = 1) keeps the
 // released heart's energy to its discretisation error: the largest change
-// over 50 ms falls 4 times when the step halves, and it is a small part of
-// what backward Euler loses.
+// from 1 ms, once the pressure is gone, to 50 ms falls at second order as
+// the step halves (measured from 0.5 to 0.25 ms: 2.08; from 1 to 0.5 ms
+// 1.95), and it is a small part of what backward Euler loses.
 TEST(HeartBeat, ReleasedHeartKeepsItsEnergyToSecondOrderWithTheTrapezoidalRule)
 {
   const ReleasedHeart released_heart;
@@ -320,9 +321,13 @@ TEST(HeartBeat, ReleasedHeartKeepsItsEnergyToSecondOrderWithTheTrapezoidalRule)
     const HeartModel model = coarse_lv(config);
     HeartBeat heart(model, config);
     BeatState state = heart.preload(config);
+    // From 1 ms, once the pressure is gone: the release, within the first
+    // step of each, sets an offset of its own.
+    for (int n = 0; n < substeps; ++n)
+      state = heart.advance(state, 0.001 / substeps);
     const double e0 = heart.mechanical_energy(state);
     double worst = 0;
-    for (int n = 0; n < 50 * substeps; ++n)
+    for (int n = substeps; n < 50 * substeps; ++n)
     {
       state = heart.advance(state, 0.001 / substeps);
       worst = std::max(worst, std::abs(heart.mechanical_energy(state) - e0) / e0);
@@ -331,12 +336,12 @@ TEST(HeartBeat, ReleasedHeartKeepsItsEnergyToSecondOrderWithTheTrapezoidalRule)
   };
   const std::vector<std::string> trapezoidal = {"time.scheme=two-step", "time.rho_inf=1"};
   const double coarse = worst_change(trapezoidal, 1), fine = worst_change(trapezoidal, 2),
-               backward_euler = worst_change({}, 1);
+               finer = worst_change(trapezoidal, 4), backward_euler = worst_change({}, 1);
   if (rank() == 0)
-    std::printf("largest relative energy change over 50 ms: trapezoidal %.3g (1 ms), %.3g (0.5 "
-                "ms); backward Euler %.3g (1 ms)\n",
-                coarse, fine, backward_euler);
-  EXPECT_NEAR(coarse / fine, 4, 1);
+    std::printf("largest relative energy change, 1 to 50 ms: trapezoidal %.3g (1 ms), %.3g (0.5 "
+                "ms), %.3g (0.25 ms); backward Euler %.3g (1 ms)\n",
+                coarse, fine, finer, backward_euler);
+  EXPECT_NEAR(std::log2(fine / finer), 2, 0.2); // the observed order
   EXPECT_LT(coarse, 0.1 * backward_euler);
 }
 
