@@ -13,7 +13,8 @@ endfunction()
 # Pieces with closed forms, no mesh.
 add_test_program(unit_tests test_config.cpp test_mesh_quality.cpp
                  test_aha_segments.cpp test_generic_anatomy.cpp test_circulation.cpp
-                 test_time_scheme.cpp test_ejection_fraction.cpp test_anatomy_volumes.cpp)
+                 test_time_scheme.cpp test_ejection_fraction.cpp test_anatomy_volumes.cpp
+                 test_breath_holds.cpp)
 add_test(NAME unit COMMAND unit_tests)
 
 # The generic anatomy on meshes, serial and on two ranks.

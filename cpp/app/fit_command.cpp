@@ -1,5 +1,6 @@
 #include "app/commands.h"
 #include "fitting/annulus_tracking.h"
+#include "fitting/breath_holds.h"
 #include "fitting/deformable_fit.h"
 #include "fitting/guide_point_fit.h"
 #include "fitting/motion_tracking.h"
@@ -80,65 +81,6 @@ nlohmann::json distance_json(const std::vector<Vec3>& points, const std::vector<
   const auto quantile = [&d](double q) { return d[static_cast<std::size_t>(q * (d.size() - 1) + 0.5)]; };
   return {{"points", d.size()}, {"mean", mean},           {"median", quantile(0.5)},
           {"p95", quantile(0.95)}, {"per_slice", slices_json}};
-}
-
-/// Each slice's breath-hold: the shift of its edges from the fitted heart,
-/// less what a translation of the whole heart explains (where the whole
-/// heart lies is the placement's), corrected in the slice's geometry and
-/// added to the corrections so far (`total`: per slice, `found` and `shift`,
-/// empty at first).
-nlohmann::json correct_slice_shifts(const DeformableFit& deform, CineExamination& exam,
-                                    const BloodPools& pools, nlohmann::json total)
-{
-  std::vector<CineSlice*> slices;
-  for (auto* group : {&exam.short_axis, &exam.long_axis})
-    for (CineSlice& slice : *group)
-      slices.push_back(&slice);
-  if (total.empty())
-    for (const CineSlice* s : slices)
-      total.push_back({{"slice", s->description}, {"found", false}, {"shift", {0.0, 0.0, 0.0}}});
-  const std::vector<std::optional<Vec3>> shifts = deform.slice_shifts(exam, pools, end_diastole);
-  // The translation T of the whole heart that explains the shifts best,
-  // sum |P_k (t_k - T)|^2 least (P_k the projection on slice k's plane):
-  // (sum P_k) T = sum t_k.
-  // Slices of one orientation alone (a short-axis stack) leave T along
-  // their normal free (sum P_k singular): then T is their mean shift in
-  // their plane, sum P_k t_k / count.
-  std::array<std::array<double, 3>, 3> m{};
-  Vec3 rhs{0, 0, 0}, in_plane{0, 0, 0};
-  int count = 0;
-  for (std::size_t k = 0; k < slices.size(); ++k)
-    if (shifts[k])
-    {
-      const Vec3& n = slices[k]->geometry.normal;
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          m[i][j] += (i == j) - n[i] * n[j];
-      rhs = rhs + *shifts[k], ++count;
-      in_plane = in_plane + (*shifts[k] - dot(*shifts[k], n) * n);
-    }
-  const AffineMap solve{m, {0, 0, 0}};
-  const bool spans = solve.determinant() > 1e-3 * std::pow(double(count), 3);
-  const Vec3 common = count < 3  ? Vec3{0, 0, 0}
-                      : spans    ? solve.inverse().linear(rhs)
-                                 : (1.0 / count) * in_plane;
-  double largest = 0;
-  for (std::size_t k = 0; k < slices.size(); ++k)
-  {
-    if (!shifts[k])
-      continue;
-    SliceGeometry& g = slices[k]->geometry;
-    Vec3 t = *shifts[k] - common;
-    t = dot(t, g.row) * g.row + dot(t, g.column) * g.column;
-    g.origin = g.origin - t;
-    auto& sum = total[k]["shift"];
-    for (int i = 0; i < 3; ++i)
-      sum[i] = sum[i].get<double>() + t[i];
-    total[k]["found"] = true;
-    largest = std::max(largest, norm(t));
-  }
-  spdlog::info("slice shifts: {} slices, corrected by up to {:.2f} mm", count, largest);
-  return total;
 }
 
 /// The generic anatomy reshaped to the images: its LV wall as thick, once
@@ -549,14 +491,17 @@ nlohmann::json fit_end_diastole(const Config& config, const DeformableFitOptions
     const std::vector<double> placed_nodes(x.begin(), x.end());
     std::vector<FitIteration> progress
         = deform.fit(exam, pools, end_diastole, options.iterations);
-    nlohmann::json shifts = nlohmann::json::array();
+    std::vector<SliceShift> shifts;
     for (int round = 0; round < config.integer("fit.shift_rounds"); ++round)
     {
-      shifts = correct_slice_shifts(deform, exam, pools, shifts);
+      correct_slice_shifts(deform, exam, pools, end_diastole, shifts);
       deform.restart_from(placed_nodes, deform.stiffness_kpa());
       progress = deform.fit(exam, pools, end_diastole, options.iterations);
     }
-    record["slice_shifts_mm"] = shifts;
+    record["slice_shifts_mm"] = nlohmann::json::array();
+    for (const SliceShift& s : shifts)
+      record["slice_shifts_mm"].push_back(
+          {{"slice", s.slice}, {"found", s.found}, {"shift", vector_json(s.shift)}});
     record["nodes_on_edges"] = {progress.front().nodes_on_edges, progress.back().nodes_on_edges};
     record["edge_distance_mm"]
         = {progress.front().mean_edge_distance_mm, progress.back().mean_edge_distance_mm};
