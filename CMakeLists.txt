@@ -35,11 +35,13 @@ find_library(GMSH_LIBRARY gmsh REQUIRED)
 # displacement degree (a line "DEGREE = 1") are compiled once per degree, as
 # NAME_p1 and NAME_p2, and those with a formulation (a line FORMULATION =
 # "displacement") also as Taylor-Hood, NAME_th, and as stabilised P1/P1,
-# NAME_ps. forms/material_points.py is a module the forms import.
+# NAME_ps. forms/material_points.py and forms/boundary_tags.py are modules the
+# forms import; the variants and the kernels are left in build/forms, to read.
 set(FFCX_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter with FFCx")
 set(FORMS laplace deformable_model)
 set(DEGREE_FORMS cavity_volume fibres mechanics)
-set(FORM_MODULES ${CMAKE_SOURCE_DIR}/forms/material_points.py)
+set(FORM_MODULES ${CMAKE_SOURCE_DIR}/forms/material_points.py
+                 ${CMAKE_SOURCE_DIR}/forms/boundary_tags.py)
 set(FORM_DIR ${CMAKE_BINARY_DIR}/forms)
 file(MAKE_DIRECTORY ${FORM_DIR})
 set(FORM_FILES)

@@ -6,6 +6,7 @@
 #   V = int_cavity div xi = - int_endo xi . (J F^-T N) dA
 # (N points out of the myocardium, i.e. into the cavity). Exact for the
 # polyhedral cavity; the base must stay in its plane.
+from boundary_tags import LV_ENDOCARDIUM, RV_ENDOCARDIUM
 from ufl import (Coefficient, Constant, FacetNormal, FunctionSpace, Identity,
                  Mesh, SpatialCoordinate, TestFunction, VectorElement,
                  derivative, det, ds, dx, grad, inner, inv, tetrahedron)
@@ -18,10 +19,6 @@ V = FunctionSpace(domain, VectorElement("Lagrange", tetrahedron, DEGREE))
 u = Coefficient(V)  # displacement
 base_point = Constant(domain, shape=(3,))
 base_normal = Constant(domain, shape=(3,))
-
-# Facet tags of the boundary; cpp/geometry/boundary_tags.h holds the same values.
-LV_ENDOCARDIUM = 1
-RV_ENDOCARDIUM = 2
 
 X = SpatialCoordinate(domain)
 N = FacetNormal(domain)

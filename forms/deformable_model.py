@@ -3,6 +3,7 @@
 # Houbolt's scheme,
 #   (K + 2 c M) u_{n+1} = F_n + c M (5 u_n - 4 u_{n-1} + u_{n-2}),  c = rho / dt^2,
 # so that one matrix serves every iteration.
+from boundary_tags import EPICARDIUM, LV_ENDOCARDIUM, RV_ENDOCARDIUM
 from ufl import (Coefficient, Constant, FacetNormal, FunctionSpace, Identity, Mesh,
                  TestFunction, TrialFunction, VectorElement, ds, dx, grad, inner, sym,
                  tetrahedron, tr)
@@ -34,10 +35,10 @@ a = inner(stress(u), strain(v)) * dx + 2 * inertia * inner(u, v) * dx
 L = inner(force, v) * ds + inertia * inner(history, v) * dx
 
 # Area-weighted outward normals at the nodes of each tagged surface (LV and RV
-# endocardium, epicardium: geometry/boundary_tags.h), summed over ranks.
+# endocardium, epicardium), summed over ranks.
 n = FacetNormal(domain)
-normal_1 = inner(n, v) * ds(1)
-normal_2 = inner(n, v) * ds(2)
-normal_3 = inner(n, v) * ds(3)
+normal_1 = inner(n, v) * ds(LV_ENDOCARDIUM)
+normal_2 = inner(n, v) * ds(RV_ENDOCARDIUM)
+normal_3 = inner(n, v) * ds(EPICARDIUM)
 
 forms = [a, L, normal_1, normal_2, normal_3]

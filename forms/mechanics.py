@@ -40,6 +40,7 @@
 # and velocity are fields of the displacement's space: the pressure has no
 # history (the residual does not read the previous pressure).
 import material_points
+from boundary_tags import BASE, EPICARDIUM, LV_ENDOCARDIUM, RV_ENDOCARDIUM
 from ufl import (CellDiameter, Coefficient, Constant, as_vector, FacetNormal, FiniteElement,
                  FunctionSpace, Identity, Mesh, MixedElement, TestFunction,
                  TestFunctions, TrialFunction, VectorElement, conditional,
@@ -93,9 +94,6 @@ kappa = Constant(domain)
 lv_pressure, rv_pressure = Constant(domain), Constant(domain)
 epi_spring, base_spring, base_normal_spring = Constant(domain), Constant(domain), Constant(domain)
 base_normal = Constant(domain, shape=(3,))
-
-# Facet tags (cpp/geometry/boundary_tags.h).
-LV_ENDOCARDIUM, RV_ENDOCARDIUM, EPICARDIUM, BASE = 1, 2, 3, 4
 
 I = Identity(3)
 F = variable(I + grad(u))

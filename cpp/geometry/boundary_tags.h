@@ -1,6 +1,6 @@
 #pragma once
-// Tags of the boundary facets and of the wall regions. forms/cavity_volume.py
-// integrates over the endocardia by these same numbers.
+// Tags of the boundary facets and of the wall regions; forms/boundary_tags.py
+// holds the facets' same numbers for the forms.
 namespace heart::tags
 {
 constexpr int lv_endocardium = 1;
