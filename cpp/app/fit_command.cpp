@@ -1,4 +1,5 @@
 #include "app/commands.h"
+#include "app/summary_json.h"
 #include "fitting/annulus_tracking.h"
 #include "fitting/breath_holds.h"
 #include "fitting/deformable_fit.h"
@@ -47,13 +48,6 @@ constexpr int end_diastole = 0;
 
 /// The triangles of the four scored surfaces, in heart_surfaces' order.
 using SurfaceTriangles = std::array<std::vector<Triangle>, 4>;
-
-nlohmann::json quality_json(const QualityStatistics& q)
-{
-  return {{"mean", q.mean}, {"std", q.std}, {"min", q.min}};
-}
-
-nlohmann::json vector_json(const Vec3& v) { return {v[0], v[1], v[2]}; }
 
 /// Mean, median and 95th percentile of the distances (mm) from the points to
 /// the surface.
@@ -349,14 +343,10 @@ std::vector<double> write_reference_mesh(HeartModel& model, const Config& patien
     const QualityStatistics quality = mesh_quality(*model.mesh);
     spdlog::info("unloaded heart (mesh.xdmf): quality mean {:.3f} min {:.3f}", quality.mean,
                  quality.min);
-    using units::ml;
     summary["unloading"] = {{"misfit_mm", unloading.misfit_mm},
                             {"relaxation", unloading.relaxation},
                             {"quality", quality_json(quality)},
-                            {"volumes_ml",
-                             {{"lv_cavity", v.lv_cavity / ml},
-                              {"rv_cavity", v.rv_cavity / ml},
-                              {"myocardium", v.myocardium / ml}}}};
+                            {"volumes_ml", volumes_json(v)}};
   }
   const std::vector<double> reference(x.begin(), x.end());
   {

@@ -1,4 +1,5 @@
 #include "app/commands.h"
+#include "app/summary_json.h"
 #include "io/units.h"
 #include "geometry/boundary_tags.h"
 #include "geometry/cavity_volumes.h"
@@ -36,8 +37,7 @@ void run_inflate(const Config& config, const std::optional<std::filesystem::path
   MechanicsProblem problem(model, parameters);
   problem.set_bcs(base_condition(problem, config.string("boundary.base")));
   NewtonSolver newton(problem, settings);
-  const auto& dofmap = *problem.solution_space()->dofmap();
-  const std::int64_t dofs = dofmap.index_map->size_global() * dofmap.index_map_bs();
+  const std::int64_t dofs = unknowns(*problem.solution_space());
   spdlog::info("inflating: {} law, {} of degree {}, {} dofs, base {}", parameters.law,
                parameters.formulation, parameters.degree, dofs, config.string("boundary.base"));
 

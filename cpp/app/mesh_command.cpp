@@ -1,4 +1,5 @@
 #include "app/commands.h"
+#include "app/summary_json.h"
 #include "io/units.h"
 #include "geometry/anatomy_volumes.h"
 #include "geometry/cavity_volumes.h"
@@ -54,13 +55,10 @@ void run_mesh(const Config& config, const std::filesystem::path& out,
       {"kind", config.string("geometry.kind")},
       {"nodes", model.mesh->geometry().index_map()->size_global()},
       {"cells", model.mesh->topology().index_map(3)->size_global()},
-      {"quality", {{"mean", q.mean}, {"std", q.std}, {"min", q.min}}},
+      {"quality", quality_json(q)},
       {"segments", cells_per_segment(model)},
       {"aha_anchor_deg", anatomy.anchor_deg},
-      {"volumes_ml",
-       {{"lv_cavity", v.lv_cavity / ml},
-        {"rv_cavity", v.rv_cavity / ml},
-        {"myocardium", v.myocardium / ml}}},
+      {"volumes_ml", volumes_json(v)},
       // Closed forms where they exist (the LV cavity; the wall of kind lv),
       // otherwise the ellipsoids' regions integrated.
       {"reference_volumes_ml",

@@ -1,4 +1,5 @@
 #include "app/commands.h"
+#include "app/summary_json.h"
 #include "io/units.h"
 #include "geometry/boundary_tags.h"
 #include "geometry/ejection_fraction.h"
@@ -162,8 +163,7 @@ void run_simulate(const Config& config, const std::optional<std::filesystem::pat
 
   const bool artery = !beat.prescribed_pressures();
   const BeatTimings& split = beat.timings();
-  const auto& dofmap = *beat.problem().solution_space()->dofmap();
-  const std::int64_t dofs = dofmap.index_map->size_global() * dofmap.index_map_bs();
+  const std::int64_t dofs = unknowns(*beat.problem().solution_space());
   nlohmann::json summary = {
       {"formulation", config.string("mechanics.formulation")},
       {"time_scheme", beat.scheme().name()},
