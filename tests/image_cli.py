@@ -32,8 +32,9 @@ images fitted back by heart fit.
 - the same images from two ranks;
 - a missing motion file, one without displacement frames or without its
   .h5, a bad key: exit code 2, a message, no result, an earlier result kept;
-  a DICOM file of the images cut short, or with a pixel spacing of 0: heart
-  fit's exit code 2, a message naming the file, no result.
+  a DICOM file of the images cut short, with a pixel spacing of 0, or
+  overwritten and without its extension, and a NIfTI file without a qform
+  or sform: heart fit's exit code 2, a message naming the file, no result.
 
 usage: image_cli.py HEART"""
 import csv
