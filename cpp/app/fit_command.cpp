@@ -2,6 +2,7 @@
 #include "app/summary_json.h"
 #include "fitting/annulus_tracking.h"
 #include "fitting/breath_holds.h"
+#include "fitting/placement_refinement.h"
 #include "fitting/deformable_fit.h"
 #include "fitting/guide_point_fit.h"
 #include "fitting/motion_tracking.h"
@@ -14,7 +15,6 @@
 #include "geometry/mapped_heart.h"
 #include "geometry/mesh_quality.h"
 #include "geometry/surface_triangles.h"
-#include "imaging/affine_registration.h"
 #include "imaging/blood_pools.h"
 #include "imaging/cine_examination.h"
 #include "imaging/cine_timing.h"
@@ -30,8 +30,6 @@
 #include "io/on_rank_zero.h"
 #include "io/result_directory.h"
 #include "io/units.h"
-#include "synthesis/cine_volume.h"
-#include "synthesis/model_motion.h"
 
 #include <algorithm>
 #include <chrono>
@@ -104,70 +102,30 @@ GenericAnatomy patient_anatomy(const Config& config, const GenericAnatomy& gener
   return GenericAnatomy::from_config(shaped);
 }
 
-/// A refinement is not applied when it changes the volume by more than this
-/// factor either way: the placement's scales come from the pools' areas, and
-/// a larger change is a registration gone astray, not a refinement.
-constexpr double largest_volume_change = 1.25;
-
-/// The affine refinement of the placement (fit.affine_*): the placed model
-/// (`model` not yet mapped, carried by `placement`) rasterised as a cine
-/// volume and registered to the slices of end-diastole. Returns the map of
-/// the model, the refinement after the placement, or the placement alone
-/// with a warning when the registration worsened the correlation or changed
-/// the volume too much; `record` gets what summary.json keeps, and
-/// `placed_surfaces` the placement's surfaces as they are scored.
-AffineMap refine_placement(const Config& config, const HeartModel& model,
-                           const HeartPlacement& placement, const CineExamination& exam,
-                           nlohmann::json& record,
-                           SurfaceTriangles& placed_surfaces)
+/// The affine refinement of the placement (fit.affine_*) of `model`, not yet
+/// mapped, to end-diastole; `record` gets what summary.json keeps.
+AffineMap refined_placement(const Config& config, const HeartModel& model,
+                            const HeartPlacement& placement, const CineExamination& exam,
+                            nlohmann::json& record)
 {
   const AffineRegistrationOptions options{static_cast<int>(config.integer("fit.affine_iterations")),
                                           config.real("fit.affine_smoothing_mm"),
                                           config.real("fit.affine_step_mm"),
                                           config.real("fit.affine_band_mm")};
-  const MeshMotion motion = carried(model_motion(model), placement.map);
-  const HeartShape placed = heart_shape(motion, 0, 0);
-  const HeartFrame frame = heart_frame(motion);
-  for (HeartSurface s : heart_surfaces)
-  {
-    placed_surfaces[static_cast<int>(s)] = scored_triangles(model, s);
-    for (Triangle& t : placed_surfaces[static_cast<int>(s)])
-      for (Vec3& x : t)
-        x = placement.map(x);
-  }
-  // The grid reaches beyond the band by the room the model may move in.
-  constexpr double room_mm = 10;
-  const VolumeImage image = cine_volume(placed, config.real("fit.affine_voxel_mm"),
-                                        options.band_mm + room_mm);
-  spdlog::info("affine refinement: the placed model on {} x {} x {} voxels, {} iterations",
-               image.size[0], image.size[1], image.size[2], options.iterations);
-  const AffineRegistration r = register_affine(
-      image, exam, end_diastole, {placement.centre, frame.base_point, frame.base_normal}, options);
-  const double det = r.map.determinant();
-  std::string warning;
-  if (!(r.metric_after < r.metric_before))
-    warning = fmt::format("the correlation did not improve ({:.4f} to {:.4f})", r.metric_before,
-                          r.metric_after);
-  else if (!(det > 1 / largest_volume_change && det < largest_volume_change))
-    warning = fmt::format("its determinant {:.3f} is beyond [{:.2f}, {:.2f}]", det,
-                          1 / largest_volume_change, largest_volume_change);
+  const PlacementRefinement refinement = refine_placement(
+      model, placement, exam, end_diastole, options, config.real("fit.affine_voxel_mm"));
+  const AffineRegistration& r = refinement.registration;
   record = {{"iterations", r.iterations},
             {"stop", r.stop},
             {"metric_before", r.metric_before},
             {"metric_after", r.metric_after},
             {"matrix", r.map.matrix},
             {"offset_mm", vector_json(r.map.offset)},
-            {"determinant", det},
-            {"applied", warning.empty()}};
-  if (!warning.empty())
-  {
-    spdlog::warn("affine refinement not applied, the placement kept: {}", warning);
-    record["warning"] = warning;
-    return placement.map;
-  }
-  spdlog::info("affine refinement: metric {:.4f} to {:.4f} in {} iterations, determinant {:.3f}",
-               r.metric_before, r.metric_after, r.iterations, det);
-  return r.map.after(placement.map);
+            {"determinant", r.map.determinant()},
+            {"applied", refinement.warning.empty()}};
+  if (!refinement.warning.empty())
+    record["warning"] = refinement.warning;
+  return refinement.map;
 }
 
 /// The geometry of every slice, short axis then long axis.
@@ -650,14 +608,22 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   model.mesh->topology_mutable().create_connectivity(2, 3);
   const QualityStatistics before = mesh_quality(*model.mesh);
   nlohmann::json affine = {{"iterations", 0}, {"applied", false}};
+  const bool refine = config.integer("fit.affine_iterations") > 0;
+  // The placement's surfaces, as they are scored, before any refinement.
   SurfaceTriangles placement_surfaces;
-  const AffineMap map = config.integer("fit.affine_iterations") > 0
-                            ? refine_placement(config, model, placement, exam, affine,
-                                               placement_surfaces)
-                            : placement.map;
+  if (refine)
+    for (HeartSurface s : heart_surfaces)
+    {
+      placement_surfaces[static_cast<int>(s)] = scored_triangles(model, s);
+      for (Triangle& t : placement_surfaces[static_cast<int>(s)])
+        for (Vec3& x : t)
+          x = placement.map(x);
+    }
+  const AffineMap map
+      = refine ? refined_placement(config, model, placement, exam, affine) : placement.map;
   map_heart_model(model, map, config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
   const SurfaceTriangles refined = scored_surfaces(model);
-  if (placement_surfaces[0].empty())
+  if (!refine)
     placement_surfaces = refined;
 
   // The analyst's points are scored where the slices' breath-hold
