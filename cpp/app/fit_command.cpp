@@ -552,6 +552,111 @@ int smallest_lv_cavity(const std::vector<Volumes>& volumes)
   return static_cast<int>(std::ranges::min_element(volumes, {}, &Volumes::lv_cavity)
                           - volumes.begin());
 }
+/// An InputError naming the contour files of `folder` that the phases after
+/// end-diastole lack.
+void check_contours_of_every_phase(const std::filesystem::path& folder, int phases)
+{
+  std::vector<std::string> missing;
+  for (int phase = 1; phase < phases; ++phase)
+    if (const auto file = guide_point_file(folder, phase); !std::filesystem::exists(file))
+      missing.push_back(file.filename().string());
+  if (!missing.empty())
+    throw InputError(fmt::format("fit.forces = \"guide-points\" tracks every phase to its "
+                                 "contour points, and '{}' lacks {} (or set "
+                                 "fit.track_iterations = 0)",
+                                 folder.string(), fmt::join(missing, ", ")));
+}
+
+/// The scored surfaces of `model`, not yet mapped, carried by `map`.
+SurfaceTriangles mapped_surfaces(const HeartModel& model, const AffineMap& map)
+{
+  SurfaceTriangles surfaces;
+  for (HeartSurface s : heart_surfaces)
+  {
+    surfaces[static_cast<int>(s)] = scored_triangles(model, s);
+    for (Triangle& t : surfaces[static_cast<int>(s)])
+      for (Vec3& x : t)
+        x = map(x);
+  }
+  return surfaces;
+}
+
+/// summary.json's account of the images: their numbers, the intensity
+/// classes and the end-diastolic pools of the short-axis slices.
+nlohmann::json images_json(const CineExamination& exam, const BloodPools& pools)
+{
+  nlohmann::json slices = nlohmann::json::array();
+  for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
+    slices.push_back({{"source", exam.short_axis[k].source},
+                      {"lv_pool_mm2", pools.short_axis[k].lv_area_mm2[end_diastole]},
+                      {"rv_pool_mm2", pools.short_axis[k].rv_area_mm2[end_diastole]}});
+  const IntensityMixture& m = pools.mixture;
+  return {{"images",
+           {{"short_axis", exam.short_axis.size()},
+            {"long_axis", exam.long_axis.size()},
+            {"phases", exam.phases()},
+            {"end_diastole_phase", end_diastole}}},
+          {"intensity_classes",
+           {{"mean", m.mean}, {"sd", m.sd}, {"weight", m.weight}, {"blood_threshold", m.blood_threshold}}},
+          {"short_axis_pools_ed", slices}};
+}
+
+/// summary.json's `transform`: the placement, the anatomy's shaping and the
+/// affine refinement's record.
+nlohmann::json transform_json(const ShapedAnatomy& shaped, const nlohmann::json& affine)
+{
+  const HeartPlacement& placement = shaped.placement;
+  return {{"matrix", placement.map.matrix},
+          {"offset_mm", vector_json(placement.map.offset)},
+          {"long_axis", vector_json(placement.long_axis)},
+          {"rv_direction", vector_json(placement.rv_direction)},
+          {"lv_cavity_radius_mm", placement.radius},
+          {"lv_cavity_half_length_mm", placement.half_length},
+          {"section_area_rms_mm2", placement.area_rms_mm2},
+          {"lv_wall_mm", shaped.lv_wall_mm},
+          {"rv_width", shaped.rv},
+          {"affine_refinement", affine}};
+}
+
+/// summary.json's `beat`: the cine's time grid for the beat.
+nlohmann::json beat_json(const CineTiming& timing)
+{
+  return {{"cycle_ms", timing.cycle_ms},
+          {"period_ms", timing.period_ms},
+          {"frame_ms", timing.frame_ms},
+          {"dt_ms", timing.dt_ms},
+          {"steps_per_frame", timing.steps_per_frame},
+          {"off_grid_ms", timing.off_grid_ms}};
+}
+
+/// The end-diastolic surfaces of the placement, of the affine refinement and
+/// of the deformable model.
+struct FitStages
+{
+  const SurfaceTriangles *placement, *affine, *fitted;
+};
+
+/// The analyst's end-diastolic points' distances to the surfaces of each
+/// stage (`fitted_points`: where the breath-hold corrections move them, for
+/// the fitted ones) into `summary`, and on the terminal.
+void add_distances(nlohmann::json& summary, const GuidePoints& points,
+                   const GuidePoints& fitted_points, const FitStages& stages)
+{
+  const nlohmann::json distances = surface_distances(fitted_points, *stages.fitted),
+                       placement_distances = surface_distances(points, *stages.placement),
+                       affine_distances = surface_distances(points, *stages.affine);
+  for (HeartSurface s : heart_surfaces)
+    if (const nlohmann::json& d = distances[name(s)]; d.contains("mean"))
+      spdlog::info("{}: {:.2f} mm mean, {:.2f} median, {:.2f} p95 from {} reference points "
+                   "({:.2f} mm mean after the placement, {:.2f} after the affine refinement)",
+                   name(s), d["mean"].get<double>(), d["median"].get<double>(),
+                   d["p95"].get<double>(), d["points"].get<std::size_t>(),
+                   placement_distances[name(s)]["mean"].get<double>(),
+                   affine_distances[name(s)]["mean"].get<double>());
+  summary["distance_mm"] = distances;
+  summary["placement_distance_mm"] = placement_distances;
+  summary["affine_distance_mm"] = affine_distances;
+}
 } // namespace
 
 void run_fit(const Config& config, const std::optional<std::filesystem::path>& dicom,
@@ -577,17 +682,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   // not after the fit of end-diastole.
   if (guide_points and config.string("fit.forces") == "guide-points"
       and options.iterations > 0 and options.track_iterations > 0)
-  {
-    std::vector<std::string> missing;
-    for (int phase = 1; phase < exam.phases(); ++phase)
-      if (const auto file = guide_point_file(*reference_folder, phase); !std::filesystem::exists(file))
-        missing.push_back(file.filename().string());
-    if (!missing.empty())
-      throw InputError(fmt::format("fit.forces = \"guide-points\" tracks every phase to its "
-                                   "contour points, and '{}' lacks {} (or set "
-                                   "fit.track_iterations = 0)",
-                                   reference_folder->string(), fmt::join(missing, ", ")));
-  }
+    check_contours_of_every_phase(*reference_folder, exam.phases());
   const CineTiming timing = cine_timing(exam, config.real("time.dt_ms"));
   // A phase's time is a mean over slices whose own TriggerTimes differ far
   // more than a tenth of a step: moving it that much onto the grid is nothing.
@@ -612,13 +707,7 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   // The placement's surfaces, as they are scored, before any refinement.
   SurfaceTriangles placement_surfaces;
   if (refine)
-    for (HeartSurface s : heart_surfaces)
-    {
-      placement_surfaces[static_cast<int>(s)] = scored_triangles(model, s);
-      for (Triangle& t : placement_surfaces[static_cast<int>(s)])
-        for (Vec3& x : t)
-          x = placement.map(x);
-    }
+    placement_surfaces = mapped_surfaces(model, placement.map);
   const AffineMap map
       = refine ? refined_placement(config, model, placement, exam, affine) : placement.map;
   map_heart_model(model, map, config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
@@ -647,65 +736,20 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
   const SurfaceTriangles surfaces = scored_surfaces(model);
   const std::optional<GuidePoints> guide_points_fitted = on_corrected_slices(guide_points);
 
-  nlohmann::json slices = nlohmann::json::array();
-  for (std::size_t k = 0; k < exam.short_axis.size(); ++k)
-    slices.push_back({{"source", exam.short_axis[k].source},
-                      {"lv_pool_mm2", pools.short_axis[k].lv_area_mm2[end_diastole]},
-                      {"rv_pool_mm2", pools.short_axis[k].rv_area_mm2[end_diastole]}});
-  const IntensityMixture& m = pools.mixture;
   using units::ml;
-  nlohmann::json summary = {
-      {"stage", options.iterations > 0 ? "deformable" : "placement"},
-      {"deformable", deformable},
-      {"images",
-       {{"short_axis", exam.short_axis.size()},
-        {"long_axis", exam.long_axis.size()},
-        {"phases", exam.phases()},
-        {"end_diastole_phase", end_diastole}}},
-      {"intensity_classes",
-       {{"mean", m.mean}, {"sd", m.sd}, {"weight", m.weight}, {"blood_threshold", m.blood_threshold}}},
-      {"short_axis_pools_ed", slices},
-      {"transform",
-       {{"matrix", placement.map.matrix},
-        {"offset_mm", vector_json(placement.map.offset)},
-        {"long_axis", vector_json(placement.long_axis)},
-        {"rv_direction", vector_json(placement.rv_direction)},
-        {"lv_cavity_radius_mm", placement.radius},
-        {"lv_cavity_half_length_mm", placement.half_length},
-        {"section_area_rms_mm2", placement.area_rms_mm2},
-        {"lv_wall_mm", shaped.lv_wall_mm},
-        {"rv_width", shaped.rv},
-        {"affine_refinement", affine}}},
-      {"beat",
-       {{"cycle_ms", timing.cycle_ms},
-        {"period_ms", timing.period_ms},
-        {"frame_ms", timing.frame_ms},
-        {"dt_ms", timing.dt_ms},
-        {"steps_per_frame", timing.steps_per_frame},
-        {"off_grid_ms", timing.off_grid_ms}}},
-      {"nodes", model.mesh->geometry().index_map()->size_global()},
-      {"quality", {{"before", quality_json(before)}, {"after", quality_json(after)}}},
-  };
+  nlohmann::json summary = images_json(exam, pools);
+  summary.update({{"stage", options.iterations > 0 ? "deformable" : "placement"},
+                  {"deformable", deformable},
+                  {"transform", transform_json(shaped, affine)},
+                  {"beat", beat_json(timing)},
+                  {"nodes", model.mesh->geometry().index_map()->size_global()},
+                  {"quality", {{"before", quality_json(before)}, {"after", quality_json(after)}}}});
   spdlog::info("fitted heart: LV cavity {:.1f} ml, RV cavity {:.1f} ml, myocardium {:.1f} ml; "
                "quality mean {:.3f} min {:.3f}",
                v.lv_cavity / ml, v.rv_cavity / ml, v.myocardium / ml, after.mean, after.min);
   if (guide_points)
-  {
-    const nlohmann::json distances = surface_distances(*guide_points_fitted, surfaces),
-                         placement_distances = surface_distances(*guide_points, placement_surfaces),
-                         affine_distances = surface_distances(*guide_points, refined);
-    for (HeartSurface s : heart_surfaces)
-      if (const nlohmann::json& d = distances[name(s)]; d.contains("mean"))
-        spdlog::info("{}: {:.2f} mm mean, {:.2f} median, {:.2f} p95 from {} reference points "
-                     "({:.2f} mm mean after the placement, {:.2f} after the affine refinement)",
-                     name(s), d["mean"].get<double>(), d["median"].get<double>(),
-                     d["p95"].get<double>(), d["points"].get<std::size_t>(),
-                     placement_distances[name(s)]["mean"].get<double>(),
-                     affine_distances[name(s)]["mean"].get<double>());
-    summary["distance_mm"] = distances;
-    summary["placement_distance_mm"] = placement_distances;
-    summary["affine_distance_mm"] = affine_distances;
-  }
+    add_distances(summary, *guide_points, *guide_points_fitted,
+                  {&placement_surfaces, &refined, &surfaces});
 
   const Config patient = patient_config(config, timing);
   const std::vector<double> reference_nodes = write_reference_mesh(
