@@ -2,12 +2,13 @@
 contours, and its bad inputs.
 
 - the fitted heart: mesh quality mean >= 0.65 and min >= 0.1 (the issue's
-  bound for a fitted mesh), the written (unloaded) mesh's quality as
-  reported (computed here from mesh.h5) and its minimum >= 0.1, its LV endocardium within 1.5 mm and its LV
-  epicardium within 2.5 mm (means, the issue's targets) of the analyst's
-  end-diastolic contour points and of the end-systolic ones, every surface
-  closer to them than after the placement alone, an overlay per slice at end-diastole and end-systole, a
-  label image of the pools per slice;
+  bound for a fitted mesh), the written (unloaded) mesh's quality as reported
+  (computed here from mesh.h5) and its minimum >= 0.1, its LV endocardium
+  within 1.5 mm and its LV epicardium within 2.5 mm (means, the issue's
+  targets) of the analyst's end-diastolic contour points and of the
+  end-systolic ones, every surface closer to them than after the placement
+  alone, an overlay per slice at end-diastole and end-systole, a label image
+  of the pools per slice;
 - the tracking: the base's descent from end-diastole within 3 mm RMS of the
   analyst's mitral valve points' over the 25 phases; the LV's
   end-diastolic volume and ejection fraction by disc summation on the

@@ -570,14 +570,11 @@ void check_contours_of_every_phase(const std::filesystem::path& folder, int phas
 /// The scored surfaces of `model`, not yet mapped, carried by `map`.
 SurfaceTriangles mapped_surfaces(const HeartModel& model, const AffineMap& map)
 {
-  SurfaceTriangles surfaces;
-  for (HeartSurface s : heart_surfaces)
-  {
-    surfaces[static_cast<int>(s)] = scored_triangles(model, s);
-    for (Triangle& t : surfaces[static_cast<int>(s)])
+  SurfaceTriangles surfaces = scored_surfaces(model);
+  for (std::vector<Triangle>& surface : surfaces)
+    for (Triangle& t : surface)
       for (Vec3& x : t)
         x = map(x);
-  }
   return surfaces;
 }
 

@@ -50,6 +50,7 @@ SegmentParameters::SegmentParameters(const Config& config, std::vector<int> segm
   const std::size_t n = segment_of_dofs.size();
   _group_of_dof.resize(n);
   _directions.assign(_groups.size(), {std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)});
+  std::vector<long> points(_groups.size(), 0);
   for (std::size_t i = 0; i < n; ++i)
   {
     const int j = _group_of_dof[i] = group_of_segment.at(segment_of_dofs[i]);
@@ -57,11 +58,8 @@ SegmentParameters::SegmentParameters(const Config& config, std::vector<int> segm
       continue;
     _directions[j].sigma0[i] = kpa;
     _directions[j].k0[i] = _k0_follows ? _k0_ratio * kpa : 0.0;
+    ++points[j];
   }
-  std::vector<long> points(_groups.size(), 0);
-  for (int j : _group_of_dof)
-    if (j >= 0)
-      ++points[j];
   MPI_Allreduce(MPI_IN_PLACE, points.data(), int(points.size()), MPI_LONG, MPI_SUM, comm);
   for (std::size_t j = 0; j < _groups.size(); ++j)
     if (points[j] == 0)
