@@ -14,6 +14,10 @@ group, every 10 ms.
   estimate.json, a new run refused there, and --resume with more iterations
   allowed reaches the uninterrupted answer (to 1e-10), its checkpoint then
   gone;
+- stopped by a beat whose Newton fails (a budget of 8 iterations, no
+  halving): an error saying so, no estimate.json, the checkpoint of the
+  iteration before it kept, and --resume with Newton's default budget
+  reaches the uninterrupted answer (to 1e-10);
 - normal components (observation.components = "normal", what edges in
   images measure): from every surface node, the groups recovered to 0.01 %;
   of a point inside the wall, an error naming it and no estimate.json;
@@ -215,6 +219,33 @@ def stopped_and_continued(work, clean):
     check(not os.path.exists(f"{out}/checkpoint.json"), "a finished estimation left its checkpoint")
 
 
+def failed_and_resumed(work, clean):
+    """A beat whose Newton fails after the first iteration, then --resume with
+    Newton's default budget."""
+    out = f"{work}/failed"
+    command = [HEART, "estimate", *CASE, "--observations", f"{work}/clean/observations.csv",
+               "--out", out]
+    # 8 iterations and no halving carry the beat at the start, 51 kPa, but
+    # not the one at the first step's sigma_0, near the truth.
+    failed = subprocess.run(command + ["--set", "solver.max_iterations=8",
+                                       "--set", "time.max_halvings=0"],
+                            capture_output=True, text=True)
+    check(failed.returncode == 1 and "Newton did not converge in 8 iterations" in failed.stderr
+          and "keeps the iteration before it" in failed.stderr
+          and not os.path.exists(f"{out}/estimate.json"),
+          f"Newton failing: exit {failed.returncode}, {failed.stderr!r}")
+    with open(f"{out}/checkpoint.json") as f:
+        kept = json.load(f)["iterations"]
+    check([i["sigma0_kpa"] for i in kept] == [clean["iterations"][0]["sigma0_kpa"]],
+          f"the checkpoint keeps {kept}, not the first iteration")
+    subprocess.run(command + ["--resume"], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    with open(f"{out}/estimate.json") as f:
+        resumed = json.load(f)
+    for j, (a, b) in enumerate(zip(clean["sigma0_kpa"], resumed["sigma0_kpa"])):
+        check(abs(a - b) <= 1e-10 * abs(a), f"group {j + 1}: {a} uninterrupted, {b} resumed")
+
+
 def on_two_ranks(work, clean):
     parallel = estimate(work, "clean_estimate_np2", f"{work}/clean", launcher=MPI)
     for j, (a, b) in enumerate(zip(clean["sigma0_kpa"], parallel["sigma0_kpa"])):
@@ -231,6 +262,7 @@ def main(work):
         clean = noiseless(work)
         killed_and_resumed(work, clean)
         stopped_and_continued(work, clean)
+        failed_and_resumed(work, clean)
         smoothed(work)
         return clean
 

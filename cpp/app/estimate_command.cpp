@@ -60,10 +60,16 @@ json group_truth(const std::filesystem::path& observations, const SegmentParamet
 /// What makes a checkpoint belong to this estimation: the configuration and
 /// the observations. When to stop (estimation.max_iterations, .tolerance)
 /// is left out: a resumed run may go on further than the one it continues.
+/// So is Newton's budget (solver.max_iterations, time.max_halvings): a beat
+/// that converged within a budget is the same beat within a larger one (if
+/// none of its steps was halved), so that an estimation stopped by a beat
+/// whose Newton failed resumes with more.
 std::string fingerprint(Config config, const Observations& o)
 {
   config.set_text("estimation.max_iterations", "1");
   config.set_text("estimation.tolerance", "0.5");
+  config.set_text("solver.max_iterations", "1");
+  config.set_text("time.max_halvings", "0");
   return fmt::format("{:x}", std::hash<std::string>()(config.to_toml(false) + o.displacement_csv()
                                                         + o.volume_csv()));
 }
@@ -208,8 +214,13 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
         throw ComputationError(fmt::format(
             "the beat at sigma_0 = [{:.6g}] kPa: {}; {}", fmt::join(theta, ", "), e.what(),
             history.empty() ? std::string("no iteration had finished")
-                            : fmt::format("'{}' keeps the {} iterations before it (--resume)",
-                                          checkpoint_file.string(), history.size())));
+                            : fmt::format("'{}' keeps the {} before it (--resume continues from "
+                                          "there, with a larger solver.max_iterations or "
+                                          "time.max_halvings)",
+                                          checkpoint_file.string(),
+                                          history.size() == 1
+                                              ? std::string("iteration")
+                                              : fmt::format("{} iterations", history.size()))));
       }
     }();
     ++forward_beats;
