@@ -206,6 +206,16 @@ else
   passed=$((passed + 1))
 fi
 
+# A result replaces whatever has its name, also a folder that is not empty.
+mkdir -p "$work/collide/mesh.xdmf/inside"
+"$heart" mesh "${coarse[@]}" --out "$work/collide" >/dev/null 2>"$work/collide.stderr"
+if [[ $? -ne 0 || ! -f "$work/collide/mesh.xdmf" || ! -f "$work/collide/summary.json" ]]; then
+  echo "FAIL a result over a folder of its name: $(cat "$work/collide.stderr")"
+  failures=$((failures + 1))
+else
+  passed=$((passed + 1))
+fi
+
 # The checkpoint of an unfinished estimation is not overwritten by a new one.
 mkdir -p "$work/unfinished"
 echo '{"iterations": []}' >"$work/unfinished/checkpoint.json"

@@ -44,6 +44,33 @@ void remove_abandoned_staging(const fs::path& path)
       fs::remove_all(entry.path(), ec);
   }
 }
+
+/// Renames that can be undone, in reverse order.
+class Renames
+{
+public:
+  void rename(const fs::path& from, const fs::path& to)
+  {
+    fs::rename(from, to);
+    _done.emplace_back(from, to);
+  }
+  /// False if one could not be undone.
+  bool undo() noexcept
+  {
+    bool undone = true;
+    for (auto it = _done.rbegin(); it != _done.rend(); ++it)
+    {
+      std::error_code ec;
+      fs::rename(it->second, it->first, ec);
+      undone = undone and !ec;
+    }
+    _done.clear();
+    return undone;
+  }
+
+private:
+  std::vector<std::pair<fs::path, fs::path>> _done;
+};
 } // namespace
 
 ResultDirectory::ResultDirectory(MPI_Comm comm, const fs::path& path)
@@ -70,7 +97,7 @@ ResultDirectory::ResultDirectory(MPI_Comm comm, const fs::path& path)
 
 ResultDirectory::~ResultDirectory()
 {
-  if (_rank == 0 and !_committed)
+  if (_rank == 0 and !_committed and !_keep_staging)
   {
     std::error_code ec;
     fs::remove_all(_staging, ec);
@@ -127,6 +154,59 @@ void ResultDirectory::remove_now(const std::string& name) const
     fs::remove(_path / name);
 }
 
+void ResultDirectory::move_into_place(const std::string& summary_name)
+{
+  const fs::path earlier = _path / summary_name;
+  std::vector<std::string> earlier_files;
+  if (fs::is_regular_file(earlier))
+  {
+    try
+    {
+      earlier_files = nlohmann::json::parse(std::ifstream(earlier))
+                          .value("files", std::vector<std::string>{});
+    }
+    catch (const nlohmann::json::exception&)
+    {
+      // An earlier summary that lists nothing leaves its files in place.
+    }
+  }
+  // What goes: the earlier summary first (no moment shows a summary beside
+  // files of another run), then its files and whatever this run replaces.
+  std::vector<std::string> replaced = {summary_name};
+  for (const std::string& name : earlier_files) // names in this folder only, as summaries list
+    if (!name.empty() and name != "." and name != ".."
+        and fs::path(name) == fs::path(name).filename())
+      replaced.push_back(name);
+  replaced.insert(replaced.end(), _names.begin(), _names.end());
+  // The summary marks a complete result: it goes in last.
+  std::stable_partition(_names.begin(), _names.end(),
+                        [&](const std::string& n) { return n != summary_name; });
+  // Moved aside, not removed, until the new result is in place: a commit
+  // that fails puts the earlier result back as it was.
+  const fs::path aside = _staging / ".replaced";
+  Renames renames;
+  try
+  {
+    fs::create_directory(aside);
+    for (const std::string& name : replaced)
+      if (fs::exists(fs::symlink_status(_path / name)) and !fs::exists(aside / name))
+        renames.rename(_path / name, aside / name);
+    for (const std::string& name : _names)
+      if (fs::exists(_staging / name) and !fs::exists(_path / name))
+        renames.rename(_staging / name, _path / name);
+  }
+  catch (const fs::filesystem_error& e)
+  {
+    const bool undone = renames.undo();
+    _keep_staging = !undone;
+    throw std::runtime_error(fmt::format(
+        "cannot move the results into '{}' ({}); {}", _path.string(), e.what(),
+        undone ? std::string("the earlier results there are as they were")
+               : fmt::format("the earlier results are in '{}'", aside.string())));
+  }
+  fs::remove_all(_staging);
+}
+
 void ResultDirectory::commit(nlohmann::json summary, std::chrono::steady_clock::time_point start,
                              const std::string& summary_name)
 {
@@ -139,44 +219,7 @@ void ResultDirectory::commit(nlohmann::json summary, std::chrono::steady_clock::
   summary["files"] = files;
   write_text(summary_name, summary.dump(2) + "\n");
   MPI_Barrier(_comm);
-  if (_rank == 0)
-  {
-    // The earlier result goes first, its summary before its files: no
-    // moment shows a summary beside files of another run.
-    const fs::path earlier = _path / summary_name;
-    std::vector<std::string> earlier_files;
-    if (fs::is_regular_file(earlier))
-    {
-      try
-      {
-        earlier_files = nlohmann::json::parse(std::ifstream(earlier))
-                            .value("files", std::vector<std::string>{});
-      }
-      catch (const nlohmann::json::exception&)
-      {
-        // An earlier summary that lists nothing leaves its files in place.
-      }
-      fs::remove(earlier);
-    }
-    for (const std::string& name : earlier_files)
-      if (const fs::path file(name); file.is_relative()
-                                     and std::ranges::none_of(file, [](const fs::path& part)
-                                                              { return part == ".."; })
-                                     and !std::ranges::binary_search(files, name))
-        fs::remove_all(_path / file);
-    // The summary marks a complete result: it goes in last.
-    std::stable_partition(_names.begin(), _names.end(),
-                          [&](const std::string& n) { return n != summary_name; });
-    for (const std::string& name : _names)
-      if (fs::exists(_staging / name))
-      {
-        // A folder of results (as DICOM series) replaces the earlier one whole.
-        if (fs::is_directory(_staging / name) && fs::is_directory(_path / name))
-          fs::remove_all(_path / name);
-        fs::rename(_staging / name, _path / name);
-      }
-    fs::remove_all(_staging);
-  }
+  on_rank_zero(_comm, [&] { move_into_place(summary_name); });
   _committed = true;
   MPI_Barrier(_comm);
   spdlog::info("wrote {} in {:.1f} s", _path.string(), summary["wall_time_s"].get<double>());

@@ -42,7 +42,8 @@ public:
   /// (version, commit, libraries) and the `files` written to the summary,
   /// removes the earlier summary `summary_name` and the files it listed that
   /// this run did not write, and moves every staged file into place, the
-  /// summary last: its presence marks a complete result.
+  /// summary last: its presence marks a complete result. What it replaces
+  /// is moved aside until then: a commit that fails leaves it as it was.
   void commit(nlohmann::json summary, std::chrono::steady_clock::time_point start,
               const std::string& summary_name = "summary.json");
 
@@ -54,10 +55,15 @@ public:
   void remove_now(const std::string& name) const;
 
 private:
+  /// Replaces the earlier result, the one `summary_name` describes, with
+  /// the staged files (rank 0).
+  void move_into_place(const std::string& summary_name);
+
   MPI_Comm _comm;
   int _rank;
   std::filesystem::path _path, _staging;
   std::vector<std::string> _names;
   bool _committed = false;
+  bool _keep_staging = false; ///< a failed commit left earlier results in it
 };
 } // namespace heart
