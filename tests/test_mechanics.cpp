@@ -481,22 +481,23 @@ double apex_displacement(double size_mm, int degree, double tension = 0, double 
 // tension of 20 kPa: refined, the longitudinal layers shorten the ventricle
 // and the apex rises. The centroids of such cells lie in the circumferential
 // mid-wall, and the same P1 mesh with one fibre per cell moves the apex the
-// wrong way (measured -0.4 mm against +8.1 refined). P2 with the fibres at
-// its material points sees the longitudinal layers and moves it as the
-// refined mesh does (+9.8 mm; P2 at 4 mm: +10.3).
+// wrong way (measured -0.4 mm against +10.3 for P2 at 4 mm, the reference:
+// +10.1 at 5 mm; P1 at 4 mm, still far from converged, +8.1). P2 with the
+// fibres at its material points sees the longitudinal layers and moves it as
+// the refined mesh does (+9.8 mm).
 TEST(LvContraction, ThinWallWithFibresAtTheMaterialPointsMovesTheApexAsTheRefinedMesh)
 {
   const double tension = 20 * kpa;
-  const double refined = apex_displacement(4, 1, tension, 90, -90),
+  const double refined = apex_displacement(4, 2, tension, 90, -90),
                coarse_p2 = apex_displacement(10.0 / 1.5, 2, tension, 90, -90),
                coarse_p1 = apex_displacement(10.0 / 1.5, 1, tension, 90, -90);
   int rank;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank == 0)
-    std::printf("apex displacement (mm): P1 at 4 mm %.3f; at 6.7 mm P2 %.3f, P1 %.3f\n", refined,
+    std::printf("apex displacement (mm): P2 at 4 mm %.3f; at 6.7 mm P2 %.3f, P1 %.3f\n", refined,
                 coarse_p2, coarse_p1);
   EXPECT_GT(refined, 5);
-  EXPECT_NEAR(coarse_p2, refined, 0.3 * refined);
+  EXPECT_NEAR(coarse_p2, refined, 0.1 * refined);
   // What makes the test: this mesh's P1 with one fibre per cell misses it.
   EXPECT_LT(coarse_p1, 0.3 * refined);
 }
