@@ -378,10 +378,11 @@ TEST(TimeConvergence, HalvingTheStepChangesEjectionFractionAndPeakPressureAtFirs
   EXPECT_NEAR((peak[1] - peak[0]) / (peak[2] - peak[1]), 2, 0.3);
 }
 
-// The two-step rule against backward Euler on the same steps of 10, 5 and
-// 2.5 ms: its errors in the ejection fraction and the peak pressure,
-// against its own beat at 2.5 ms, are at least 10 times smaller than
-// backward Euler's against the same. (Its observed order on the coarse LV
+// The two-step rule against backward Euler on the same steps of 10 and 5
+// ms: its errors in the ejection fraction and the peak pressure, against its
+// own beat at 1.25 ms (twice finer than the finest step compared, so that
+// the reference's own error does not hide its errors), are at least 10
+// times smaller than backward Euler's against the same. (Its observed order on the coarse LV
 // is not yet the asymptotic 2 at these steps: each cell's activation, the
 // valves and |de_c/dt| switch within a step, at a place in it that changes
 // with dt, an error of order dt^2 whose constant jumps. The default heart's
@@ -393,8 +394,8 @@ TEST(TimeConvergence, TheTwoStepRuleIsTenTimesMoreAccurateThanBackwardEulerOnThe
     return halving_steps(
         Config::load(std::nullopt, {"geometry.kind=lv", "time.scheme=" + scheme}), 0.01, runs);
   };
-  // The two-step beats at 10, 5 and 2.5 ms (the reference); backward Euler's at 10 and 5.
-  const auto [ef, peak] = beats("two-step", 3);
+  // The two-step beats at 10, 5, 2.5 and 1.25 ms (the reference); backward Euler's at 10 and 5.
+  const auto [ef, peak] = beats("two-step", 4);
   const auto [ef_be, peak_be] = beats("backward-euler", 2);
   for (int k = 0; k < 2; ++k)
   {
@@ -402,10 +403,10 @@ TEST(TimeConvergence, TheTwoStepRuleIsTenTimesMoreAccurateThanBackwardEulerOnThe
     if (rank() == 0)
       std::printf("dt %g ms: EF error two-step %.2e, backward Euler %.2e; peak LV pressure error "
                   "%.2e, %.2e\n",
-                  dt_ms, ef[k] / ef[2] - 1, ef_be[k] / ef[2] - 1, peak[k] / peak[2] - 1,
-                  peak_be[k] / peak[2] - 1);
-    EXPECT_LT(std::abs(ef[k] - ef[2]), std::abs(ef_be[k] - ef[2]) / 10) << dt_ms << " ms";
-    EXPECT_LT(std::abs(peak[k] - peak[2]), std::abs(peak_be[k] - peak[2]) / 10) << dt_ms << " ms";
+                  dt_ms, ef[k] / ef[3] - 1, ef_be[k] / ef[3] - 1, peak[k] / peak[3] - 1,
+                  peak_be[k] / peak[3] - 1);
+    EXPECT_LT(std::abs(ef[k] - ef[3]), std::abs(ef_be[k] - ef[3]) / 10) << dt_ms << " ms";
+    EXPECT_LT(std::abs(peak[k] - peak[3]), std::abs(peak_be[k] - peak[3]) / 10) << dt_ms << " ms";
   }
 }
 
