@@ -86,8 +86,10 @@ struct Checkpoint
 };
 
 /// The checkpoint `file` of the estimation `key`. An InputError when it is
-/// missing, malformed, empty or another estimation's.
-Checkpoint read_checkpoint(const std::filesystem::path& file, const std::string& key)
+/// missing, malformed, empty or another estimation's, or when it has as many
+/// iterations as a run may have (`max_iterations`).
+Checkpoint read_checkpoint(const std::filesystem::path& file, const std::string& key,
+                           int max_iterations)
 {
   Checkpoint c;
   try
@@ -109,6 +111,10 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, const std::string&
     throw InputError(fmt::format("--resume: '{}' is missing or not a checkpoint: {}", file.string(),
                                  e.what()));
   }
+  if (c.last_iteration >= max_iterations)
+    throw InputError(fmt::format("--resume: the checkpoint has {} iterations, "
+                                 "estimation.max_iterations is {}",
+                                 c.last_iteration, max_iterations));
   return c;
 }
 
@@ -142,6 +148,70 @@ std::string iterations_csv(const json& history, std::size_t parameters)
 
 /// A number for JSON: null when not finite.
 json finite(double x) { return std::isfinite(x) ? json(x) : json(); }
+
+/// The estimate `theta` of each group, its uncertainty `post`, and its error
+/// where the observations' `truth` (group_truth) knows the group's sigma_0.
+json estimate_json(const SegmentParameters& parameters, const std::vector<double>& theta,
+                   const Posterior& post, const json& truth)
+{
+  json estimate = {{"groups", json::array()},
+                   {"group_names", json::array()},
+                   {"sigma0_kpa", theta},
+                   {"std_kpa", json::array()},
+                   {"correlation", json::array()},
+                   {"singular_values", post.singular_values},
+                   {"noise_std_estimated", post.noise_std}};
+  for (std::size_t j = 0; j < parameters.size(); ++j)
+  {
+    estimate["groups"].push_back(parameters.groups()[j]);
+    estimate["group_names"].push_back(parameters.name(j));
+    estimate["std_kpa"].push_back(finite(post.std[j]));
+    json row = json::array();
+    for (double c : post.correlation[j])
+      row.push_back(finite(c));
+    estimate["correlation"].push_back(row);
+  }
+  if (!truth.empty())
+  {
+    estimate["truth_kpa"] = truth;
+    estimate["error_percent"] = json::array();
+    for (std::size_t j = 0; j < parameters.size(); ++j)
+      estimate["error_percent"].push_back(
+          truth[j].is_null()
+              ? json()
+              : finite(100 * (theta[j] - truth[j].get<double>()) / truth[j].get<double>()));
+  }
+  return estimate;
+}
+
+/// Where an estimation's time went: the beats' parts (`split`), all its
+/// beats, and the optimiser besides them.
+json time_split_json(const BeatTimings& split, double beats, double optimiser)
+{
+  return {{"assembly", split.assembly},
+          {"linear_solve", split.linear_solve},
+          {"coupling_0d", split.coupling},
+          {"active_law", split.active_law},
+          {"tangent_assembly", split.tangent_assembly},
+          {"tangent_solve", split.tangent_solve},
+          {"beats", beats},
+          {"optimiser", optimiser}};
+}
+
+/// The error of the beat at `theta` that failed (`why`), and what the
+/// checkpoint keeps of the `kept` iterations before it.
+std::string failed_beat(const std::vector<double>& theta, const std::string& why,
+                        const std::filesystem::path& checkpoint, std::size_t kept)
+{
+  const std::string iterations
+      = kept == 1 ? std::string("iteration") : fmt::format("{} iterations", kept);
+  return fmt::format("the beat at sigma_0 = [{:.6g}] kPa: {}; {}", fmt::join(theta, ", "), why,
+                     kept == 0 ? std::string("no iteration had finished")
+                               : fmt::format("'{}' keeps the {} before it (--resume continues "
+                                             "from there, with a larger solver.max_iterations "
+                                             "or time.max_halvings)",
+                                             checkpoint.string(), iterations));
+}
 } // namespace
 
 void run_estimate(const Config& config, const std::optional<std::filesystem::path>& mesh_file,
@@ -177,10 +247,11 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
 
   ResultDirectory results(comm, out);
   const std::string key = fingerprint(config, observations);
+  const int max_iterations = int(config.integer("estimation.max_iterations"));
   Checkpoint earlier;
   if (resume)
   {
-    earlier = read_checkpoint(checkpoint_file, key);
+    earlier = read_checkpoint(checkpoint_file, key, max_iterations);
     theta0 = earlier.last_theta;
     spdlog::info("resuming after iteration {}", earlier.last_iteration);
   }
@@ -188,11 +259,6 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
   int forward_beats = earlier.forward_beats;
   const double earlier_time = earlier.wall_time_s;
   const int done = earlier.last_iteration;
-  const int max_iterations = int(config.integer("estimation.max_iterations"));
-  if (done >= max_iterations)
-    throw InputError(fmt::format("--resume: the checkpoint has {} iterations, "
-                                 "estimation.max_iterations is {}",
-                                 done, max_iterations));
 
   // r = H(beat(theta)) - y and its Jacobian, then the prior's rows; the last
   // point's observed part is kept for the posterior.
@@ -211,16 +277,7 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
       }
       catch (const ComputationError& e)
       {
-        throw ComputationError(fmt::format(
-            "the beat at sigma_0 = [{:.6g}] kPa: {}; {}", fmt::join(theta, ", "), e.what(),
-            history.empty() ? std::string("no iteration had finished")
-                            : fmt::format("'{}' keeps the {} before it (--resume continues from "
-                                          "there, with a larger solver.max_iterations or "
-                                          "time.max_halvings)",
-                                          checkpoint_file.string(),
-                                          history.size() == 1
-                                              ? std::string("iteration")
-                                              : fmt::format("{} iterations", history.size()))));
+        throw ComputationError(failed_beat(theta, e.what(), checkpoint_file, history.size()));
       }
     }();
     ++forward_beats;
@@ -271,51 +328,17 @@ void run_estimate(const Config& config, const std::optional<std::filesystem::pat
   }
   const Posterior post = posterior(last_r, last_J, result.theta, prior.jacobian(parameters.size()));
 
-  json estimate = {{"groups", json::array()},
-                   {"group_names", json::array()},
-                   {"sigma0_kpa", result.theta},
-                   {"std_kpa", json::array()},
-                   {"correlation", json::array()},
-                   {"singular_values", post.singular_values},
-                   {"noise_std_estimated", post.noise_std},
-                   {"converged", result.converged},
+  json estimate = estimate_json(parameters, result.theta, post, truth);
+  estimate.update({{"converged", result.converged},
                    {"reason", result.reason},
                    {"iterations", history},
                    {"forward_beats", forward_beats},
                    {"observed_values", y.size()},
                    {"observed_components", config.string("observation.components")},
                    {"smoothing", config.real("estimation.smoothing")},
-                   {"smoothing_pairs", prior.size()}};
-  const BeatTimings& split = beat.beat().timings();
-  estimate["time_split_s"] = {{"assembly", split.assembly},
-                              {"linear_solve", split.linear_solve},
-                              {"coupling_0d", split.coupling},
-                              {"active_law", split.active_law},
-                              {"tangent_assembly", split.tangent_assembly},
-                              {"tangent_solve", split.tangent_solve},
-                              {"beats", beats_time},
-                              {"optimiser", optimiser_time}};
-  estimate["factorisations"] = split.factorisations;
-  for (std::size_t j = 0; j < parameters.size(); ++j)
-  {
-    estimate["groups"].push_back(parameters.groups()[j]);
-    estimate["group_names"].push_back(parameters.name(j));
-    estimate["std_kpa"].push_back(finite(post.std[j]));
-    json row = json::array();
-    for (double c : post.correlation[j])
-      row.push_back(finite(c));
-    estimate["correlation"].push_back(row);
-  }
-  if (!truth.empty())
-  {
-    estimate["truth_kpa"] = truth;
-    estimate["error_percent"] = json::array();
-    for (std::size_t j = 0; j < parameters.size(); ++j)
-      estimate["error_percent"].push_back(
-          truth[j].is_null() ? json()
-                             : finite(100 * (result.theta[j] - truth[j].get<double>())
-                                      / truth[j].get<double>()));
-  }
+                   {"smoothing_pairs", prior.size()}});
+  estimate["time_split_s"] = time_split_json(beat.beat().timings(), beats_time, optimiser_time);
+  estimate["factorisations"] = beat.beat().timings().factorisations;
   results.write_text("iterations.csv", iterations_csv(history, parameters.size()));
   if (!result.converged)
     throw ComputationError(fmt::format("the estimation did not converge in {} iterations ({}); "
