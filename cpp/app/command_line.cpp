@@ -1,6 +1,8 @@
 #include "app/command_line.h"
 #include "app/commands.h"
 #include "io/config.h"
+#include "io/errors.h"
+#include "io/on_rank_zero.h"
 #include "io/provenance.h"
 
 #include <CLI/CLI.hpp>
@@ -49,6 +51,111 @@ struct RunOptions
   }
 };
 
+/// The subcommands, their options, and the run of the one given.
+class Subcommands
+{
+public:
+  /// Declares them in `app`.
+  explicit Subcommands(CLI::App& app);
+  /// Runs the subcommand the parsed command line names.
+  void run(MPI_Comm comm) const;
+
+private:
+  RunOptions _config_options, _mesh_options, _inflate_options, _simulate_options,
+      _observe_options, _estimate_options, _fit_options, _image_options;
+  std::string _check_file, _observations_file, _volumes_file, _dicom_folder, _reference_folder,
+      _motion_file;
+  std::vector<std::string> _nifti_files;
+  bool _resume = false;
+  CLI::App *_config, *_mesh, *_inflate, *_simulate, *_observe, *_estimate, *_fit, *_image;
+};
+
+Subcommands::Subcommands(CLI::App& app)
+{
+  _config = app.add_subcommand("config", "print every configuration key with its unit, default "
+                                         "and meaning (as a valid TOML file), or check a file");
+  _config_options.add_to(*_config, false);
+  _config->add_option("--check", _check_file, "validate this configuration file and exit")
+      ->excludes(_config->get_option("--config"));
+  _mesh = app.add_subcommand("mesh",
+                             "generic bi-ventricular (or LV) mesh with AHA segments and fibres");
+  _mesh_options.add_to(*_mesh, true);
+  _inflate = app.add_subcommand(
+      "inflate", "quasi-static inflation by cavity pressures (and active tension)");
+  _inflate_options.add_to(*_inflate, true, true);
+  _simulate = app.add_subcommand(
+      "simulate", "heart beats: BCS electromechanics with valves and Windkessel circulation");
+  _simulate_options.add_to(*_simulate, true, true);
+  _observe = app.add_subcommand(
+      "observe", "a truth beat observed at mesh nodes (and cavity volumes), with seeded noise");
+  _observe_options.add_to(*_observe, true, true);
+  _estimate = app.add_subcommand(
+      "estimate", "sigma_0 per group of segments from observations by bounded Gauss-Newton");
+  _estimate_options.add_to(*_estimate, true, true);
+  _estimate->add_option("--observations", _observations_file,
+                        "CSV t_ms,x_mm,y_mm,z_mm,ux_mm,uy_mm,uz_mm of observed displacements");
+  _estimate->add_option("--volumes", _volumes_file,
+                        "CSV t_ms,v_lv_ml[,v_rv_ml] of observed volumes");
+  _estimate->add_flag("--resume", _resume, "continue from OUT/checkpoint.json");
+  _fit = app.add_subcommand("fit", "the generic heart fitted to a patient's cine MRI (a DICOM "
+                                   "folder or NIfTI files) and tracked over its cycle");
+  _fit_options.add_to(*_fit, true);
+  CLI::Option* dicom_option
+      = _fit->add_option("--dicom", _dicom_folder, "folder of the cine examination's DICOM files");
+  _fit->add_option("--nifti", _nifti_files,
+                   "NIfTI files of the examination instead (4D: columns, rows, slices, phases)")
+      ->excludes(dicom_option);
+  _fit->add_option("--reference", _reference_folder,
+                   "folder of an analyst's contour points (GPFile_NNN.txt) to measure the fit");
+  _image = app.add_subcommand(
+      "image", "a simulated beat imaged as cine and tagged MRI (DICOM and NIfTI), with its truth");
+  _image_options.add_to(*_image, true);
+  _image->add_option("--motion", _motion_file, "motion.xdmf written by `heart simulate`")
+      ->required();
+}
+
+void Subcommands::run(MPI_Comm comm) const
+{
+  if (*_config)
+  {
+    if (!_check_file.empty())
+    {
+      Config::load(std::filesystem::path(_check_file), _config_options.overrides);
+      on_rank_zero(comm, [&] { std::cout << _check_file << ": valid\n"; });
+    }
+    else
+    {
+      const std::string toml = _config_options.config().to_toml(true);
+      on_rank_zero(comm, [&] { std::cout << toml; });
+    }
+  }
+  else if (*_mesh)
+    run_mesh(_mesh_options.config(), _mesh_options.out, comm);
+  else if (*_inflate)
+    run_inflate(_inflate_options.config(), _inflate_options.mesh_file(), _inflate_options.out,
+                comm);
+  else if (*_simulate)
+    run_simulate(_simulate_options.config(), _simulate_options.mesh_file(), _simulate_options.out,
+                 comm);
+  else if (*_observe)
+    run_observe(_observe_options.config(), _observe_options.mesh_file(), _observe_options.out,
+                comm);
+  else if (*_estimate)
+    run_estimate(_estimate_options.config(), _estimate_options.mesh_file(),
+                 optional_path(_observations_file), optional_path(_volumes_file),
+                 _estimate_options.out, _resume, comm);
+  else if (*_fit)
+  {
+    if (_dicom_folder.empty() && _nifti_files.empty())
+      throw InputError("heart fit needs the examination: --dicom DIR or --nifti FILE...");
+    run_fit(_fit_options.config(), optional_path(_dicom_folder),
+            {_nifti_files.begin(), _nifti_files.end()}, optional_path(_reference_folder),
+            _fit_options.out, comm);
+  }
+  else if (*_image)
+    run_image(_image_options.config(), _motion_file, _image_options.out, comm);
+}
+
 std::vector<std::string> subcommand_names(const CLI::App& app)
 {
   std::vector<std::string> names;
@@ -72,63 +179,7 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
   app.set_version_flag("--version", [] { return version_text(); },
                        "print the version, the git commit and the versions of DOLFINx, PETSc "
                        "and gmsh, and exit");
-
-  RunOptions mesh_options, config_options;
-  std::string check_file;
-  CLI::App* config = app.add_subcommand(
-      "config", "print every configuration key with its unit, default and "
-                "meaning (as a valid TOML file), or check a file");
-  config_options.add_to(*config, false);
-  config->add_option("--check", check_file, "validate this configuration file and exit")
-      ->excludes(config->get_option("--config"));
-  CLI::App* mesh = app.add_subcommand(
-      "mesh", "generic bi-ventricular (or LV) mesh with AHA segments and fibres");
-  mesh_options.add_to(*mesh, true);
-  RunOptions inflate_options;
-  CLI::App* inflate = app.add_subcommand(
-      "inflate", "quasi-static inflation by cavity pressures (and active tension)");
-  inflate_options.add_to(*inflate, true, true);
-  RunOptions simulate_options;
-  CLI::App* simulate = app.add_subcommand(
-      "simulate", "heart beats: BCS electromechanics with valves and Windkessel circulation");
-  simulate_options.add_to(*simulate, true, true);
-  RunOptions observe_options;
-  CLI::App* observe = app.add_subcommand(
-      "observe", "a truth beat observed at mesh nodes (and cavity volumes), with seeded noise");
-  observe_options.add_to(*observe, true, true);
-  RunOptions estimate_options;
-  std::string observations_file, volumes_file;
-  bool resume = false;
-  CLI::App* estimate = app.add_subcommand(
-      "estimate", "sigma_0 per group of segments from observations by bounded Gauss-Newton");
-  estimate_options.add_to(*estimate, true, true);
-  estimate->add_option("--observations", observations_file,
-                       "CSV t_ms,x_mm,y_mm,z_mm,ux_mm,uy_mm,uz_mm of observed displacements");
-  estimate->add_option("--volumes", volumes_file, "CSV t_ms,v_lv_ml[,v_rv_ml] of observed volumes");
-  estimate->add_flag("--resume", resume, "continue from OUT/checkpoint.json");
-
-  RunOptions fit_options;
-  std::string dicom_folder, reference_folder;
-  CLI::App* fit = app.add_subcommand(
-      "fit", "the generic heart fitted to a patient's cine MRI (a DICOM folder or NIfTI files) and "
-             "tracked over its cycle");
-  fit_options.add_to(*fit, true);
-  std::vector<std::string> nifti_files;
-  CLI::Option* dicom_option
-      = fit->add_option("--dicom", dicom_folder, "folder of the cine examination's DICOM files");
-  fit->add_option("--nifti", nifti_files,
-                  "NIfTI files of the examination instead (4D: columns, rows, slices, phases)")
-      ->excludes(dicom_option);
-  fit->add_option("--reference", reference_folder,
-                  "folder of an analyst's contour points (GPFile_NNN.txt) to measure the fit");
-
-  RunOptions image_options;
-  std::string motion_file;
-  CLI::App* image = app.add_subcommand(
-      "image", "a simulated beat imaged as cine and tagged MRI (DICOM and NIfTI), with its truth");
-  image_options.add_to(*image, true);
-  image->add_option("--motion", motion_file, "motion.xdmf written by `heart simulate`")
-      ->required();
+  const Subcommands subcommands(app);
 
   // CLI11 would take an unknown first word for a stray argument and only say
   // that a subcommand is required.
@@ -154,40 +205,7 @@ int run_command_line(int argc, char* argv[], MPI_Comm comm)
 
   try
   {
-    if (*config)
-    {
-      if (!check_file.empty())
-      {
-        Config::load(std::filesystem::path(check_file), config_options.overrides);
-        if (rank == 0)
-          std::cout << check_file << ": valid\n";
-      }
-      else if (rank == 0)
-        std::cout << config_options.config().to_toml(true);
-    }
-    else if (*mesh)
-      run_mesh(mesh_options.config(), mesh_options.out, comm);
-    else if (*inflate)
-      run_inflate(inflate_options.config(), inflate_options.mesh_file(), inflate_options.out, comm);
-    else if (*simulate)
-      run_simulate(simulate_options.config(), simulate_options.mesh_file(), simulate_options.out,
-                   comm);
-    else if (*observe)
-      run_observe(observe_options.config(), observe_options.mesh_file(), observe_options.out, comm);
-    else if (*estimate)
-      run_estimate(estimate_options.config(), estimate_options.mesh_file(),
-                   optional_path(observations_file), optional_path(volumes_file),
-                   estimate_options.out, resume, comm);
-    else if (*fit)
-    {
-      if (dicom_folder.empty() && nifti_files.empty())
-        throw InputError("heart fit needs the examination: --dicom DIR or --nifti FILE...");
-      run_fit(fit_options.config(), optional_path(dicom_folder),
-              {nifti_files.begin(), nifti_files.end()}, optional_path(reference_folder),
-              fit_options.out, comm);
-    }
-    else if (*image)
-      run_image(image_options.config(), motion_file, image_options.out, comm);
+    subcommands.run(comm);
     return 0;
   }
   catch (const InputError& e)
