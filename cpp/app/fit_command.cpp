@@ -181,7 +181,8 @@ void add_volumes(nlohmann::json& summary, const std::vector<double>& t_ms,
                                      std::pair{"rv_cavity", HeartSurface::rv_endocardium}})
   {
     for (const SurfaceTriangles& phase : surfaces)
-      disc_ml[key].push_back(disc_volume(phase[static_cast<int>(surface)], planes) * 1e-3);
+      disc_ml[key].push_back(disc_volume(phase[static_cast<int>(surface)], planes) * units::mm3
+                               / units::ml);
     discs[key] = disc_ml[key];
   }
   summary["volumes_ml"] = per_phase;

@@ -6,6 +6,7 @@
 #include "io/mesh_motion_file.h"
 #include "io/on_rank_zero.h"
 #include "io/result_directory.h"
+#include "io/units.h"
 #include "synthesis/synthetic_mri.h"
 
 #include <chrono>
@@ -122,9 +123,9 @@ void run_image(const Config& config, const std::filesystem::path& motion_file,
   for (int f = 0; f < motion.frames(); ++f)
   {
     shapes.push_back(heart_shape(motion, f, 0));
-    lv.push_back(shapes.back().cavity_volume(0) / 1e3);
-    rv.push_back(shapes.back().cavity_volume(1) / 1e3);
-    myocardium.push_back(shapes.back().myocardium_volume() / 1e3);
+    lv.push_back(shapes.back().cavity_volume(0) * units::mm3 / units::ml);
+    rv.push_back(shapes.back().cavity_volume(1) * units::mm3 / units::ml);
+    myocardium.push_back(shapes.back().myocardium_volume() * units::mm3 / units::ml);
   }
   spdlog::info("imaging {} frames on {} short-axis and {} long-axis slices ({} x {} pixels of "
                "{} mm)",
@@ -138,7 +139,7 @@ void run_image(const Config& config, const std::filesystem::path& motion_file,
     planes.push_back({g.origin, g.normal});
   std::vector<double> lv_discs, rv_discs;
   const auto discs = [&](const HeartShape& shape, HeartSurface endocardium)
-  { return disc_volume(shape.surfaces[static_cast<int>(endocardium)], planes) / 1e3; };
+  { return disc_volume(shape.surfaces[static_cast<int>(endocardium)], planes) * units::mm3 / units::ml; };
   for (const HeartShape& shape : shapes)
   {
     lv_discs.push_back(discs(shape, HeartSurface::lv_endocardium));

@@ -7,6 +7,7 @@ namespace heart::units
 constexpr double kpa = 1e3;      ///< Pa
 constexpr double mm = 1e-3;      ///< m
 constexpr double ml = 1e-6;      ///< m^3
+constexpr double mm3 = mm * mm * mm; ///< m^3
 constexpr double mmhg = 133.322; ///< Pa
 constexpr double ms = 1e-3;      ///< s
 } // namespace heart::units
