@@ -54,7 +54,7 @@ add_test(NAME beat_tangent_mpi2 COMMAND ${MPIRUN} $<TARGET_FILE:beat_tangent_tes
 # otherwise).
 set(HEART_TEST_DATA ${CMAKE_SOURCE_DIR}/../shared/data CACHE PATH
     "folder of the shared test data (cine-patient1)")
-add_test_program(imaging_tests test_imaging.cpp test_phantom_fit.cpp
+add_test_program(imaging_tests test_imaging.cpp test_phantom_fit.cpp ellipsoid_phantom.cpp
                  test_synthetic_images.cpp test_affine_registration.cpp)
 target_compile_definitions(imaging_tests PRIVATE HEART_TEST_DATA="${HEART_TEST_DATA}")
 # The checks on the shared examination are tests of their own, reported as

@@ -1,5 +1,5 @@
 // The fit of the generic heart to a cine phantom rendered from its own
-// ellipsoids by a known map (imaging/ellipsoid_phantom.h): the truth is exact,
+// ellipsoids by a known map (ellipsoid_phantom.h): the truth is exact,
 // so the fitted surfaces' distance to it is the fit's error.
 #include "fitting/deformable_fit.h"
 #include "fitting/guide_point_fit.h"
@@ -8,11 +8,11 @@
 #include "geometry/mapped_heart.h"
 #include "geometry/surface_triangles.h"
 #include "imaging/blood_pools.h"
-#include "imaging/ellipsoid_phantom.h"
 #include "imaging/heart_placement.h"
 #include "imaging/rv_orientation.h"
 #include "imaging/rv_width.h"
 #include "io/units.h"
+#include "ellipsoid_phantom.h"
 
 #include <cmath>
 #include <gtest/gtest.h>

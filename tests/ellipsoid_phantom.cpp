@@ -1,4 +1,4 @@
-#include "imaging/ellipsoid_phantom.h"
+#include "ellipsoid_phantom.h"
 
 #include <cmath>
 #include <fmt/format.h>
