@@ -162,11 +162,28 @@ def smoothed(work):
               f"smoothed, group {j + 1}: std {sd} kPa, one group's {one_std}")
 
 
+def clean_estimate_command(work, out):
+    """heart estimate from the clean observations into `out`."""
+    return [HEART, "estimate", *CASE, "--observations", f"{work}/clean/observations.csv",
+            "--out", out]
+
+
+def resumed(command, out, clean, how):
+    """Runs `command` with --resume into `out` and checks that it reaches the
+    uninterrupted answer `clean` (to 1e-10); its estimate.json."""
+    subprocess.run(command + ["--resume"], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    with open(f"{out}/estimate.json") as f:
+        result = json.load(f)
+    for j, (a, b) in enumerate(zip(clean["sigma0_kpa"], result["sigma0_kpa"])):
+        check(abs(a - b) <= 1e-10 * abs(a), f"group {j + 1}: {a} uninterrupted, {b} {how}")
+    return result
+
+
 def killed_and_resumed(work, clean):
     """SIGKILL while the third iteration runs, then resume."""
     out = f"{work}/killed"
-    command = [HEART, "estimate", *CASE, "--observations", f"{work}/clean/observations.csv",
-               "--out", out]
+    command = clean_estimate_command(work, out)
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 300
     while time.time() < deadline and process.poll() is None:
@@ -183,23 +200,17 @@ def killed_and_resumed(work, clean):
     process.wait()
     check(killed, "the estimation ended before it could be killed")
     check(not os.path.exists(f"{out}/estimate.json"), "a killed run left estimate.json")
-    subprocess.run(command + ["--resume"], check=True, stdout=subprocess.DEVNULL,
-                   stderr=subprocess.DEVNULL)
-    with open(f"{out}/estimate.json") as f:
-        resumed = json.load(f)
+    result = resumed(command, out, clean, "resumed")
     # The killed run's staging folder went with the resumed one.
     left = [name for name in os.listdir(out) if name.startswith(".incomplete")]
     check(not left, f"the killed run's staging folders left: {left}")
-    for j, (a, b) in enumerate(zip(clean["sigma0_kpa"], resumed["sigma0_kpa"])):
-        check(abs(a - b) <= 1e-10 * abs(a), f"group {j + 1}: {a} uninterrupted, {b} resumed")
-    check(len(resumed["iterations"]) == len(clean["iterations"]),
-          f"{len(resumed['iterations'])} iterations resumed, {len(clean['iterations'])} not")
+    check(len(result["iterations"]) == len(clean["iterations"]),
+          f"{len(result['iterations'])} iterations resumed, {len(clean['iterations'])} not")
 
 
 def stopped_and_continued(work, clean):
     out = f"{work}/stopped"
-    command = [HEART, "estimate", *CASE, "--observations", f"{work}/clean/observations.csv",
-               "--out", out]
+    command = clean_estimate_command(work, out)
     stopped = subprocess.run(command + ["--set", "estimation.max_iterations=2"],
                              capture_output=True, text=True)
     check(stopped.returncode == 1 and "did not converge in 2 iterations" in stopped.stderr
@@ -208,12 +219,7 @@ def stopped_and_continued(work, clean):
     afresh = subprocess.run(command, capture_output=True, text=True)
     check(afresh.returncode == 2 and "holds an unfinished estimation" in afresh.stderr,
           f"a new run over the unfinished one: exit {afresh.returncode}, {afresh.stderr!r}")
-    subprocess.run(command + ["--resume"], check=True, stdout=subprocess.DEVNULL,
-                   stderr=subprocess.DEVNULL)
-    with open(f"{out}/estimate.json") as f:
-        continued = json.load(f)
-    for j, (a, b) in enumerate(zip(clean["sigma0_kpa"], continued["sigma0_kpa"])):
-        check(abs(a - b) <= 1e-10 * abs(a), f"group {j + 1}: {a} uninterrupted, {b} continued")
+    continued = resumed(command, out, clean, "continued")
     check(len(continued["iterations"]) == len(clean["iterations"]),
           f"{len(continued['iterations'])} iterations continued, {len(clean['iterations'])} not")
     check(not os.path.exists(f"{out}/checkpoint.json"), "a finished estimation left its checkpoint")
@@ -223,8 +229,7 @@ def failed_and_resumed(work, clean):
     """A beat whose Newton fails after the first iteration, then --resume with
     Newton's default budget."""
     out = f"{work}/failed"
-    command = [HEART, "estimate", *CASE, "--observations", f"{work}/clean/observations.csv",
-               "--out", out]
+    command = clean_estimate_command(work, out)
     # 8 iterations and no halving carry the beat at the start, 51 kPa, but
     # not the one at the first step's sigma_0, near the truth.
     failed = subprocess.run(command + ["--set", "solver.max_iterations=8",
@@ -238,12 +243,7 @@ def failed_and_resumed(work, clean):
         kept = json.load(f)["iterations"]
     check([i["sigma0_kpa"] for i in kept] == [clean["iterations"][0]["sigma0_kpa"]],
           f"the checkpoint keeps {kept}, not the first iteration")
-    subprocess.run(command + ["--resume"], check=True, stdout=subprocess.DEVNULL,
-                   stderr=subprocess.DEVNULL)
-    with open(f"{out}/estimate.json") as f:
-        resumed = json.load(f)
-    for j, (a, b) in enumerate(zip(clean["sigma0_kpa"], resumed["sigma0_kpa"])):
-        check(abs(a - b) <= 1e-10 * abs(a), f"group {j + 1}: {a} uninterrupted, {b} resumed")
+    resumed(command, out, clean, "resumed with Newton's default budget")
 
 
 def on_two_ranks(work, clean):

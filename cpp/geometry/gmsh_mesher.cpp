@@ -141,7 +141,6 @@ TetrahedralMesh mesh_with_gmsh(const GenericAnatomy& g, double size)
   gmsh::option::setNumber("Mesh.OptimizeThreshold", 0.6);
   gmsh::model::mesh::generate(3);
 
-
   // Nodes, renumbered from 0.
   std::vector<std::size_t> node_tags;
   std::vector<double> coords, param;
