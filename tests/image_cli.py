@@ -32,9 +32,11 @@ images fitted back by heart fit.
 - the same images from two ranks;
 - a missing motion file, one without displacement frames or without its
   .h5, a bad key: exit code 2, a message, no result, an earlier result kept;
-  a DICOM file of the images cut short, with a pixel spacing of 0, or
-  overwritten and without its extension, and a NIfTI file without a qform
-  or sform: heart fit's exit code 2, a message naming the file, no result.
+  a DICOM file of the images cut short, with a pixel spacing of 0, without
+  its ImagePositionPatient, or overwritten and without its extension, and a
+  NIfTI file without a qform or sform: heart fit's exit code 2, a message
+  naming the file, no result; a cine of one grey (no blood pool): exit code
+  2, a message saying so, no result.
 
 usage: image_cli.py HEART"""
 import csv
@@ -408,11 +410,39 @@ def damaged_dicom(work, img):
         data[at + 8:at + 8 + length] = b"0\\0".ljust(length)
         return data
 
+    def unplaced(data):
+        # ImagePositionPatient (0020,0032) renamed (0020,0031), a tag no
+        # reader knows: the file no longer says where its slice lies.
+        at = data.find(struct.pack("<HH", 0x20, 0x32))
+        data[at:at + 4] = struct.pack("<HH", 0x20, 0x31)
+        return data
+
     expect_fit_error("truncated_dicom", "is truncated", lambda data: data[:len(data) // 2])
+    expect_fit_error("unplaced_dicom", "ImagePositionPatient (0020|0032) is missing", unplaced)
     expect_fit_error("zero_spacing_dicom", "PixelSpacing (0028|0030) is not positive",
                      zero_spacing)
     expect_fit_error("overwritten_dicom", "not readable DICOM and were left out",
                      lambda data: b"not an image\n" * 100, extension=False)
+
+
+def blank_cine(work, img):
+    """The cine with every pixel of every slice alike: no blood pool to find,
+    and heart fit says so."""
+    folder = f"{work}/blank"
+    shutil.copytree(f"{img}/cine", folder)
+    for path in glob.glob(f"{folder}/*/*.dcm"):
+        with open(path, "rb") as f:
+            data = bytearray(f.read())
+        at = data.rfind(struct.pack("<HH", 0x7FE0, 0x10))  # Pixel Data, implicit VR
+        length = struct.unpack("<I", data[at + 4:at + 8])[0]
+        data[at + 8:at + 8 + length] = struct.pack("<H", 100) * (length // 2)
+        with open(path, "wb") as f:
+            f.write(data)
+    out = f"{work}/blank_fit"
+    result = run("fit", "--dicom", folder, "--out", out)
+    check(result.returncode == 2 and "no round blood pool" in result.stderr,
+          f"blank cine: exit code {result.returncode}, message {result.stderr!r}")
+    check(not os.path.exists(f"{out}/summary.json"), "blank cine: left a summary.json")
 
 
 def unoriented_nifti(work, img):
@@ -454,6 +484,7 @@ def bad_inputs(work, sim, img):
     expect_error("bad_key", "image.samples", "--motion", f"{sim}/motion.xdmf", "--set",
                  "image.samples=0")
     damaged_dicom(work, img)
+    blank_cine(work, img)
     unoriented_nifti(work, img)
     # A failed run into an earlier result leaves it as it was.
     before = read_json(f"{img}/truth.json")
