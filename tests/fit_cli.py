@@ -27,6 +27,11 @@ contours, and its bad inputs.
   iteration of one sigma_0 for the LV lowers the misfit;
 - a tracking too soft for the examination: the phases it folds fitted
   again, stiffer, and the tracking completed;
+- a guide-point fit (the model pulled to the analyst's end-diastolic points):
+  their distance from about 7 mm after the placement to under 1.25 mm, and
+  the summary's scores (points, mean, median, p95 per surface) those
+  computed here from the written mesh and the contour file (to 1e-9), the
+  same on two ranks (to 1e-6);
 - no examination, a missing folder or NIfTI file, a folder without DICOM, a
   corrupt .dcm file, a series of one phase and, for a tracking to contour
   points, phases without their contour file: exit code 2, a message naming
@@ -283,6 +288,71 @@ def tetrahedra_quality(h5_file):
     return 2 * np.sqrt(6) * (3 * volume / area) / longest
 
 
+# The surface each contour type of the analyst's files (after its SAX_ or
+# LAX_) is scored against: the RV endocardium is drawn as free wall and septum.
+SURFACE_OF_CONTOUR = {"LV_ENDOCARDIAL": "lv_endocardium", "LV_EPICARDIAL": "lv_epicardium",
+                      "RV_FREEWALL": "rv_endocardium", "RV_SEPTUM": "rv_endocardium",
+                      "RV_EPICARDIAL": "rv_epicardium"}
+
+
+def scored_surfaces(h5_file):
+    """The triangles (mm) of each surface the fit is scored on, from a mesh as
+    heart writes it: the facets' tags (1 LV endocardium, 2 RV endocardium, 3
+    epicardium), the RV epicardium the epicardium of the RV free wall's cells
+    (segment 18), and the septum's RV side part of the LV epicardium."""
+    with h5py.File(h5_file) as f:
+        x = f["/Mesh/mesh/geometry"][:] * 1e3
+        facets = f["/MeshTags/boundary/topology"][:]
+        tags = f["/MeshTags/boundary/Values"][:].ravel()
+        cells = f["/MeshTags/segment/topology"][:]
+        segments = f["/MeshTags/segment/Values"][:].ravel()
+    segment_of_face = {}
+    for cell, segment in zip(cells, segments):
+        for left_out in range(4):
+            segment_of_face[frozenset(np.delete(cell, left_out))] = segment
+    on_rv = np.array([segment_of_face[frozenset(f)] == 18 for f in facets])
+    chosen = {"lv_endocardium": tags == 1, "rv_endocardium": tags == 2,
+              "rv_epicardium": (tags == 3) & on_rv,
+              "lv_epicardium": ((tags == 3) & ~on_rv) | ((tags == 2) & ~on_rv)}
+    return {s: x[facets[c]] for s, c in chosen.items()}
+
+
+def distances_to(points, triangles):
+    """Each point's distance to the nearest triangle: to its plane where the
+    point's projection falls inside it, else to its nearest edge."""
+    a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
+    normal = np.cross(b - a, c - a)
+    normal /= np.linalg.norm(normal, axis=1)[:, None]
+    out = []
+    for p in points:
+        height = np.einsum("ij,ij->i", p - a, normal)
+        q = p - height[:, None] * normal
+        inside = np.ones(len(a), dtype=bool)
+        for u, v in ((a, b), (b, c), (c, a)):
+            inside &= np.einsum("ij,ij->i", np.cross(v - u, q - u), normal) >= 0
+        edges = []
+        for u, v in ((a, b), (b, c), (c, a)):
+            t = np.clip(np.einsum("ij,ij->i", p - u, v - u) / np.einsum("ij,ij->i", v - u, v - u),
+                        0, 1)
+            edges.append(np.linalg.norm(p - (u + t[:, None] * (v - u)), axis=1))
+        out.append(np.min(np.where(inside, np.abs(height), np.min(edges, axis=0))))
+    return np.array(out)
+
+
+def reference_points(contour_file):
+    """The analyst's points (x, y, z) in a contour file, by the surface they
+    are scored against."""
+    points = {}
+    with open(contour_file) as f:
+        next(f)
+        for line in f:
+            x, y, z, kind = line.split()[:4]
+            surface = SURFACE_OF_CONTOUR.get(kind.partition("_")[2])
+            if surface:
+                points.setdefault(surface, []).append([float(x), float(y), float(z)])
+    return {s: np.array(p) for s, p in points.items()}
+
+
 def patient_fit(work, dicom, contours):
     summary = fit(work, "fit", dicom, contours)
     if summary is None:
@@ -447,7 +517,8 @@ def guide_point_fit(work, dicom, contours):
     """The model pulled to the analyst's end-diastolic points instead of the
     images' edges: the points' mean distance as the fit measures it while
     pulling is the one the summary scores (by another search), it falls
-    from the placement's several millimetres to about a millimetre, and two
+    from the placement's several millimetres to about a millimetre, the
+    summary's scores are those computed here from the written mesh, and two
     ranks give the serial figures."""
     settings = ("--set", 'fit.forces="guide-points"', "--set", "fit.iterations=150", "--set",
                 "fit.track_iterations=0", "--set", "fit.unload_iterations=0")
@@ -462,6 +533,18 @@ def guide_point_fit(work, dicom, contours):
     check(abs(after - mean) <= 1e-9 * mean, f"guide points {after} mm from the surfaces as pulled, "
           f"{mean} as scored")
     check(before > 4 and after < 1.25, f"guide points {before} mm from the placed surfaces, {after} fitted")
+    # The scores computed here, from the written mesh (the fitted one, with
+    # no unloading) and the end-diastolic contour file (no breath-hold shift
+    # in a guide-point fit).
+    triangles = scored_surfaces(f"{work}/guided/mesh.h5")
+    points = reference_points(f"{contours}/GPFile_000.txt")
+    for surface, d in scored.items():
+        here = distances_to(points[surface], triangles[surface])
+        for figure, value in (("mean", here.mean()), ("median", np.median(here)),
+                              ("p95", np.percentile(here, 95))):
+            check(len(here) == d["points"] and abs(value - d[figure]) <= 1e-9 * value,
+                  f"{surface}: {figure} {d[figure]} mm of {d['points']} points scored, "
+                  f"{value} of {len(here)} here")
     for surface, d in scored.items():
         p = parallel["distance_mm"][surface]["mean"]
         check(abs(p - d["mean"]) <= 1e-6 * d["mean"], f"guided {surface}: {d['mean']} serially, {p} on 2 ranks")

@@ -70,7 +70,14 @@ nlohmann::json distance_json(const std::vector<Vec3>& points, const std::vector<
   double mean = 0;
   for (double v : d)
     mean += v / d.size();
-  const auto quantile = [&d](double q) { return d[static_cast<std::size_t>(q * (d.size() - 1) + 0.5)]; };
+  // Linear between the order statistics (the median of an even count the
+  // mean of the middle two).
+  const auto quantile = [&d](double q)
+  {
+    const double at = q * (d.size() - 1);
+    const std::size_t below = static_cast<std::size_t>(at);
+    return below + 1 < d.size() ? d[below] + (at - below) * (d[below + 1] - d[below]) : d[below];
+  };
   return {{"points", d.size()}, {"mean", mean},           {"median", quantile(0.5)},
           {"p95", quantile(0.95)}, {"per_slice", slices_json}};
 }
