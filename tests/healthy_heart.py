@@ -15,9 +15,10 @@ circulations:
 - RV and lungs: the mean pulmonary arterial pressure over the beat within
   8-20 mmHg (above 20 is pulmonary hypertension, ESC/ERS guidelines, Eur
   Heart J 43:3618, 2022; healthy subjects at rest 14.0 +- 3.3 mmHg, Kovacs et
-  al., Eur Respir J 34:888, 2009), the peak RV pressure at most 35 mmHg (the
-  upper limit of a normal systolic pulmonary pressure, Rudski et al., J Am Soc
-  Echocardiogr 23:685, 2010);
+  al., Eur Respir J 34:888, 2009), the peak RV pressure 15-35 mmHg (at least
+  the lower end of the normal RV systolic pressure of catheterisation,
+  15-30 mmHg, Grossman & Baim; at most the upper limit of a normal systolic
+  pulmonary pressure, Rudski et al., J Am Soc Echocardiogr 23:685, 2010);
 - the two in series: the RV's stroke volume within 10 % of the LV's. A
   steady circulation moves the same blood through both; the model's atria
   are fixed pressures, which do not make it so.
@@ -63,7 +64,7 @@ def main():
     pulmonary = [float(r["p_ar_pul_kpa"]) for r in rows]
     within("mean pulmonary arterial pressure (mmHg)",
            sum(pulmonary) / len(pulmonary) * MMHG_PER_KPA, 8, 20)
-    within("peak RV pressure (mmHg)", rv["peak_pressure_kpa"] * MMHG_PER_KPA, 0, 35)
+    within("peak RV pressure (mmHg)", rv["peak_pressure_kpa"] * MMHG_PER_KPA, 15, 35)
     within("RV / LV stroke volume", rv["sv_ml"] / lv["sv_ml"], 0.9, 1.1)
 
     if failures:

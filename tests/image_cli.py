@@ -2,7 +2,7 @@
 images fitted back by heart fit.
 
 - the truth: the volumes of the closed cavities the images show agree with
-  the beat's own (its cavity forms) at every frame;
+  the beat's own (its cavity forms) at every frame (to 1e-6 ml);
 - the files: a DICOM series per slice and phase, NIfTI stacks whose shape,
   spacing and orientation are the plan's (the stack normal the known rotation
   of the heart's long axis), the contour points of end-diastole and
@@ -89,13 +89,14 @@ def nifti(path):
 
 def truth_checks(sim, img, truth):
     # Two computations of the cavities: the images' closed surfaces and the
-    # beat's cavity forms (hemodynamics.csv).
+    # beat's cavity forms (hemodynamics.csv), of the same polyhedra: equal
+    # but for the CSV's ten digits (measured 5e-8 ml).
     with open(f"{sim}/hemodynamics.csv") as f:
         beat = {round(float(r["t_s"]) * 1000): r for r in csv.DictReader(f)}
     v = truth["volumes_ml"]
     for t, lv, rv in zip(v["t_ms"], v["lv_cavity"], v["rv_cavity"]):
         row = beat[round(t)]
-        check(abs(lv - float(row["v_lv_ml"])) < 5e-3 and abs(rv - float(row["v_rv_ml"])) < 5e-3,
+        check(abs(lv - float(row["v_lv_ml"])) < 1e-6 and abs(rv - float(row["v_rv_ml"])) < 1e-6,
               f"t = {t} ms: cavities {lv:.4f}, {rv:.4f} ml in the images, "
               f"{row['v_lv_ml']}, {row['v_rv_ml']} in the beat")
     beat_summary = read_json(f"{sim}/summary.json")["lv"]

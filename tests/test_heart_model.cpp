@@ -103,22 +103,38 @@ TEST_F(SphericalShell, FacetTagsCoverTheBoundaryAndNothingElse)
   EXPECT_EQ(sum_over_ranks(missing), 0);
   EXPECT_EQ(sum_over_ranks(extra), 0);
 
-  // Each tag lies on its surface: facet midpoints within the chord sagitta.
+  // Each tag lies on its surface: a base facet's midpoint on the plane z =
+  // 0, a sphere's within the sagitta of its facet's circumcircle, R -
+  // sqrt(R^2 - rho^2), of which a facet on the other sphere is hundreds.
   const auto& idx = shell->boundary->indices();
   const std::vector<double> mid = dolfinx::mesh::compute_midpoints(mesh, 2, idx);
-  double worst = 0;
+  const std::vector<std::int32_t> corners
+      = dolfinx::mesh::entities_to_geometry(mesh, 2, idx, false);
+  const auto nodes = mesh.geometry().x();
+  double worst_base = 0, worst_sphere = 0; // mm; of the sagitta, for the spheres
   for (std::size_t i = 0; i < idx.size(); ++i)
   {
     const Vec3 x = {mid[3 * i] * 1e3, mid[3 * i + 1] * 1e3, mid[3 * i + 2] * 1e3};
-    const double r = std::sqrt(dot(x, x));
     const int tag = shell->boundary->values()[i];
-    const double miss = tag == tags::base ? std::abs(x[2])
-                        : tag == tags::lv_endocardium ? std::abs(r - a)
-                        : tag == tags::epicardium     ? std::abs(r - b)
-                                                      : 1e9;
-    worst = std::max(worst, miss);
+    if (tag == tags::base)
+    {
+      worst_base = std::max(worst_base, std::abs(x[2]));
+      continue;
+    }
+    ASSERT_TRUE(tag == tags::lv_endocardium or tag == tags::epicardium) << "tag " << tag;
+    Triangle t; // the facet's corners
+    for (int v = 0; v < 3; ++v)
+      for (int k = 0; k < 3; ++k)
+        t[v][k] = nodes[3 * corners[3 * i + v] + k] * 1e3;
+    const Vec3 ab = t[1] - t[0], ac = t[2] - t[0];
+    const double circumradius = std::sqrt(dot(ab, ab) * dot(ac, ac) * dot(t[2] - t[1], t[2] - t[1]))
+                                / (2 * std::sqrt(dot(cross(ab, ac), cross(ab, ac))));
+    const double R = tag == tags::lv_endocardium ? a : b;
+    const double sagitta = R - std::sqrt(R * R - circumradius * circumradius);
+    worst_sphere = std::max(worst_sphere, std::abs(std::sqrt(dot(x, x)) - R) / sagitta);
   }
-  EXPECT_LT(max_over_ranks(worst), 0.3); // mm; sagitta of 3 mm chords ~ 0.04-0.1
+  EXPECT_LT(max_over_ranks(worst_base), 1e-9);
+  EXPECT_LE(max_over_ranks(worst_sphere), 1 + 1e-6); // gmsh's corners on the sphere: 1 + 2e-7
 }
 
 TEST_F(SphericalShell, TransmuralDepthMatchesTheClosedForm)

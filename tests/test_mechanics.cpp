@@ -558,13 +558,14 @@ double sphere_pressure_error(const std::string& formulation, double size_mm)
 // 4.4e-2, 1.7e-2, 8.4e-3 at 6, 4 and 3 mm; Taylor-Hood 5.4e-3 and 2.3e-3 at 6
 // and 4 mm. The displacement formulation is left out: its P1 locks (10 % at
 // 3 mm) and its penalty is not the closed form's incompressibility.
-class ThickSphere : public ::testing::TestWithParam<std::tuple<std::string, std::vector<double>>>
+class ThickSphere
+    : public ::testing::TestWithParam<std::tuple<std::string, std::vector<double>, double>>
 {
 };
 
 TEST_P(ThickSphere, InflationConvergesToTheClosedFormsPressureAtSecondOrder)
 {
-  const auto& [formulation, sizes] = GetParam();
+  const auto& [formulation, sizes, finest_error] = GetParam();
   std::vector<double> errors;
   for (const double h : sizes)
     errors.push_back(sphere_pressure_error(formulation, h));
@@ -578,13 +579,15 @@ TEST_P(ThickSphere, InflationConvergesToTheClosedFormsPressureAtSecondOrder)
                   errors[k - 1], sizes[k - 1], errors[k], sizes[k], order);
     EXPECT_GT(order, 1.8);
   }
-  EXPECT_LT(errors.back(), 0.01);
+  EXPECT_LT(errors.back(), finest_error);
 }
 
+// The bounds on the finest mesh's error: 1.2 and 1.7 times the measured.
 INSTANTIATE_TEST_SUITE_P(
     MixedFormulations, ThickSphere,
-    ::testing::Values(std::tuple{std::string("p1p1-stabilised"), std::vector<double>{6, 4, 3}},
-                      std::tuple{std::string("taylor-hood"), std::vector<double>{6, 4}}));
+    ::testing::Values(
+        std::tuple{std::string("p1p1-stabilised"), std::vector<double>{6, 4, 3}, 0.01},
+        std::tuple{std::string("taylor-hood"), std::vector<double>{6, 4}, 4e-3}));
 
 namespace
 {
