@@ -202,9 +202,12 @@ void ResultDirectory::move_into_place(const std::string& summary_name)
     throw std::runtime_error(fmt::format(
         "cannot move the results into '{}' ({}); {}", _path.string(), e.what(),
         undone ? std::string("the earlier results there are as they were")
-               : fmt::format("the earlier results are in '{}'", aside.string())));
+               : fmt::format("the earlier results are in '{}': move them back before the "
+                             "next run there",
+                             aside.string())));
   }
-  fs::remove_all(_staging);
+  std::error_code ec; // the result is in place: a staging folder left goes with the next run
+  fs::remove_all(_staging, ec);
 }
 
 void ResultDirectory::commit(nlohmann::json summary, std::chrono::steady_clock::time_point start,
