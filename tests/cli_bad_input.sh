@@ -78,7 +78,7 @@ expect_error non_finite_list_entry 2 "'estimation.initial_kpa' has the entry -in
 printf '[load]\nrv_pressure_kpa = nan\n' >"$work/nan.toml"
 expect_error non_finite_in_file 2 "load.rv_pressure_kpa' is nan" inflate --config "$work/nan.toml"
 expect_error unknown_subcommand 2 \
-  "unknown subcommand 'frobnicate'; the subcommands are: config, mesh, inflate, simulate, observe, estimate" \
+  "unknown subcommand 'frobnicate'; the subcommands are: config, mesh, inflate, simulate, observe, estimate, fit, image" \
   frobnicate
 expect_error missing_mesh 2 "mesh file '$work/absent.xdmf' does not exist" inflate --mesh "$work/absent.xdmf"
 expect_error mesh_is_dev_null 2 "'/dev/null' is not a regular file; expected the mesh.xdmf" \

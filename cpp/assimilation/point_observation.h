@@ -22,8 +22,6 @@ public:
   /// field with dofs `u` (ghosts included), the same on every rank. Collective.
   std::vector<double> operator()(const std::vector<double>& u) const;
 
-  std::size_t size() const { return _points; }
-
 private:
   MPI_Comm _comm;
   std::size_t _points;

@@ -204,9 +204,9 @@ const std::vector<ConfigKey>& config_schema()
       {"boundary.base", std::string("sliding"), "",
        "base condition: 'fixed' (no motion), 'sliding' (no motion along the "
        "base normal, which must be z; in-plane rigid motions held by "
-       "boundary.base_spring) or 'robin' (springs in all directions, any base "
-       "plane: boundary.base_spring in the plane, boundary.base_normal_spring "
-       "along the normal)",
+       "boundary.base_spring_kpa_per_mm) or 'robin' (springs in all directions, "
+       "any base plane: boundary.base_spring_kpa_per_mm in the plane, "
+       "boundary.base_normal_spring_kpa_per_mm along the normal)",
        {}, {}, false, {"fixed", "sliding", "robin"}},
       {"boundary.base_spring_kpa_per_mm", 0.01, "kPa/mm",
        "in-plane springs on the base for the sliding and robin conditions "
