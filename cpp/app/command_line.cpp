@@ -40,6 +40,15 @@ struct RunOptions
                          "mesh.xdmf written by `heart mesh` (default: build the configured heart)");
   }
 
+  /// A subcommand of `app` that writes into --out, with these options.
+  CLI::App* add_subcommand(CLI::App& app, const std::string& name, const std::string& description,
+                           bool with_mesh)
+  {
+    CLI::App* command = app.add_subcommand(name, description);
+    add_to(*command, true, with_mesh);
+    return command;
+  }
+
   std::optional<std::filesystem::path> mesh_file() const { return optional_path(mesh); }
 
   Config config() const
@@ -77,29 +86,28 @@ Subcommands::Subcommands(CLI::App& app)
   _config_options.add_to(*_config, false);
   _config->add_option("--check", _check_file, "validate this configuration file and exit")
       ->excludes(_config->get_option("--config"));
-  _mesh = app.add_subcommand("mesh",
-                             "generic bi-ventricular (or LV) mesh with AHA segments and fibres");
-  _mesh_options.add_to(*_mesh, true);
-  _inflate = app.add_subcommand(
-      "inflate", "quasi-static inflation by cavity pressures (and active tension)");
-  _inflate_options.add_to(*_inflate, true, true);
-  _simulate = app.add_subcommand(
-      "simulate", "heart beats: BCS electromechanics with valves and Windkessel circulation");
-  _simulate_options.add_to(*_simulate, true, true);
-  _observe = app.add_subcommand(
-      "observe", "a truth beat observed at mesh nodes (and cavity volumes), with seeded noise");
-  _observe_options.add_to(*_observe, true, true);
-  _estimate = app.add_subcommand(
-      "estimate", "sigma_0 per group of segments from observations by bounded Gauss-Newton");
-  _estimate_options.add_to(*_estimate, true, true);
+  _mesh = _mesh_options.add_subcommand(
+      app, "mesh", "generic bi-ventricular (or LV) mesh with AHA segments and fibres", false);
+  _inflate = _inflate_options.add_subcommand(
+      app, "inflate", "quasi-static inflation by cavity pressures (and active tension)", true);
+  _simulate = _simulate_options.add_subcommand(
+      app, "simulate", "heart beats: BCS electromechanics with valves and Windkessel circulation",
+      true);
+  _observe = _observe_options.add_subcommand(
+      app, "observe",
+      "a truth beat observed at mesh nodes (and cavity volumes), with seeded noise", true);
+  _estimate = _estimate_options.add_subcommand(
+      app, "estimate",
+      "sigma_0 per group of segments from observations by bounded Gauss-Newton", true);
   _estimate->add_option("--observations", _observations_file,
                         "CSV t_ms,x_mm,y_mm,z_mm,ux_mm,uy_mm,uz_mm of observed displacements");
   _estimate->add_option("--volumes", _volumes_file,
                         "CSV t_ms,v_lv_ml[,v_rv_ml] of observed volumes");
   _estimate->add_flag("--resume", _resume, "continue from OUT/checkpoint.json");
-  _fit = app.add_subcommand("fit", "the generic heart fitted to a patient's cine MRI (a DICOM "
-                                   "folder or NIfTI files) and tracked over its cycle");
-  _fit_options.add_to(*_fit, true);
+  _fit = _fit_options.add_subcommand(app, "fit",
+                                     "the generic heart fitted to a patient's cine MRI (a DICOM "
+                                     "folder or NIfTI files) and tracked over its cycle",
+                                     false);
   CLI::Option* dicom_option
       = _fit->add_option("--dicom", _dicom_folder, "folder of the cine examination's DICOM files");
   _fit->add_option("--nifti", _nifti_files,
@@ -107,9 +115,9 @@ Subcommands::Subcommands(CLI::App& app)
       ->excludes(dicom_option);
   _fit->add_option("--reference", _reference_folder,
                    "folder of an analyst's contour points (GPFile_NNN.txt) to measure the fit");
-  _image = app.add_subcommand(
-      "image", "a simulated beat imaged as cine and tagged MRI (DICOM and NIfTI), with its truth");
-  _image_options.add_to(*_image, true);
+  _image = _image_options.add_subcommand(
+      app, "image",
+      "a simulated beat imaged as cine and tagged MRI (DICOM and NIfTI), with its truth", false);
   _image->add_option("--motion", _motion_file, "motion.xdmf written by `heart simulate`")
       ->required();
 }
