@@ -179,6 +179,14 @@ def mean_displacement(observations):
                for us in by_time.values())
 
 
+def contour_rows(contour_file):
+    """The rows of an analyst's contour file (GPFile_NNN.txt) after its
+    header, each split into its fields (x y z, contour type, slice id, ...)."""
+    with open(contour_file) as f:
+        next(f)
+        return [line.split() for line in f if line.strip()]
+
+
 def mitral_heights(contours, axis):
     """Per phase, the mean height on `axis` (mm) of the analyst's mitral valve
     points, from GPFile_PHASE.txt (whose last column is not always the phase
@@ -186,10 +194,8 @@ def mitral_heights(contours, axis):
     heights = {}
     for file in glob.glob(f"{contours}/GPFile_*.txt"):
         phase = int(os.path.basename(file)[len("GPFile_"):-len(".txt")])
-        with open(file) as f:
-            next(f)
-            h = [float(x) * axis[0] + float(y) * axis[1] + float(z) * axis[2]
-                 for x, y, z, kind, *_ in (line.split() for line in f) if kind == "MITRAL_VALVE"]
+        h = [float(x) * axis[0] + float(y) * axis[1] + float(z) * axis[2]
+             for x, y, z, kind, *_ in contour_rows(file) if kind == "MITRAL_VALVE"]
         if h:
             heights[phase] = sum(h) / len(h)
     return dict(sorted(heights.items()))
@@ -237,9 +243,7 @@ def analyst_disc_volumes(contours):
     kinds = {"lv": ("SAX_LV_ENDOCARDIAL",), "rv": ("SAX_RV_FREEWALL", "SAX_RV_SEPTUM")}
     volumes = {"lv": [], "rv": []}
     for phase in range(len(glob.glob(f"{contours}/GPFile_*.txt"))):
-        with open(f"{contours}/GPFile_{phase:03d}.txt") as f:
-            next(f)
-            rows = [line.split() for line in f if line.strip()]
+        rows = contour_rows(f"{contours}/GPFile_{phase:03d}.txt")
         for cavity, names in kinds.items():
             total = 0
             for k in stack:
@@ -343,13 +347,9 @@ def reference_points(contour_file):
     """The analyst's points (x, y, z) in a contour file, by the surface they
     are scored against."""
     points = {}
-    with open(contour_file) as f:
-        next(f)
-        for line in f:
-            x, y, z, kind = line.split()[:4]
-            surface = SURFACE_OF_CONTOUR.get(kind.partition("_")[2])
-            if surface:
-                points.setdefault(surface, []).append([float(x), float(y), float(z)])
+    for x, y, z, kind, *_ in contour_rows(contour_file):
+        if surface := SURFACE_OF_CONTOUR.get(kind.partition("_")[2]):
+            points.setdefault(surface, []).append([float(x), float(y), float(z)])
     return {s: np.array(p) for s, p in points.items()}
 
 
@@ -380,14 +380,10 @@ def patient_fit(work, dicom, contours):
           and es["lv_epicardium"]["mean"] <= 2.5, f"end-systole: {es}")
     # The distances by slice: the slices of the analyst's contours of each
     # surface, whose points make the whole's.
-    kinds = {"lv_endocardium": ("LV_ENDOCARDIAL",), "lv_epicardium": ("LV_EPICARDIAL",),
-             "rv_endocardium": ("RV_FREEWALL", "RV_SEPTUM"), "rv_epicardium": ("RV_EPICARDIAL",)}
-    with open(f"{contours}/GPFile_000.txt") as f:
-        next(f)
-        rows = [line.split() for line in f if line.strip()]
-    for surface, names in kinds.items():
-        d = fitted[surface]
-        ids = {r[4] for r in rows if r[3][:4] in ("SAX_", "LAX_") and r[3][4:] in names}
+    rows = contour_rows(f"{contours}/GPFile_000.txt")
+    for surface, d in fitted.items():
+        ids = {r[4] for r in rows
+               if r[3][:4] in ("SAX_", "LAX_") and SURFACE_OF_CONTOUR.get(r[3][4:]) == surface}
         points = sum(s["points"] for s in d["per_slice"].values())
         check(set(d["per_slice"]) == ids and points == d["points"],
               f"{surface}: per slice {d['per_slice']} against slices {sorted(ids)}, "

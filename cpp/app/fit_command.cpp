@@ -707,18 +707,14 @@ void run_fit(const Config& config, const std::optional<std::filesystem::path>& d
                                        config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
   model.mesh->topology_mutable().create_connectivity(2, 3);
   const QualityStatistics before = mesh_quality(*model.mesh);
-  nlohmann::json affine = {{"iterations", 0}, {"applied", false}};
-  const bool refine = config.integer("fit.affine_iterations") > 0;
   // The placement's surfaces, as they are scored, before any refinement.
-  SurfaceTriangles placement_surfaces;
-  if (refine)
-    placement_surfaces = mapped_surfaces(model, placement.map);
-  const AffineMap map
-      = refine ? refined_placement(config, model, placement, exam, affine) : placement.map;
+  const SurfaceTriangles placement_surfaces = mapped_surfaces(model, placement.map);
+  nlohmann::json affine = {{"iterations", 0}, {"applied", false}};
+  const AffineMap map = config.integer("fit.affine_iterations") > 0
+                            ? refined_placement(config, model, placement, exam, affine)
+                            : placement.map;
   map_heart_model(model, map, config.real("fibres.endo_deg"), config.real("fibres.epi_deg"));
   const SurfaceTriangles refined = scored_surfaces(model);
-  if (!refine)
-    placement_surfaces = refined;
 
   // The analyst's points are scored where the slices' breath-hold
   // corrections move them, as the fitted heart is.
